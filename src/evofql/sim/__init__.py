@@ -1,0 +1,1 @@
+"""Simulator backends behind one interface (:class:`evofql.sim.backend.Backend`)."""

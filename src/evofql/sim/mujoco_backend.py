@@ -1,0 +1,118 @@
+"""The embedded simulator: the P3-DX in MuJoCo, headless (the default backend).
+
+Implements :class:`evofql.sim.backend.Backend`. Sonars are MuJoCo rangefinders (one ray
+each, along the stock headings; a ray that hits nothing within ``robot.SONAR_RANGE_M``
+reads 999, Section III.A); the camera is rendered offscreen (``MUJOCO_GL=egl`` by default,
+OSMesa as the fallback: :mod:`evofql.sim.gl`). The wheels are velocity servos, so a
+:class:`~evofql.robot.WheelCommand` sets their target speeds and the physics does the rest.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from evofql import robot
+from evofql.robot import Pose, WheelCommand
+from evofql.scenario import Scenario
+from evofql.sim.gl import RenderingUnavailable, choose_gl
+from evofql.sim.mjcf import build_mjcf
+
+choose_gl()
+import mujoco  # noqa: E402  (MUJOCO_GL must be set before the import)
+
+
+class MujocoBackend:
+    """A P3-DX in ``scenario``, simulated by MuJoCo; see :class:`~evofql.sim.backend.Backend`.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The world to build; the robot starts at its start pose.
+    """
+
+    def __init__(self, scenario: Scenario):
+        self._renderer: mujoco.Renderer | None = None
+        self._build(scenario)
+
+    def _build(self, scenario: Scenario) -> None:
+        self.close()
+        self.scenario = scenario
+        self.model = mujoco.MjModel.from_xml_string(build_mjcf(scenario))
+        self.data = mujoco.MjData(self.model)
+        model = self.model
+        self._camera_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "front")
+        robot_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "robot")
+        # The robot's geoms are those of its body tree (chassis, caster, wheels).
+        self._robot_geoms = frozenset(
+            g for g in range(model.ngeom) if model.body_rootid[model.geom_bodyid[g]] == robot_body
+        )
+        self._wall_geoms = frozenset(
+            mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"wall{i}")
+            for i in range(len(scenario.walls))
+        )
+        self._sonar_adr = np.array([
+            model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, f"sonar{i}")]
+            for i in range(robot.NUM_SONARS)
+        ])
+        self._scene_option = mujoco.MjvOption()
+        self._scene_option.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False
+        self.reset()
+
+    def reset(self, scenario: Scenario | None = None) -> None:
+        if scenario is not None and scenario != self.scenario:
+            self._build(scenario)
+            return
+        mujoco.mj_resetData(self.model, self.data)
+        mujoco.mj_forward(self.model, self.data)
+
+    def drive(self, command: WheelCommand) -> None:
+        substeps = round(command.duration_s / self.model.opt.timestep)
+        self.data.ctrl[:] = (command.left_rad_s, command.right_rad_s)
+        mujoco.mj_step(self.model, self.data, nstep=substeps)
+        # mj_step leaves positions and sensors one substep behind the state; bring them up.
+        mujoco.mj_forward(self.model, self.data)
+
+    def camera_frame(self) -> np.ndarray:
+        if self._renderer is None:
+            height, width = robot.CAMERA_RESOLUTION
+            try:
+                self._renderer = mujoco.Renderer(self.model, height=height, width=width)
+            except Exception as error:  # the GL libraries raise many kinds
+                raise RenderingUnavailable(choose_gl(), error) from error
+            flags = self._renderer.scene.flags
+            for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
+                         mujoco.mjtRndFlag.mjRND_SKYBOX):
+                flags[flag] = False
+        self._renderer.update_scene(self.data, self._camera_id, self._scene_option)
+        return self._renderer.render()
+
+    def sonar_ranges(self) -> np.ndarray:
+        readings = self.data.sensordata[self._sonar_adr].astype(np.float64)
+        missed = (readings < 0) | (readings > robot.SONAR_RANGE_M)
+        readings[missed] = robot.NO_DETECTION
+        return readings
+
+    def pose(self) -> Pose:
+        x, y = self.data.qpos[0], self.data.qpos[1]
+        w, qx, qy, qz = self.data.qpos[3:7]
+        yaw = math.atan2(2 * (w * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+        return Pose(float(x), float(y), yaw)
+
+    def body_contact(self) -> bool:
+        contacts = self.data.contact[: self.data.ncon]
+        for g1, g2 in zip(contacts.geom1, contacts.geom2, strict=True):
+            if (g1 in self._robot_geoms and g2 in self._wall_geoms) or (
+                g2 in self._robot_geoms and g1 in self._wall_geoms
+            ):
+                return True
+        return False
+
+    def sim_time(self) -> float:
+        return float(self.data.time)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
