@@ -7,3 +7,12 @@ reach a target from Horn–Schunck optical flow (Section II.B), a fuzzy Q-learni
 """
 
 __version__ = "0.1.0"
+
+
+def _register() -> None:
+    from evofql.env import register_envs
+
+    register_envs()
+
+
+_register()

@@ -29,6 +29,7 @@ suggested, and a bad value names the file, the key and the reason (:class:`Scena
 from __future__ import annotations
 
 import difflib
+import itertools
 import math
 from dataclasses import dataclass
 from importlib import resources
@@ -212,7 +213,8 @@ def _walls(reader: _Reader, raw_walls: Any, defaults: dict[str, Any]) -> tuple[W
             angles = [math.radians(start + (end - start) * k / pieces) for k in range(pieces + 1)]
             points = [(center[0] + radius * math.cos(t), center[1] + radius * math.sin(t))
                       for t in angles]
-            walls += [_segment_wall(p, q, *style, reader, key) for p, q in zip(points, points[1:])]
+            walls += [_segment_wall(p, q, *style, reader, key)
+                      for p, q in itertools.pairwise(points)]
         elif "from" in raw or "to" in raw:
             raw = reader.mapping(raw, key, _SEGMENT_KEYS)
             a = reader.point(reader.required(raw, "from", key), f"{key}.from")

@@ -99,7 +99,9 @@ def choose_rule_actions(
     -------
     chosen : ndarray of int, shape (num_rules,)
         kᵢ for every rule. The greedy choice is argmaxⱼ q[i, j], uniform at random among
-        exact ties (so an all-zero row picks any action with equal chance).
+        exact ties (so an all-zero row picks any action with equal chance). Every rule
+        chooses, those with φᵢ = 0 too (they weigh nothing in the vote or the update), so
+        the number of draws never depends on the state.
     """
     q = np.asarray(q, dtype=float)
     if q.ndim != 2:

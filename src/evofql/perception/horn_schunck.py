@@ -99,14 +99,15 @@ def downsample(image: np.ndarray, factor: int) -> np.ndarray:
 @njit(cache=True)
 def _block_mean(image, factor):
     h, w = image.shape[0] // factor, image.shape[1] // factor
-    out = np.zeros((h, w), dtype=np.float32)
+    out = np.empty((h, w), dtype=np.float32)
     scale = np.float32(1.0 / (factor * factor))
-    for i in range(h * factor):
-        for j in range(w * factor):
-            out[i // factor, j // factor] += image[i, j]
     for i in range(h):
         for j in range(w):
-            out[i, j] *= scale
+            total = np.float32(0.0)
+            for a in range(i * factor, (i + 1) * factor):
+                for b in range(j * factor, (j + 1) * factor):
+                    total += image[a, b]
+            out[i, j] = total * scale
     return out
 
 
@@ -207,12 +208,16 @@ def _shrink_flow(flow: np.ndarray, shape: tuple[int, int], halvings: int) -> np.
     return np.stack([downsample(c, factor)[: shape[0], : shape[1]] / factor for c in flow])
 
 
-def _grow_flow(flow: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+@njit(cache=True)
+def _grow_flow(flow, shape):
     """Flow of a coarser level at the next finer level: nearest-neighbour ×2, vectors × 2."""
-    grown = 2.0 * flow.repeat(2, axis=1).repeat(2, axis=2)
-    pad = ((0, 0), (0, max(0, shape[0] - grown.shape[1])), (0, max(0, shape[1] - grown.shape[2])))
-    grown = np.pad(grown, pad, mode="edge")[:, : shape[0], : shape[1]]
-    return np.ascontiguousarray(grown, dtype=np.float32)
+    h, w = flow.shape[1] - 1, flow.shape[2] - 1
+    out = np.empty((2, shape[0], shape[1]), dtype=np.float32)
+    for c in range(2):
+        for i in range(shape[0]):
+            for j in range(shape[1]):
+                out[c, i, j] = 2 * flow[c, min(i // 2, h), min(j // 2, w)]
+    return out
 
 
 def _solve_level(prev, curr, flow, alpha, num_iter, tol, zero) -> np.ndarray:
@@ -221,9 +226,17 @@ def _solve_level(prev, curr, flow, alpha, num_iter, tol, zero) -> np.ndarray:
     warped = _warp(curr, flow[0], flow[1]) if moving else curr
     ex, ey, et = _derivatives(prev, warped, zero)
     if moving:
-        et = et - ex * flow[0] - ey * flow[1]
-    u, v = _jacobi(ex, ey, et, np.float32(alpha * alpha), flow[0], flow[1], num_iter, tol, zero)
-    return np.stack((u, v))
+        _shift_time_derivative(et, ex, ey, flow)
+    return _jacobi(ex, ey, et, np.float32(alpha * alpha), flow, num_iter, tol, zero)
+
+
+@njit(cache=True)
+def _shift_time_derivative(et, ex, ey, flow):
+    """E_t ← E_t − E_x u₀ − E_y v₀: the constraint linearised about the flow (u₀, v₀)."""
+    h, w = et.shape
+    for i in range(h):
+        for j in range(w):
+            et[i, j] -= ex[i, j] * flow[0, i, j] + ey[i, j] * flow[1, i, j]
 
 
 @njit(cache=True)
@@ -259,14 +272,17 @@ def _pad_before(image, zero):
 
 
 @njit(cache=True)
-def _jacobi(ex, ey, et, alpha2, u0, v0, num_iter, tol, zero):
-    """Jacobi relaxation of HS; flow buffers carry a one-pixel ghost border."""
+def _jacobi(ex, ey, et, alpha2, flow, num_iter, tol, zero):
+    """Jacobi relaxation of HS from ``flow`` (2, H, W); the buffers carry a ghost border."""
     h, w = ex.shape
-    inv = np.float32(1.0) / (alpha2 + ex * ex + ey * ey)
+    inv = np.empty((h, w), dtype=np.float32)
     u = np.zeros((h + 2, w + 2), dtype=np.float32)
     v = np.zeros((h + 2, w + 2), dtype=np.float32)
-    u[1:-1, 1:-1] = u0
-    v[1:-1, 1:-1] = v0
+    for i in range(h):
+        for j in range(w):
+            inv[i, j] = np.float32(1.0) / (alpha2 + ex[i, j] * ex[i, j] + ey[i, j] * ey[i, j])
+            u[i + 1, j + 1] = flow[0, i, j]
+            v[i + 1, j + 1] = flow[1, i, j]
     if not zero:
         _fill_ghosts(u)
         _fill_ghosts(v)
@@ -282,7 +298,10 @@ def _jacobi(ex, ey, et, alpha2, u0, v0, num_iter, tol, zero):
         v, v_next = v_next, v
         if converged:
             break
-    return u[1:-1, 1:-1].copy(), v[1:-1, 1:-1].copy()
+    out = np.empty((2, h, w), dtype=np.float32)
+    out[0] = u[1:-1, 1:-1]
+    out[1] = v[1:-1, 1:-1]
+    return out
 
 
 @njit(cache=True)

@@ -19,12 +19,25 @@ def add_backend_arguments(parser: argparse.ArgumentParser) -> None:
                        help="CoppeliaSim ZMQ remote API host (default: localhost)")
     group.add_argument("--port", type=int, default=23000,
                        help="CoppeliaSim ZMQ remote API port (default: 23000)")
+    group.add_argument("--coppeliasim-timeout", type=float, default=5.0, metavar="SECONDS",
+                       help="give up on a CoppeliaSim that does not answer within this time")
+    group.add_argument("--coppeliasim-scene", choices=("build", "open"), default="build",
+                       help="build the scenario in an empty scene (default), or use the walls, "
+                            "target and robot of the scene already open")
+
+
+def backend_from_args(args: argparse.Namespace, scenario: Scenario) -> Backend:
+    """The backend that the flags of :func:`add_backend_arguments` ask for."""
+    return make_backend(args.backend, scenario, host=args.host, port=args.port,
+                        timeout_s=args.coppeliasim_timeout,
+                        use_open_scene=args.coppeliasim_scene == "open")
 
 
 def make_backend(name: str, scenario: Scenario, *, host: str = "localhost",
-                 port: int = 23000) -> Backend:
+                 port: int = 23000, timeout_s: float = 5.0,
+                 use_open_scene: bool = False) -> Backend:
     """Build backend ``name`` (``mujoco`` or ``coppeliasim``) with the robot at the start of
-    ``scenario``."""
+    ``scenario``; the keywords after ``scenario`` concern CoppeliaSim only."""
     if name == "mujoco":
         from evofql.sim.mujoco_backend import MujocoBackend
 
@@ -32,5 +45,6 @@ def make_backend(name: str, scenario: Scenario, *, host: str = "localhost",
     if name == "coppeliasim":
         from evofql.sim.coppeliasim import CoppeliaSimBackend
 
-        return CoppeliaSimBackend(scenario, host=host, port=port)
+        return CoppeliaSimBackend(scenario, host=host, port=port, timeout_s=timeout_s,
+                                  use_open_scene=use_open_scene)
     raise ValueError(f"unknown backend {name!r} (valid: {', '.join(BACKENDS)})")

@@ -1,7 +1,9 @@
 """Headless OpenGL for MuJoCo's renderer: EGL by default, OSMesa as the fallback.
 
 MuJoCo reads ``MUJOCO_GL`` when it is first imported, so :func:`choose_gl` must run before
-``import mujoco``. A user's own ``MUJOCO_GL`` is always respected.
+``import mujoco``. A user's own ``MUJOCO_GL`` is always respected. Mesa's software renderer
+(llvmpipe) is held to one thread (``LP_NUM_THREADS=1``) unless the user says otherwise, so
+that parallel training runs do not fight over the cores.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ INSTALL_HINT = (
 def choose_gl() -> str:
     """Set ``MUJOCO_GL`` to ``egl`` if libEGL is present, else ``osmesa`` if libOSMesa is;
     return the choice."""
+    os.environ.setdefault("LP_NUM_THREADS", "1")
     if "MUJOCO_GL" not in os.environ:
         have_egl = ctypes.util.find_library("EGL") is not None
         have_osmesa = ctypes.util.find_library("OSMesa") is not None
@@ -33,5 +36,6 @@ class RenderingUnavailable(RuntimeError):
     def __init__(self, backend: str, cause: BaseException):
         super().__init__(
             f"cannot create a headless OpenGL context with MUJOCO_GL={backend} ({cause}); "
-            f"{INSTALL_HINT}"
+            f"{INSTALL_HINT}; if mujoco was imported before evofql, set MUJOCO_GL in the "
+            "environment instead"
         )

@@ -15,7 +15,14 @@ from __future__ import annotations
 from importlib import metadata
 from typing import Any
 
-import zmq
+try:
+    import zmq
+    from coppeliasim_zmqremoteapi_client import RemoteAPIClient
+except ImportError as error:
+    raise ImportError(
+        "the CoppeliaSim backend needs the official ZMQ remote API client: "
+        "pip install evofql[coppeliasim]"
+    ) from error
 
 MIN_PROGRAM_VERSION = 40600
 """CoppeliaSim 4.6.0 (``sim.intparam_program_version`` = major·10000 + minor·100 + patch),
@@ -39,28 +46,18 @@ class MissingObjectError(CoppeliaSimError):
     """An object the backend needs is not in the scene; the message names its path."""
 
 
-def _client_class() -> type:
-    """The official client, checked so that a protocol-1 reply raises a clear error."""
-    try:
-        from coppeliasim_zmqremoteapi_client import RemoteAPIClient
-    except ImportError as error:
-        raise ImportError(
-            "the CoppeliaSim backend needs the official ZMQ remote API client: "
-            "pip install evofql[coppeliasim]"
-        ) from error
+class _CheckedClient(RemoteAPIClient):
+    """The official client, but a protocol-1 reply raises :class:`ProtocolMismatchError`."""
 
-    class CheckedClient(RemoteAPIClient):
-        def _recv(self) -> Any:
-            reply = super()._recv()
-            if isinstance(reply, dict) and "success" in reply:
-                raise ProtocolMismatchError(
-                    f"the server speaks ZMQ remote API protocol 1 (CoppeliaSim 4.3–4.5), this "
-                    f"client ({CLIENT_PACKAGE} {_client_version()}) protocol {self.VERSION} "
-                    f"(CoppeliaSim ≥ 4.6); server said: {reply.get('error', 'nothing')}"
-                )
-            return reply
-
-    return CheckedClient
+    def _recv(self) -> Any:
+        reply = super()._recv()
+        if isinstance(reply, dict) and "success" in reply:
+            raise ProtocolMismatchError(
+                f"the server speaks ZMQ remote API protocol 1 (CoppeliaSim 4.3–4.5), this "
+                f"client ({CLIENT_PACKAGE} {_client_version()}) protocol {self.VERSION} "
+                f"(CoppeliaSim ≥ 4.6); server said: {reply.get('error', 'nothing')}"
+            )
+        return reply
 
 
 def _client_version() -> str:
@@ -112,7 +109,7 @@ class Connection:
     def __init__(self, host: str = "localhost", port: int = 23000, *, timeout_s: float = 5.0):
         self.address = f"{host}:{port}"
         self.timeout_s = timeout_s
-        self._client = _client_class()(host, port)
+        self._client = _CheckedClient(host, port)
         socket = self._client.socket
         socket.setsockopt(zmq.LINGER, 0)
         socket.setsockopt(zmq.RCVTIMEO, max(1, round(timeout_s * 1000)))

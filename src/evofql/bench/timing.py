@@ -1,0 +1,24 @@
+"""Timing helpers shared by the benchmarks: medians and spreads, printed as Rich tables."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+
+def time_calls(fn: Callable[[], object], repeats: int) -> np.ndarray:
+    """Seconds taken by each of ``repeats`` calls of ``fn``."""
+    seconds = np.empty(repeats)
+    for index in range(repeats):
+        start = time.perf_counter()
+        fn()
+        seconds[index] = time.perf_counter() - start
+    return seconds
+
+
+def summary_ms(seconds: np.ndarray) -> tuple[float, float, float]:
+    """Median, 10th and 90th percentile in milliseconds."""
+    p10, median, p90 = np.percentile(seconds * 1e3, [10, 50, 90])
+    return float(median), float(p10), float(p90)

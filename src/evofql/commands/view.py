@@ -1,0 +1,37 @@
+"""``evofql view SCENARIO --out DIR``: look at what a scenario file builds."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from evofql.scenario import load_scenario
+from evofql.sim.factory import add_backend_arguments, backend_from_args
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "view", help="write a top-down map and the first camera frame of a scenario as PNGs")
+    parser.add_argument("scenario", help="built-in name (curve, s-curve, maze) or a YAML file")
+    parser.add_argument("--out", type=Path, required=True, help="directory for the PNGs")
+    add_backend_arguments(parser)
+    parser.set_defaults(run=run)
+
+
+def run(args) -> int:
+    import matplotlib.pyplot as plt
+
+    from evofql.plots.scenario import plot_scenario
+
+    scenario = load_scenario(args.scenario)
+    args.out.mkdir(parents=True, exist_ok=True)
+    backend = backend_from_args(args, scenario)
+    try:
+        backend.reset()
+        map_path = plot_scenario(scenario, args.out / f"{scenario.name}-map.png",
+                                 pose=backend.pose(), sonar_ranges=backend.sonar_ranges())
+        frame_path = args.out / f"{scenario.name}-camera.png"
+        plt.imsave(frame_path, backend.camera_frame())
+    finally:
+        backend.close()
+    print(f"wrote {map_path} and {frame_path}")
+    return 0

@@ -1,0 +1,63 @@
+"""``evofql view-flow SCENARIO --out DIR``: the optical flow the robot sees after an action,
+drawn over its camera frame with the region densities (Fig. 1b), and the memberships (Fig. 3).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from evofql.scenario import load_scenario
+from evofql.sim.factory import add_backend_arguments, make_backend
+
+
+def register(subparsers) -> None:
+    """Add ``view-flow`` to the CLI."""
+    parser = subparsers.add_parser(
+        "view-flow", help="write the flow field over a camera frame, and the memberships"
+    )
+    parser.add_argument("scenario", help="built-in name (curve, s-curve, maze) or a YAML file")
+    parser.add_argument("--out", type=Path, required=True, help="directory for the PNGs")
+    parser.add_argument(
+        "--action", type=int, default=1, help="action index, 0 = a1 … 3 = a4 (default a2, left)"
+    )
+    parser.add_argument("--steps", type=int, default=3, help="control periods of the action")
+    add_backend_arguments(parser)
+    parser.set_defaults(run=run)
+
+
+def run(args) -> int:
+    """Reset, run the action for ``--steps`` periods, perceive every frame, draw the last."""
+    from evofql.perception.pipeline import FlowPerception
+    from evofql.plots.perception import plot_flow_overlay, plot_memberships
+    from evofql.robot import DriveSettings
+    from evofql.sim.backend import apply_action
+
+    if args.steps < 1:
+        raise ValueError(f"--steps must be >= 1, got {args.steps}")
+    scenario = load_scenario(args.scenario)
+    args.out.mkdir(parents=True, exist_ok=True)
+    perception = FlowPerception()
+    backend = make_backend(args.backend, scenario, host=args.host, port=args.port)
+    try:
+        backend.reset()
+        perception(backend.camera_frame())
+        for _ in range(args.steps):
+            apply_action(backend, args.action, DriveSettings())
+            frame = backend.camera_frame()
+            seen = perception(frame)
+    finally:
+        backend.close()
+    s = perception.settings
+    flow_path = plot_flow_overlay(
+        frame, seen.flow, seen.densities, args.out / f"{scenario.name}-flow.png"
+    )
+    membership_path = plot_memberships(
+        args.out / "memberships.png",
+        thin_full=s.thin_full,
+        thin_zero=s.thin_zero,
+        shape=s.membership_shape,
+    )
+    densities = ", ".join(f"{d:.2f}" for d in seen.densities)
+    print(f"densities (left to right): {densities}")
+    print(f"wrote {flow_path} and {membership_path}")
+    return 0

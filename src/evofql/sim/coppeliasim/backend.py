@@ -1,0 +1,172 @@
+"""The P3-DX in a running CoppeliaSim, behind the same :class:`~evofql.sim.backend.Backend`
+interface as the MuJoCo backend, so the paper's controller, scenarios and experiments
+(Section IV, run in CoppeliaSim by the paper) run unchanged in the paper's own simulator.
+
+The simulation is stepped synchronously (``sim.setStepping(True)``, one ``sim.step()`` per
+simulation time step), so learning sees every control period however slow it is.
+Stopping a simulation turns stepping off, so every attempt sets it again before
+``sim.startSimulation``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import time
+
+import numpy as np
+
+from evofql import robot
+from evofql.robot import Pose, WheelCommand
+from evofql.scenario import Scenario
+from evofql.sim.coppeliasim import scene
+from evofql.sim.coppeliasim.connection import Connection, CoppeliaSimError
+
+STOP_POLL_S = 0.01
+"""Pause between checks that the simulation has stopped."""
+
+
+class CoppeliaSimBackend:
+    """A stock P3-DX in CoppeliaSim (≥ 4.6) reached through the ZMQ remote API.
+
+    Parameters
+    ----------
+    scenario
+        The scenario to run; the robot is put at its start pose at once.
+    host, port
+        Where CoppeliaSim's ZMQ remote API server listens (default ``localhost:23000``).
+    timeout_s
+        Longest wait for any one reply and for the simulation to stop, in seconds; past it
+        a :class:`~evofql.sim.coppeliasim.CoppeliaSimTimeoutError` names the address.
+    use_open_scene
+        False (default): build the scenario's walls and target, and load the stock P3-DX if
+        the scene has none, through the API. True: use the walls (``/Wall``), target
+        (``/Target``) and robot that the open scene already holds; only the robot's start
+        pose and the target's position come from ``scenario``.
+
+    Notes
+    -----
+    Per attempt, :meth:`reset` stops the simulation and waits until it has stopped
+    (CoppeliaSim restores the scene's initial state on stop), rebuilds the world for a new
+    scenario, sets stepping, places the robot and the target, and starts the simulation;
+    simulated time is then 0. Yaw is read from the robot base's x axis and set as the
+    rotation about the world z, which assumes the model's base frame has x forward and
+    z up, as the stock model has.
+    """
+
+    def __init__(self, scenario: Scenario, *, host: str = "localhost", port: int = 23000,
+                 timeout_s: float = 5.0, use_open_scene: bool = False):
+        self.scenario = scenario
+        self.use_open_scene = use_open_scene
+        self._connection = Connection(host, port, timeout_s=timeout_s)
+        try:
+            self._sim = self._connection.sim
+            self._stop()
+            self._robot = self._setup_robot()
+            self._world = self._setup_world(scenario)
+            self._dt = float(self._sim.getSimulationTimeStep())
+            self.reset()
+        except BaseException:
+            self._connection.close()
+            raise
+
+    def _setup_robot(self) -> scene.RobotHandles:
+        names = scene.robot_paths(self._sim)
+        if names is None:
+            if self.use_open_scene:
+                raise scene.MissingObjectError(
+                    f"CoppeliaSim scene has no object {scene.CURRENT_NAMES.base} "
+                    f"(nor {scene.LEGACY_NAMES.base}): open a scene with the stock P3-DX"
+                )
+            scene.load_robot(self._sim)
+            names = scene.CURRENT_NAMES
+        return scene.robot_handles(self._sim, names)
+
+    def _setup_world(self, scenario: Scenario) -> scene.WorldHandles:
+        if self.use_open_scene:
+            return scene.open_world(self._sim)
+        return scene.build_world(self._sim, scenario)
+
+    def _stop(self) -> None:
+        """Stop the simulation and wait until CoppeliaSim reports it stopped."""
+        sim = self._sim
+        sim.stopSimulation()
+        deadline = time.monotonic() + self._connection.timeout_s
+        while sim.getSimulationState() != sim.simulation_stopped:
+            if time.monotonic() > deadline:
+                raise CoppeliaSimError(
+                    f"CoppeliaSim at {self._connection.address} did not stop its simulation "
+                    f"within {self._connection.timeout_s:g} s"
+                )
+            time.sleep(STOP_POLL_S)
+
+    def reset(self, scenario: Scenario | None = None) -> None:
+        """Stop, (re)build for a new ``scenario``, place robot and target, start at t = 0."""
+        sim = self._sim
+        self._stop()
+        if scenario is not None and scenario != self.scenario:
+            sim.destroyCollection(self._world.wall_collection)
+            self._world = self._setup_world(scenario)
+            self.scenario = scenario
+        sim.setStepping(True)
+        start, target = self.scenario.start, self.scenario.target
+        base_z = sim.getObjectPosition(self._robot.base, sim.handle_world)[2]
+        sim.setObjectPosition(self._robot.base, [start.x, start.y, base_z], sim.handle_world)
+        sim.setObjectOrientation(self._robot.base, [0, 0, start.yaw], sim.handle_world)
+        target_z = sim.getObjectPosition(self._world.target, sim.handle_world)[2]
+        sim.setObjectPosition(self._world.target, [target.x, target.y, target_z],
+                              sim.handle_world)
+        sim.startSimulation()
+
+    def drive(self, command: WheelCommand) -> None:
+        """Set both wheel joints' target velocities and step for the command's duration."""
+        sim = self._sim
+        sim.setJointTargetVelocity(self._robot.left_motor, command.left_rad_s)
+        sim.setJointTargetVelocity(self._robot.right_motor, command.right_rad_s)
+        for _ in range(max(1, round(command.duration_s / self._dt))):
+            sim.step()
+
+    def camera_frame(self) -> np.ndarray:
+        """The camera image, uint8 (256, 256, 3) RGB, row 0 at the top.
+
+        CoppeliaSim sends RGB bytes with the bottom row first; they are flipped here.
+        """
+        sim = self._sim
+        if self._robot.camera_added:
+            sim.handleVisionSensor(self._robot.camera)
+        data, (width, height) = sim.getVisionSensorImg(self._robot.camera)
+        if (height, width) != robot.CAMERA_RESOLUTION:
+            raise CoppeliaSimError(
+                f"the robot's camera is {width}×{height} pixels; the controller needs "
+                f"{robot.CAMERA_RESOLUTION[1]}×{robot.CAMERA_RESOLUTION[0]}"
+            )
+        image = np.frombuffer(data, dtype=np.uint8).reshape(height, width, 3)
+        return np.ascontiguousarray(image[::-1])
+
+    def sonar_ranges(self) -> np.ndarray:
+        """The 16 sonar distances (m); nothing detected, or farther than 1 m, reads 999."""
+        ranges = np.full(robot.NUM_SONARS, robot.NO_DETECTION)
+        for index, handle in enumerate(self._robot.sonars):
+            detected, distance, *_ = self._sim.readProximitySensor(handle)
+            if detected > 0 and distance <= robot.SONAR_RANGE_M:
+                ranges[index] = distance
+        return ranges
+
+    def pose(self) -> Pose:
+        """Position of the robot base and the heading of its x axis, in the world frame."""
+        m = self._sim.getObjectMatrix(self._robot.base, self._sim.handle_world)
+        return Pose(float(m[3]), float(m[7]), math.atan2(m[4], m[0]))
+
+    def body_contact(self) -> bool:
+        """Whether any shape of the robot's tree collides with a wall."""
+        result, *_ = self._sim.checkCollision(self._robot.collection, self._world.wall_collection)
+        return bool(result)
+
+    def sim_time(self) -> float:
+        return float(self._sim.getSimulationTime())
+
+    def close(self) -> None:
+        """Stop the simulation (if still connected) and drop the connection."""
+        with contextlib.suppress(CoppeliaSimError):
+            self._stop()
+        self._connection.close()

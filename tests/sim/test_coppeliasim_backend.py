@@ -1,0 +1,230 @@
+"""The CoppeliaSim backend against a fake server that speaks the real protocol.
+
+The official ``coppeliasim-zmqremoteapi-client`` talks to :mod:`fake_coppeliasim`
+unchanged, so these tests exercise the real client: the call sequences of a reset and a
+step, image flipping, sonar mapping, and the errors (missing object, protocol mismatch, no
+server, a server that stops answering) that must come quickly and name what is wrong.
+"""
+
+from __future__ import annotations
+
+import socket
+import time
+
+import numpy as np
+import pytest
+
+pytest.importorskip("coppeliasim_zmqremoteapi_client")
+
+from fake_coppeliasim import FakeCoppeliaSim, gradient_image, stock_world
+
+from evofql.robot import NO_DETECTION, WheelCommand
+from evofql.scenario import load_scenario
+from evofql.sim.backend import Backend
+from evofql.sim.coppeliasim import (
+    CoppeliaSimBackend,
+    CoppeliaSimError,
+    CoppeliaSimTimeoutError,
+    MissingObjectError,
+    ProtocolMismatchError,
+)
+
+TIMEOUT_S = 0.5
+
+
+@pytest.fixture
+def scenario():
+    return load_scenario("curve")
+
+
+@pytest.fixture
+def server():
+    with FakeCoppeliaSim(stock_world(with_walls=True)) as fake:
+        yield fake
+
+
+def connect(server, scenario, **settings):
+    return CoppeliaSimBackend(scenario, host="127.0.0.1", port=server.port,
+                              timeout_s=TIMEOUT_S, **settings)
+
+
+def handle(server, path):
+    return server.world.objects[path][0]
+
+
+def test_is_a_backend(server, scenario):
+    backend = connect(server, scenario, use_open_scene=True)
+    assert isinstance(backend, Backend)
+    backend.close()
+
+
+def test_reset_stops_waits_sets_stepping_places_then_starts(server, scenario):
+    backend = connect(server, scenario, use_open_scene=True)
+    server.calls.clear()
+    backend.reset()
+    names = [n for n in server.names() if n != "sim.getObjectPosition"]
+    assert names[0] == "sim.stopSimulation"
+    waits = names[1:names.index("sim.setStepping")]
+    assert waits == ["sim.getSimulationState"] * 2  # running once, then stopped
+    assert names[names.index("sim.setStepping"):] == [
+        "sim.setStepping", "sim.setObjectPosition", "sim.setObjectOrientation",
+        "sim.setObjectPosition", "sim.startSimulation",
+    ]
+    calls = dict(zip(server.names(), (args for _, args in server.calls), strict=False))
+    assert calls["sim.setStepping"] == [True]
+    placed = [args for name, args in server.calls if name == "sim.setObjectPosition"]
+    robot, target = handle(server, "/PioneerP3DX"), handle(server, "/Target")
+    assert placed[0][:2] == [robot, [scenario.start.x, scenario.start.y, 0.1]]
+    assert placed[1][:2] == [target, [scenario.target.x, scenario.target.y, 0.1]]
+    assert calls["sim.setObjectOrientation"][:2] == [robot, [0, 0, scenario.start.yaw]]
+    assert backend.sim_time() == 0.0
+    backend.close()
+
+
+def test_drive_sets_both_motors_and_steps_for_the_duration(server, scenario):
+    backend = connect(server, scenario, use_open_scene=True)
+    server.calls.clear()
+    backend.drive(WheelCommand(1.5, -0.5, 0.1))
+    assert server.calls == [
+        ("sim.setJointTargetVelocity", [handle(server, "/PioneerP3DX/leftMotor"), 1.5]),
+        ("sim.setJointTargetVelocity", [handle(server, "/PioneerP3DX/rightMotor"), -0.5]),
+        ("sim.step", []),
+        ("sim.step", []),
+    ]
+    assert backend.sim_time() == pytest.approx(0.1)
+    backend.close()
+
+
+def test_camera_frame_is_flipped_to_row_zero_at_top(server, scenario):
+    expected = gradient_image()
+    server.world.image = expected[::-1].tobytes()  # CoppeliaSim sends the bottom row first
+    backend = connect(server, scenario, use_open_scene=True)
+    frame = backend.camera_frame()
+    assert frame.dtype == np.uint8
+    assert frame.shape == (256, 256, 3)
+    np.testing.assert_array_equal(frame, expected)
+    backend.close()
+
+
+def test_added_camera_is_rendered_on_request(server, scenario):
+    backend = connect(server, scenario, use_open_scene=True)
+    assert "sim.createVisionSensor" in server.names()
+    server.calls.clear()
+    backend.camera_frame()
+    assert server.names() == ["sim.handleVisionSensor", "sim.getVisionSensorImg"]
+    backend.close()
+
+
+def test_sonars_map_detections_and_999(server, scenario):
+    sonar = [handle(server, f"/PioneerP3DX/ultrasonicSensor[{i}]") for i in range(16)]
+    server.world.proximity = {sonar[0]: (1, 0.25), sonar[3]: (1, 1.5), sonar[15]: (1, 1.0),
+                              sonar[7]: (0, 0.4)}
+    backend = connect(server, scenario, use_open_scene=True)
+    ranges = backend.sonar_ranges()
+    assert ranges.dtype == np.float64
+    assert ranges.shape == (16,)
+    assert ranges[0] == 0.25
+    assert ranges[15] == 1.0
+    assert ranges[3] == NO_DETECTION  # beyond the 1 m range
+    assert ranges[7] == NO_DETECTION  # not detecting
+    assert np.count_nonzero(ranges == NO_DETECTION) == 14
+    backend.close()
+
+
+def test_pose_and_contact(server, scenario):
+    robot = handle(server, "/PioneerP3DX")
+    c, s = np.cos(0.5), np.sin(0.5)
+    server.world.matrices[robot] = [c, -s, 0, 1.5, s, c, 0, -2.0, 0, 0, 1, 0.1]
+    backend = connect(server, scenario, use_open_scene=True)
+    pose = backend.pose()
+    assert (pose.x, pose.y) == (1.5, -2.0)
+    assert pose.yaw == pytest.approx(0.5)
+    assert not backend.body_contact()
+    server.world.collision = True
+    assert backend.body_contact()
+    backend.close()
+
+
+def test_build_mode_creates_walls_target_and_loads_robot(scenario):
+    with FakeCoppeliaSim(stock_world()) as server:
+        server.world.objects.clear()
+        backend = connect(server, scenario)
+        names = server.names()
+        assert names.count("sim.loadModel") == 1
+        assert names.count("sim.createPrimitiveShape") == len(scenario.walls) + 1
+        assert "sim.setShapeTexture" in names
+        assert names.index("sim.loadModel") < names.index("sim.startSimulation")
+        backend.close()
+
+
+def test_missing_object_names_its_path(scenario):
+    world = stock_world(with_walls=True)
+    del world.objects["/PioneerP3DX/ultrasonicSensor[5]"]
+    with FakeCoppeliaSim(world) as server, pytest.raises(MissingObjectError) as error:
+        connect(server, scenario, use_open_scene=True)
+    assert "/PioneerP3DX/ultrasonicSensor[5]" in str(error.value)
+
+
+def test_open_scene_without_target_names_it(scenario):
+    with FakeCoppeliaSim(stock_world()) as server:
+        server.world.objects["/Wall"] = [server.world.new_handle()]
+        with pytest.raises(MissingObjectError, match="/Target"):
+            connect(server, scenario, use_open_scene=True)
+
+
+def test_protocol_1_server_names_both_protocols(scenario):
+    with FakeCoppeliaSim(protocol=1) as server, pytest.raises(ProtocolMismatchError) as error:
+        connect(server, scenario)
+    assert "protocol 1" in str(error.value)
+    assert "protocol 2" in str(error.value)
+
+
+def test_old_coppeliasim_names_both_versions(scenario):
+    world = stock_world(with_walls=True)
+    world.program_version = 40501
+    with FakeCoppeliaSim(world) as server, pytest.raises(ProtocolMismatchError) as error:
+        connect(server, scenario)
+    assert "4.5.1" in str(error.value)
+    assert "4.6.0" in str(error.value)
+
+
+def free_port():
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def test_no_server_fails_clearly_within_the_timeout(scenario):
+    port = free_port()
+    start = time.monotonic()
+    with pytest.raises(CoppeliaSimTimeoutError) as error:
+        CoppeliaSimBackend(scenario, host="127.0.0.1", port=port, timeout_s=TIMEOUT_S)
+    assert time.monotonic() - start < 3 * TIMEOUT_S
+    assert f"127.0.0.1:{port}" in str(error.value)
+    assert "ZMQ remote API" in str(error.value)
+
+
+def test_server_that_stops_answering_times_out_then_refuses(server, scenario):
+    backend = connect(server, scenario, use_open_scene=True)
+    server.mute = True
+    start = time.monotonic()
+    with pytest.raises(CoppeliaSimTimeoutError):
+        backend.drive(WheelCommand(1.0, 1.0, 0.1))
+    assert time.monotonic() - start < 3 * TIMEOUT_S
+    server.mute = False
+    with pytest.raises(CoppeliaSimError, match="closed"):
+        backend.sonar_ranges()
+    backend.close()  # nothing left to release, and it returns at once
+
+
+def test_reset_with_a_new_scenario_rebuilds_the_world(scenario):
+    with FakeCoppeliaSim(stock_world()) as server:
+        backend = connect(server, scenario)
+        server.calls.clear()
+        maze = load_scenario("maze")
+        backend.reset(maze)
+        names = server.names()
+        assert names.count("sim.createPrimitiveShape") == len(maze.walls) + 1
+        assert names.index("sim.createPrimitiveShape") < names.index("sim.startSimulation")
+        assert backend.scenario is maze
+        backend.close()
