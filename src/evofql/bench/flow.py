@@ -29,7 +29,14 @@ BORDER_PX = 16
 """Pixels next to the frame edge left out of the endpoint error."""
 
 
-def texture(x: np.ndarray, y: np.ndarray, *, seed: int = 0, num_waves: int = 24) -> np.ndarray:
+def texture(
+    x: np.ndarray,
+    y: np.ndarray,
+    *,
+    seed: int = 0,
+    num_waves: int = 24,
+    wavelengths: tuple[float, float] = (6.0, 40.0),
+) -> np.ndarray:
     """A smooth random texture on 0–255, defined at any real coordinates (so moved frames are
     exact, with no interpolation error): a sum of plane waves of 6–40 px wavelength.
 
@@ -41,6 +48,8 @@ def texture(x: np.ndarray, y: np.ndarray, *, seed: int = 0, num_waves: int = 24)
         Seed of the waves.
     num_waves : int
         Number of plane waves.
+    wavelengths : (float, float)
+        Range of the (uniformly drawn) wavelengths in px.
 
     Returns
     -------
@@ -50,14 +59,19 @@ def texture(x: np.ndarray, y: np.ndarray, *, seed: int = 0, num_waves: int = 24)
     value = np.zeros(np.broadcast(x, y).shape)
     for _ in range(num_waves):
         angle = rng.uniform(0, np.pi)
-        k = 2 * np.pi / rng.uniform(6, 40)
+        k = 2 * np.pi / rng.uniform(*wavelengths)
         phase = rng.uniform(0, 2 * np.pi)
         value += np.sin(k * (np.cos(angle) * x + np.sin(angle) * y) + phase)
     return 127.5 + 127.5 * value / np.abs(value).max()
 
 
 def synthetic_pair(
-    kind: str, amount: float, *, size: int = 256, seed: int = 0
+    kind: str,
+    amount: float,
+    *,
+    size: int = 256,
+    seed: int = 0,
+    wavelengths: tuple[float, float] = (6.0, 40.0),
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Two uint8 RGB frames related by a known motion, and the true flow.
 
@@ -71,6 +85,8 @@ def synthetic_pair(
         Frames are ``size`` × ``size``.
     seed : int
         Texture seed.
+    wavelengths : (float, float)
+        Wavelength range of the texture's plane waves in px (:func:`texture`).
 
     Returns
     -------
@@ -85,8 +101,8 @@ def synthetic_pair(
     offset = np.array([cols - centre, rows - centre])
     source = np.tensordot(inverse, offset, axes=1) + centre
     shift = np.array([amount, 0.0]) if kind == "shift" else np.zeros(2)
-    prev = texture(cols, rows, seed=seed)
-    curr = texture(source[0] - shift[0], source[1] - shift[1], seed=seed)
+    prev = texture(cols, rows, seed=seed, wavelengths=wavelengths)
+    curr = texture(source[0] - shift[0], source[1] - shift[1], seed=seed, wavelengths=wavelengths)
     flow = np.tensordot(matrix, offset, axes=1) - offset + shift[:, None, None]
     return _rgb(prev), _rgb(curr), flow
 
@@ -218,7 +234,7 @@ def run(args) -> int:
     for row in rows:
         epe = [f"{row['epe'][m]:.3f}" for m in MOTIONS]
         table.add_row(row["name"], f"{row['ms']:.2f}", f"{row['ratio']:.1f}", *epe)
-    console = Console()
+    console = Console(width=120)
     console.print(table)
     difference = agreement_with_pyoptflow(size=args.size)
     console.print(f"max |ours − pyoptflow| with zero boundaries: {difference:.2e} px")

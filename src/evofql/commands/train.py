@@ -1,0 +1,123 @@
+"""``evofql train``: one training run of the evolutionary FQL controller.
+
+Example::
+
+    evofql train --scenario curve --reward r1 --evo --seed 0 --attempts 50 --out runs/curve
+
+Ctrl-C or a kill leaves the checkpoint of the last finished attempt; the same command with
+``--resume`` continues the run and ends with the same results as one that never stopped.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from evofql.sim.factory import add_backend_arguments
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("train", help="train the FQL controller in a scenario")
+    add_train_arguments(parser)
+    parser.add_argument("--out", type=Path, required=True, help="run directory")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue the run in --out from its checkpoint")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_backend_arguments(parser)
+    parser.set_defaults(run=run)
+
+
+def add_train_arguments(parser) -> None:
+    """The flags that make a :class:`~evofql.training.config.TrainConfig`."""
+    parser.add_argument("--scenario", default="curve",
+                        help="curve, s-curve, maze, or a scenario file (default: curve)")
+    parser.add_argument("--reward", choices=("r0", "r1"), default="r1",
+                        help="R1 of Table II (default) or the fixed R0 of [31]")
+    parser.add_argument("--preset", choices=("paper", "tuned"), default="tuned",
+                        help="'paper': Table II as written; 'tuned' (default): d_max capped "
+                             "at 1 m and the progress term x500 (DESIGN.md)")
+    evo = parser.add_mutually_exclusive_group()
+    evo.add_argument("--evo", dest="evo", action="store_true", default=True,
+                     help="with the evolutionary correction of eq. (7) (default)")
+    evo.add_argument("--no-evo", dest="evo", action="store_false",
+                     help="without the evolutionary correction")
+    parser.add_argument("--seed", type=int, default=0, help="root seed (default: 0)")
+    parser.add_argument("--attempts", type=int, default=50,
+                        help="attempts (episodes) in the run (default: 50)")
+    parser.add_argument("--init-qtable", type=Path, default=None,
+                        help="start from this Q-table file (transfer, Table V)")
+    tuning = parser.add_argument_group("settings (defaults: the preset's)")
+    tuning.add_argument("--learning-rate", type=float, help="ε of eq. (6) (0.2)")
+    tuning.add_argument("--discount", type=float, help="γ of eq. (4) (0.9)")
+    tuning.add_argument("--exploration", type=float, help="ε-greedy probability (0.1)")
+    tuning.add_argument("--d-max-cap", type=float,
+                        help="cap on R1's d_max in m (paper: none; tuned: 1.0); 0 = no cap")
+    tuning.add_argument("--progress-gain", type=float,
+                        help="gain on R1's progress term (paper: 1; tuned: 500)")
+    tuning.add_argument("--patience", type=int,
+                        help="attempts without a better score before evolution breeds (3)")
+    tuning.add_argument("--regions", type=int,
+                        help="image regions n (3 in the paper, 5 proposed in Section V)")
+
+
+def config_from_args(args):
+    """The :class:`~evofql.training.config.TrainConfig` that the flags describe."""
+    from evofql.training.config import preset_config
+
+    config = preset_config(
+        args.preset, scenario=str(args.scenario), reward=args.reward, seed=args.seed,
+        attempts=args.attempts, backend=getattr(args, "backend", "mujoco"),
+        init_qtable=str(args.init_qtable) if args.init_qtable else None,
+    )
+    replace = dataclasses.replace
+    fql = {k: v for k, v in (("learning_rate", args.learning_rate),
+                             ("discount", args.discount),
+                             ("exploration", args.exploration)) if v is not None}
+    r1 = {}
+    if args.d_max_cap is not None:
+        r1["d_max_cap"] = args.d_max_cap if args.d_max_cap > 0 else None
+    if args.progress_gain is not None:
+        r1["progress_gain"] = args.progress_gain
+    evolution = {"enabled": args.evo}
+    if args.patience is not None:
+        evolution["patience"] = args.patience
+    perception = {"num_regions": args.regions} if args.regions is not None else {}
+    return replace(
+        config, fql=replace(config.fql, **fql), r1=replace(config.r1, **r1),
+        evolution=replace(config.evolution, **evolution),
+        perception=replace(config.perception, **perception),
+    )
+
+
+def run(args) -> int:
+    from evofql.plots.training import plot_learning_curve, plot_trajectories
+    from evofql.scenario import load_scenario
+    from evofql.sim.factory import backend_from_args
+    from evofql.training.progress import attempt_progress
+    from evofql.training.run import TrainingRun
+
+    config = config_from_args(args)
+    scenario = load_scenario(config.scenario)
+    training = TrainingRun(config, args.out, resume=args.resume,
+                           backend=backend_from_args(args, scenario))
+    label = f"{scenario.name} {config.reward} {'evo' if args.evo else 'non-evo'} " \
+            f"{config.preset} seed {config.seed}"
+    try:
+        with attempt_progress(label, config.attempts, training.rows,
+                              disable=args.quiet) as on_attempt:
+            summary = training.run(on_attempt)
+    except KeyboardInterrupt:
+        print(f"\nstopped after attempt {training.next_attempt}; the checkpoint is in "
+              f"{args.out}; continue with the same command and --resume")
+        return 130
+    figures = [
+        plot_trajectories(scenario, args.out, args.out / "trajectories.png"),
+        plot_learning_curve(args.out, args.out / "learning-curve.png"),
+    ]
+    first = summary.first_success if summary.first_success is not None else "none"
+    print(f"{summary.attempts} attempts: {summary.successes} successes, first success at "
+          f"attempt {first}, closest approach {summary.best_distance_m:.2f} m, "
+          f"{summary.children_bred} children bred")
+    print(f"results in {args.out}: attempts.csv, evolution.csv, qtable.json, trajectories/, "
+          f"config.json; figures: {', '.join(str(f) for f in figures)}")
+    return 0

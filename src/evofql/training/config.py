@@ -1,0 +1,88 @@
+"""Every setting of a training run, and the two presets (DESIGN.md, "Two presets").
+
+- ``paper``: Table II as written (d_max may be 999; the progress term α(pdt − dt)/dt),
+  with our defaults only where the paper is silent (DESIGN.md, "What the paper leaves out").
+- ``tuned`` (the default): the changes that were measured to make the method learn, each
+  also a setting of its own: R1's d_max capped at the sonar range (1 m) and R1's progress
+  term × 500 (``--d-max-cap``, ``--progress-gain``).
+
+A run's ``config.json`` records the preset and every value of :class:`TrainConfig`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+from evofql.control.fql import FQLSettings
+from evofql.evolution import EvolutionSettings
+from evofql.perception.pipeline import PerceptionSettings
+from evofql.rewards import R0Settings, R1Settings
+from evofql.robot import DriveSettings
+
+PRESETS = ("paper", "tuned")
+REWARDS = ("r0", "r1")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """One training run: a scenario, a reward, a preset, a seed and a budget of attempts."""
+
+    scenario: str = "curve"
+    """Built-in scenario name or path of a scenario file."""
+    reward: str = "r1"
+    """"r1" (Table II) or "r0" (the fixed reward of [31])."""
+    preset: str = "tuned"
+    """"paper" or "tuned": which R1 settings the run started from (recorded, see module)."""
+    seed: int = 0
+    """Root seed; the controller and the evolution draw from streams spawned from it."""
+    attempts: int = 50
+    """Number of attempts (episodes) in the run."""
+    init_qtable: str | None = None
+    """Q-table file to start from (transfer, Table V); None: every q = initial_q."""
+    backend: str = "mujoco"
+    """"mujoco" or "coppeliasim"."""
+    fql: FQLSettings = field(default_factory=FQLSettings)
+    r1: R1Settings = field(default_factory=R1Settings.tuned)
+    r0: R0Settings = field(default_factory=R0Settings)
+    evolution: EvolutionSettings = field(default_factory=EvolutionSettings)
+    perception: PerceptionSettings = field(default_factory=PerceptionSettings)
+    drive: DriveSettings = field(default_factory=DriveSettings)
+
+    def __post_init__(self) -> None:
+        if self.reward not in REWARDS:
+            raise ValueError(f"reward must be one of {', '.join(REWARDS)}, got {self.reward!r}")
+        if self.preset not in PRESETS:
+            raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {self.preset!r}")
+        if self.attempts < 1:
+            raise ValueError(f"attempts must be >= 1, got {self.attempts}")
+
+    def reward_settings(self) -> R0Settings | R1Settings:
+        return self.r1 if self.reward == "r1" else self.r0
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=2, sort_keys=True)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
+        types = {"fql": FQLSettings, "r1": R1Settings, "r0": R0Settings,
+                 "evolution": EvolutionSettings, "perception": PerceptionSettings,
+                 "drive": DriveSettings}
+        unknown = set(data) - {f.name for f in dataclasses.fields(cls)}
+        if unknown:
+            raise ValueError(f"unknown settings {sorted(unknown)}")
+        values = {k: types[k](**v) if k in types else v for k, v in data.items()}
+        return cls(**values)
+
+
+def preset_config(preset: str, **overrides: Any) -> TrainConfig:
+    """The :class:`TrainConfig` of ``preset`` with ``overrides`` (top-level fields)."""
+    if preset not in PRESETS:
+        raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {preset!r}")
+    r1 = R1Settings.paper() if preset == "paper" else R1Settings.tuned()
+    return TrainConfig(preset=preset, r1=overrides.pop("r1", r1), **overrides)
