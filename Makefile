@@ -10,7 +10,8 @@ setup:
 
 demo: setup
 	.venv/bin/evofql view curve --out $(DEMO_OUT)
-	.venv/bin/python -m evofql.demo --out $(DEMO_OUT)
+	.venv/bin/evofql train --scenario curve --reward r1 --evo --preset tuned --seed 0 \
+		--attempts 20 --out $(DEMO_OUT)/train $(if $(wildcard $(DEMO_OUT)/train/checkpoint.json),--resume)
 
 test: setup
 	.venv/bin/ruff check src tests

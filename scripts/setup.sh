@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(libegl1 libgl1-mesa-dri libopengl0)
+packages=(libegl1 libgl1-mesa-dri libopengl0 chromium)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" \
@@ -12,7 +12,7 @@ for package in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ]; then
-    echo "installing ${missing[*]} for headless OpenGL"
+    echo "installing ${missing[*]} for headless OpenGL and the report test (chromium)"
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
   else
     echo "missing Debian packages for headless rendering: ${missing[*]}" >&2

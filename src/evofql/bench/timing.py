@@ -2,20 +2,7 @@
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
-
 import numpy as np
-
-
-def time_calls(fn: Callable[[], object], repeats: int) -> np.ndarray:
-    """Seconds taken by each of ``repeats`` calls of ``fn``."""
-    seconds = np.empty(repeats)
-    for index in range(repeats):
-        start = time.perf_counter()
-        fn()
-        seconds[index] = time.perf_counter() - start
-    return seconds
 
 
 def summary_ms(seconds: np.ndarray) -> tuple[float, float, float]:

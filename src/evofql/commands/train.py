@@ -44,6 +44,8 @@ def add_train_arguments(parser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="root seed (default: 0)")
     parser.add_argument("--attempts", type=int, default=50,
                         help="attempts (episodes) in the run (default: 50)")
+    parser.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
+                        help="simulated seconds per attempt (default: the scenario's, 120)")
     parser.add_argument("--init-qtable", type=Path, default=None,
                         help="start from this Q-table file (transfer, Table V)")
     tuning = parser.add_argument_group("settings (defaults: the preset's)")
@@ -68,6 +70,7 @@ def config_from_args(args):
         args.preset, scenario=str(args.scenario), reward=args.reward, seed=args.seed,
         attempts=args.attempts, backend=getattr(args, "backend", "mujoco"),
         init_qtable=str(args.init_qtable) if args.init_qtable else None,
+        time_limit_s=args.time_limit,
     )
     replace = dataclasses.replace
     fql = {k: v for k, v in (("learning_rate", args.learning_rate),
@@ -91,13 +94,12 @@ def config_from_args(args):
 
 def run(args) -> int:
     from evofql.plots.training import plot_learning_curve, plot_trajectories
-    from evofql.scenario import load_scenario
     from evofql.sim.factory import backend_from_args
     from evofql.training.progress import attempt_progress
-    from evofql.training.run import TrainingRun
+    from evofql.training.run import TrainingRun, training_scenario
 
     config = config_from_args(args)
-    scenario = load_scenario(config.scenario)
+    scenario = training_scenario(config)
     training = TrainingRun(config, args.out, resume=args.resume,
                            backend=backend_from_args(args, scenario))
     label = f"{scenario.name} {config.reward} {'evo' if args.evo else 'non-evo'} " \

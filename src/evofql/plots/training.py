@@ -34,7 +34,8 @@ def plot_trajectories(scenario: Scenario, run_dir: Path, path: Path, *,
     for row in rows:
         if only_successes and row["outcome"] != "success":
             continue
-        xy = read_trajectory(Path(run_dir) / "trajectories" / f"attempt-{int(row['attempt']):04d}.csv")
+        number = int(row["attempt"])
+        xy = read_trajectory(Path(run_dir) / "trajectories" / f"attempt-{number:04d}.csv")
         success = row["outcome"] == "success"
         ax.plot(xy[:, 0], xy[:, 1], lw=1.6 if success else 0.6, alpha=0.9 if success else 0.35,
                 color=OUTCOME_COLOURS[row["outcome"]], zorder=3 if success else 2)

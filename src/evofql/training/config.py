@@ -44,6 +44,8 @@ class TrainConfig:
     """Q-table file to start from (transfer, Table V); None: every q = initial_q."""
     backend: str = "mujoco"
     """"mujoco" or "coppeliasim"."""
+    time_limit_s: float | None = None
+    """Simulated seconds before an attempt is truncated; None: the scenario's own."""
     fql: FQLSettings = field(default_factory=FQLSettings)
     r1: R1Settings = field(default_factory=R1Settings.tuned)
     r0: R0Settings = field(default_factory=R0Settings)

@@ -24,6 +24,7 @@ for bit, as one that never stopped.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from collections.abc import Callable
@@ -39,7 +40,7 @@ from evofql.env import NavigationEnv
 from evofql.evolution import EvolutionaryCorrection
 from evofql.perception.pipeline import FlowPerception
 from evofql.rewards import make_reward
-from evofql.scenario import load_scenario
+from evofql.scenario import Scenario, load_scenario
 from evofql.sim.backend import Backend
 from evofql.sim.factory import make_backend
 from evofql.training import files
@@ -57,6 +58,14 @@ STEP_FIELDS = (
 """Columns of a trajectory file; ``densities`` are eq. (3)'s, left to right, joined by
 spaces; ``top_rule`` is the rule with the largest φ (1-based, Table I)."""
 EVOLUTION_FIELDS = ("bred_after_attempt", "parent_attempts", "parent_scores_m")
+
+
+def training_scenario(config: TrainConfig) -> Scenario:
+    """The scenario of ``config``, with its time limit replaced if the config sets one."""
+    scenario = load_scenario(config.scenario)
+    if config.time_limit_s is not None:
+        scenario = dataclasses.replace(scenario, time_limit_s=config.time_limit_s)
+    return scenario
 
 
 @dataclass(frozen=True)
@@ -153,10 +162,10 @@ class TrainingRun:
     def env(self) -> NavigationEnv:
         if self._env is None:
             config = self.config
-            backend = self._backend or make_backend(config.backend,
-                                                    load_scenario(config.scenario))
+            scenario = training_scenario(config)
+            backend = self._backend or make_backend(config.backend, scenario)
             reward = make_reward(config.reward, **asdict(config.reward_settings()))
-            self._env = NavigationEnv(backend.scenario, reward=reward, backend=backend,
+            self._env = NavigationEnv(scenario, reward=reward, backend=backend,
                                       drive=config.drive)
         return self._env
 
