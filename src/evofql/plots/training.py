@@ -56,7 +56,7 @@ def plot_learning_curve(run_dir: Path, path: Path) -> Path:
     rows = read_rows(Path(run_dir) / "attempts.csv")
     attempts = np.array([int(r["attempt"]) for r in rows])
     distance = np.array([float(r["min_target_distance_m"]) for r in rows])
-    fig, ax = plt.subplots(figsize=(7, 3.5), dpi=120)
+    fig, ax = plt.subplots(figsize=(8, 3.8), dpi=120)
     ax.plot(attempts, distance, color="#1f77b4", lw=1, label="closest approach")
     ax.plot(attempts, np.minimum.accumulate(distance), color="#1f77b4", ls="--", lw=1,
             label="best so far")
@@ -70,7 +70,7 @@ def plot_learning_curve(run_dir: Path, path: Path) -> Path:
     ax.set_xlabel("attempt")
     ax.set_ylabel("closest distance to target (m)")
     ax.set_ylim(bottom=0)
-    ax.legend(fontsize=7, ncol=3)
+    ax.legend(fontsize=7, ncol=6, loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
