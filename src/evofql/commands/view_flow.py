@@ -7,7 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from evofql.scenario import load_scenario
-from evofql.sim.factory import add_backend_arguments, make_backend
+from evofql.sim.factory import add_backend_arguments, backend_from_args
 
 
 def register(subparsers) -> None:
@@ -18,7 +18,8 @@ def register(subparsers) -> None:
     parser.add_argument("scenario", help="built-in name (curve, s-curve, maze) or a YAML file")
     parser.add_argument("--out", type=Path, required=True, help="directory for the PNGs")
     parser.add_argument(
-        "--action", type=int, default=1, help="action index, 0 = a1 … 3 = a4 (default a2, left)"
+        "--action", type=int, default=1, choices=range(4),
+        help="action index, 0 = a1 … 3 = a4 (default a2, left)",
     )
     parser.add_argument("--steps", type=int, default=3, help="control periods of the action")
     add_backend_arguments(parser)
@@ -37,7 +38,7 @@ def run(args) -> int:
     scenario = load_scenario(args.scenario)
     args.out.mkdir(parents=True, exist_ok=True)
     perception = FlowPerception()
-    backend = make_backend(args.backend, scenario, host=args.host, port=args.port)
+    backend = backend_from_args(args, scenario)
     try:
         backend.reset()
         perception(backend.camera_frame())
