@@ -71,6 +71,8 @@ class NavigationEnv(gym.Env):
         ``"rgb_array"`` makes :meth:`render` return the camera frame.
     host, port : str, int
         Address of CoppeliaSim's ZMQ remote API, for ``backend="coppeliasim"``.
+    camera_fov_deg : float
+        The camera's field of view (60° in the paper; Section V proposes a wider one).
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -86,13 +88,15 @@ class NavigationEnv(gym.Env):
         render_mode: str | None = None,
         host: str = "localhost",
         port: int = 23000,
+        camera_fov_deg: float = robot.CAMERA_FOV_DEG,
     ):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.scenario = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
         self.reward_fn = make_reward(reward) if isinstance(reward, str) else reward
         self.backend = (
-            make_backend(backend, self.scenario, host=host, port=port)
+            make_backend(backend, self.scenario, host=host, port=port,
+                         camera_fov_deg=camera_fov_deg)
             if isinstance(backend, str) else backend
         )
         self.drive = drive or DriveSettings()

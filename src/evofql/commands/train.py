@@ -58,8 +58,14 @@ def add_train_arguments(parser) -> None:
                         help="gain on R1's progress term (paper: 1; tuned: 500)")
     tuning.add_argument("--patience", type=int,
                         help="attempts without a better score before evolution breeds (3)")
-    tuning.add_argument("--regions", type=int,
-                        help="image regions n (3 in the paper, 5 proposed in Section V)")
+    extensions = parser.add_argument_group("the paper's proposed extensions (Section V)")
+    extensions.add_argument("--regions", type=int,
+                            help="image regions n (3 in the paper; 5 proposed)")
+    extensions.add_argument("--fov", type=float, default=60.0, metavar="DEGREES",
+                            help="camera field of view (60 in the paper; wider proposed)")
+    extensions.add_argument("--safety-distance", type=float, default=None, metavar="METRES",
+                            help="below this central sonar reading, run the escape routine "
+                                 "(a4) instead of the controller (off in the paper)")
 
 
 def config_from_args(args):
@@ -70,7 +76,8 @@ def config_from_args(args):
         args.preset, scenario=str(args.scenario), reward=args.reward, seed=args.seed,
         attempts=args.attempts, backend=getattr(args, "backend", "mujoco"),
         init_qtable=str(args.init_qtable) if args.init_qtable else None,
-        time_limit_s=args.time_limit,
+        time_limit_s=args.time_limit, camera_fov_deg=args.fov,
+        safety_distance_m=args.safety_distance,
     )
     replace = dataclasses.replace
     fql = {k: v for k, v in (("learning_rate", args.learning_rate),
@@ -101,7 +108,8 @@ def run(args) -> int:
     config = config_from_args(args)
     scenario = training_scenario(config)
     training = TrainingRun(config, args.out, resume=args.resume,
-                           backend=backend_from_args(args, scenario))
+                           backend=backend_from_args(args, scenario,
+                                                     camera_fov_deg=config.camera_fov_deg))
     label = f"{scenario.name} {config.reward} {'evo' if args.evo else 'non-evo'} " \
             f"{config.preset} seed {config.seed}"
     try:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from evofql.robot import CAMERA_FOV_DEG
 from evofql.scenario import Scenario
 from evofql.sim.backend import Backend
 
@@ -26,25 +27,29 @@ def add_backend_arguments(parser: argparse.ArgumentParser) -> None:
                             "target and robot of the scene already open")
 
 
-def backend_from_args(args: argparse.Namespace, scenario: Scenario) -> Backend:
+def backend_from_args(args: argparse.Namespace, scenario: Scenario, *,
+                      camera_fov_deg: float = CAMERA_FOV_DEG) -> Backend:
     """The backend that the flags of :func:`add_backend_arguments` ask for."""
     return make_backend(args.backend, scenario, host=args.host, port=args.port,
                         timeout_s=args.coppeliasim_timeout,
-                        use_open_scene=args.coppeliasim_scene == "open")
+                        use_open_scene=args.coppeliasim_scene == "open",
+                        camera_fov_deg=camera_fov_deg)
 
 
 def make_backend(name: str, scenario: Scenario, *, host: str = "localhost",
-                 port: int = 23000, timeout_s: float = 5.0,
-                 use_open_scene: bool = False) -> Backend:
+                 port: int = 23000, timeout_s: float = 5.0, use_open_scene: bool = False,
+                 camera_fov_deg: float = CAMERA_FOV_DEG) -> Backend:
     """Build backend ``name`` (``mujoco`` or ``coppeliasim``) with the robot at the start of
-    ``scenario``; the keywords after ``scenario`` concern CoppeliaSim only."""
+    ``scenario``; ``host``, ``port``, ``timeout_s`` and ``use_open_scene`` concern
+    CoppeliaSim only."""
     if name == "mujoco":
         from evofql.sim.mujoco_backend import MujocoBackend
 
-        return MujocoBackend(scenario)
+        return MujocoBackend(scenario, camera_fov_deg=camera_fov_deg)
     if name == "coppeliasim":
         from evofql.sim.coppeliasim import CoppeliaSimBackend
 
         return CoppeliaSimBackend(scenario, host=host, port=port, timeout_s=timeout_s,
-                                  use_open_scene=use_open_scene)
+                                  use_open_scene=use_open_scene,
+                                  camera_fov_deg=camera_fov_deg)
     raise ValueError(f"unknown backend {name!r} (valid: {', '.join(BACKENDS)})")

@@ -105,7 +105,7 @@ def _wheel(side: str, y: float) -> str:
       </body>"""
 
 
-def build_mjcf(scenario: Scenario) -> str:
+def build_mjcf(scenario: Scenario, *, camera_fov_deg: float = robot.CAMERA_FOV_DEG) -> str:
     """MJCF text for ``scenario`` with the P3-DX at its start pose."""
     length, width, height = robot.BODY_SIZE_M
     start = scenario.start
@@ -153,7 +153,7 @@ def build_mjcf(scenario: Scenario) -> str:
             pos="{_f(robot.BODY_CENTER_X_M - length / 2 + CASTER_RADIUS_M + 0.02, 0,
                      CASTER_RADIUS_M)}" material="mat_wheel"/>
       <camera name="front" pos="{_f(*cam)}" xyaxes="0 -1 0 0 0 1"
-              fovy="{robot.CAMERA_FOV_DEG}"/>
+              fovy="{camera_fov_deg}"/>
 {_sonars()}{_wheel("left", half_axle)}{_wheel("right", -half_axle)}
     </body>
   </worldbody>

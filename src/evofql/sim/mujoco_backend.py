@@ -30,16 +30,23 @@ class MujocoBackend:
     ----------
     scenario : Scenario
         The world to build; the robot starts at its start pose.
+    camera_fov_deg : float
+        Field of view of the square camera image (the paper's 60°; Section V proposes a
+        wider one against the failure mode of Fig. 9b).
     """
 
-    def __init__(self, scenario: Scenario):
+    def __init__(self, scenario: Scenario, *, camera_fov_deg: float = robot.CAMERA_FOV_DEG):
+        if not 0 < camera_fov_deg < 180:
+            raise ValueError(f"camera_fov_deg must be in (0, 180), got {camera_fov_deg}")
+        self.camera_fov_deg = camera_fov_deg
         self._renderer: mujoco.Renderer | None = None
         self._build(scenario)
 
     def _build(self, scenario: Scenario) -> None:
         self.close()
         self.scenario = scenario
-        self.model = mujoco.MjModel.from_xml_string(build_mjcf(scenario))
+        self.model = mujoco.MjModel.from_xml_string(
+            build_mjcf(scenario, camera_fov_deg=self.camera_fov_deg))
         self.data = mujoco.MjData(self.model)
         model = self.model
         self._camera_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "front")

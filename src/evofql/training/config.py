@@ -20,7 +20,7 @@ from evofql.control.fql import FQLSettings
 from evofql.evolution import EvolutionSettings
 from evofql.perception.pipeline import PerceptionSettings
 from evofql.rewards import R0Settings, R1Settings
-from evofql.robot import DriveSettings
+from evofql.robot import CAMERA_FOV_DEG, DriveSettings
 
 PRESETS = ("paper", "tuned")
 REWARDS = ("r0", "r1")
@@ -46,6 +46,12 @@ class TrainConfig:
     """"mujoco" or "coppeliasim"."""
     time_limit_s: float | None = None
     """Simulated seconds before an attempt is truncated; None: the scenario's own."""
+    camera_fov_deg: float = CAMERA_FOV_DEG
+    """Field of view of the camera (the paper's 60°; Section V proposes a wider one)."""
+    safety_distance_m: float | None = None
+    """Section V's hybrid extension: when a central sonar reads below this distance, the
+    robot runs the escape routine (a4) instead of the controller's action, and the
+    controller neither acts nor learns on that step; None (the paper): off."""
     fql: FQLSettings = field(default_factory=FQLSettings)
     r1: R1Settings = field(default_factory=R1Settings.tuned)
     r0: R0Settings = field(default_factory=R0Settings)

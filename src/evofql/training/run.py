@@ -48,15 +48,19 @@ from evofql.training.config import TrainConfig
 
 ATTEMPT_FIELDS = (
     "attempt", "outcome", "steps", "sim_time_s", "path_length_m", "min_target_distance_m",
-    "final_target_distance_m", "reward_sum", "evolved",
+    "final_target_distance_m", "reward_sum", "evolved", "safety_steps",
 )
-"""Columns of ``attempts.csv``; ``evolved`` is 1 when the attempt started from a bred child."""
+"""Columns of ``attempts.csv``; ``evolved`` is 1 when the attempt started from a bred child;
+``safety_steps`` counts the steps the sonar safety routine took over (0 when it is off)."""
 STEP_FIELDS = (
     "step", "sim_time_s", "x", "y", "yaw", "action", "reward", "d_min_central_m",
-    "target_distance_m", "densities", "top_rule",
+    "target_distance_m", "densities", "top_rule", "safety",
 )
 """Columns of a trajectory file; ``densities`` are eq. (3)'s, left to right, joined by
-spaces; ``top_rule`` is the rule with the largest φ (1-based, Table I)."""
+spaces; ``top_rule`` is the rule with the largest φ (1-based, Table I) when the action was
+chosen; ``safety`` is 1 where the sonar safety routine chose the action instead."""
+SAFETY_ACTION = 3
+"""a4, back then turn right: the escape routine of the sonar safety extension."""
 EVOLUTION_FIELDS = ("bred_after_attempt", "parent_attempts", "parent_scores_m")
 
 
@@ -100,7 +104,7 @@ class TrainingRun:
         holds a run is refused, so nothing is overwritten by mistake.
     backend : Backend, optional
         A ready backend (e.g. a CoppeliaSim connection); default: ``config.backend`` built
-        here.
+        here. Every attempt resets it to the config's scenario.
     """
 
     def __init__(self, config: TrainConfig, out_dir: Path, *, resume: bool = False,
@@ -163,7 +167,8 @@ class TrainingRun:
         if self._env is None:
             config = self.config
             scenario = training_scenario(config)
-            backend = self._backend or make_backend(config.backend, scenario)
+            backend = self._backend or make_backend(config.backend, scenario,
+                                                    camera_fov_deg=config.camera_fov_deg)
             reward = make_reward(config.reward, **asdict(config.reward_settings()))
             self._env = NavigationEnv(scenario, reward=reward, backend=backend,
                                       drive=config.drive)
@@ -203,11 +208,17 @@ class TrainingRun:
         path_length = reward_sum = 0.0
         trajectory: list[dict[str, Any]] = []
         outcome = "timeout"
+        central = list(robot.CENTRAL_SONARS)
+        safety_distance = self.config.safety_distance_m
         while True:
-            action = controller.act(phi)
+            too_close = (safety_distance is not None
+                         and observation["sonar"][central].min() < safety_distance)
+            top_rule = int(np.argmax(phi)) + 1
+            action = SAFETY_ACTION if too_close else controller.act(phi)
             observation, reward, terminated, truncated, info = env.step(action)
             seen = perception(observation["image"])
-            controller.learn(reward, seen.strengths, terminal=terminated)
+            if not too_close:
+                controller.learn(reward, seen.strengths, terminal=terminated)
             phi = seen.strengths
             reward_sum += reward
             path_length += math.hypot(info["x"] - position[0], info["y"] - position[1])
@@ -217,10 +228,10 @@ class TrainingRun:
                 "step": len(trajectory) + 1, "sim_time_s": round(info["sim_time"], 6),
                 "x": info["x"], "y": info["y"], "yaw": info["yaw"], "action": action + 1,
                 "reward": reward,
-                "d_min_central_m": float(observation["sonar"][list(robot.CENTRAL_SONARS)].min()),
+                "d_min_central_m": float(observation["sonar"][central].min()),
                 "target_distance_m": info["target_distance"],
                 "densities": " ".join(f"{d:.4f}" for d in seen.densities),
-                "top_rule": int(np.argmax(phi)) + 1,
+                "top_rule": top_rule, "safety": int(too_close),
             })
             if terminated or truncated:
                 if info["success"]:
@@ -238,7 +249,7 @@ class TrainingRun:
             "sim_time_s": round(info["sim_time"], 6), "path_length_m": path_length,
             "min_target_distance_m": min_distance,
             "final_target_distance_m": info["target_distance"], "reward_sum": reward_sum,
-            "evolved": evolved,
+            "evolved": evolved, "safety_steps": sum(step["safety"] for step in trajectory),
         }
         return row, trajectory
 

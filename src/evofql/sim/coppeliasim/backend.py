@@ -55,8 +55,10 @@ class CoppeliaSimBackend:
     """
 
     def __init__(self, scenario: Scenario, *, host: str = "localhost", port: int = 23000,
-                 timeout_s: float = 5.0, use_open_scene: bool = False):
+                 timeout_s: float = 5.0, use_open_scene: bool = False,
+                 camera_fov_deg: float = robot.CAMERA_FOV_DEG):
         self.scenario = scenario
+        self.camera_fov_deg = camera_fov_deg
         self.use_open_scene = use_open_scene
         self._connection = Connection(host, port, timeout_s=timeout_s)
         try:
@@ -80,7 +82,7 @@ class CoppeliaSimBackend:
                 )
             scene.load_robot(self._sim)
             names = scene.CURRENT_NAMES
-        return scene.robot_handles(self._sim, names)
+        return scene.robot_handles(self._sim, names, camera_fov_deg=self.camera_fov_deg)
 
     def _setup_world(self, scenario: Scenario) -> scene.WorldHandles:
         if self.use_open_scene:

@@ -121,7 +121,8 @@ def load_robot(sim: Any) -> None:
     sim.loadModel(f"{resources}/{PIONEER_MODEL_FILE}")
 
 
-def robot_handles(sim: Any, names: RobotPaths) -> RobotHandles:
+def robot_handles(sim: Any, names: RobotPaths, *,
+                  camera_fov_deg: float = robot.CAMERA_FOV_DEG) -> RobotHandles:
     """Look up the robot's parts, disable its demo script, add the camera if missing."""
     base = require(sim, names.base, "the P3-DX")
     script = int(sim.getScript(sim.scripttype_childscript, base))
@@ -131,7 +132,7 @@ def robot_handles(sim: Any, names: RobotPaths) -> RobotHandles:
     camera = find(sim, f"{names.base}/{CAMERA_ALIAS}")
     added = camera == -1
     if added:
-        camera = add_camera(sim, base)
+        camera = add_camera(sim, base, fov_deg=camera_fov_deg)
     collection = sim.createCollection(0)
     sim.addItemToCollection(collection, sim.handle_tree, base, 0)
     return RobotHandles(
@@ -146,7 +147,7 @@ def robot_handles(sim: Any, names: RobotPaths) -> RobotHandles:
     )
 
 
-def add_camera(sim: Any, base: int) -> int:
+def add_camera(sim: Any, base: int, *, fov_deg: float = robot.CAMERA_FOV_DEG) -> int:
     """A perspective vision sensor on the robot's front, looking along the robot's x.
 
     A vision sensor looks along its own z with its y up, so in the robot frame its axes are
@@ -157,7 +158,7 @@ def add_camera(sim: Any, base: int) -> int:
     options = 1 | 2  # explicitly handled, perspective
     camera = sim.createVisionSensor(
         options, [width, height, 0, 0],
-        [near, far, math.radians(robot.CAMERA_FOV_DEG), 0.01, 0, 0, 0, 0, 0, 0, 0],
+        [near, far, math.radians(fov_deg), 0.01, 0, 0, 0, 0, 0, 0, 0],
     )
     sim.setObjectAlias(camera, CAMERA_ALIAS)
     sim.setObjectParent(camera, base, True)

@@ -1,0 +1,122 @@
+"""``evofql reproduce``: the paper's experiments (Section IV, Tables III–V) over seeds.
+
+Example::
+
+    evofql reproduce --table all --seeds 5 --out results/      # the full default, ~3 h
+    evofql reproduce --quick --out results-quick/               # every cell, ~1–2 min
+
+Every table is produced for both presets (``paper`` and ``tuned``, DESIGN.md) and printed
+beside the paper's values; ``DIR/tables/tables.csv`` and ``tables.md`` hold them, and
+``evofql report DIR`` makes the HTML page. Tables III and IV share their runs (attempts to
+the first success and solutions within the budget come from the same attempts); Table V's
+runs start from the final Q-table of the R1 run, same preset, seed and evolution variant, on
+the previous scenario, and are scheduled once that run has finished.
+
+Runs are independent jobs, one single-threaded job per core on a local process pool, or on
+a Dask cluster with ``--scheduler tcp://HOST:PORT`` (the same code path; the workers must
+see DIR at the same path). Restarting the same command skips the finished runs and resumes
+interrupted ones; a failed run is reported (its traceback in ``error.txt`` of its directory)
+and the others go on.
+
+Size of the default (measured on the 2-core development machine, MuJoCo, software GL):
+one control step takes 4.4–6.2 ms on one core with the runs sharing the machine; attempts
+average 150 (R0, preset ``paper``: early collisions) to 600 (preset ``tuned``) steps, about
+2.5 s of wall time per attempt on average. The default plan is 32 cells (2 presets × (3
+scenarios × 4 models + 2 transfers × 2 models)) × 5 seeds × 50 attempts = 8000 attempts,
+about 20 000 core-seconds: about 3 hours on 2 cores. ``--budget 100`` (DESIGN.md's Table IV
+budget) doubles that.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from evofql.experiments.jobs import SCENARIOS, PlanSettings
+
+DEFAULTS = PlanSettings()
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("reproduce", help="run the paper's Tables III-V over seeds")
+    parser.add_argument("--table", choices=("3", "4", "5", "all"), default="all",
+                        help="which table (default: all; 3 and 4 share their runs)")
+    parser.add_argument("--out", type=Path, required=True, help="output directory")
+    parser.add_argument("--seeds", type=int, default=None,
+                        help=f"seeds per cell (default: {DEFAULTS.seeds})")
+    parser.add_argument("--budget", type=int, default=None,
+                        help=f"attempts per run, Tables III-IV (default: {DEFAULTS.budget})")
+    parser.add_argument("--transfer-budget", type=int, default=None,
+                        help=f"attempts per run, Table V (default: {DEFAULTS.transfer_budget})")
+    parser.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
+                        help="simulated seconds per attempt (default: the scenario's, 120)")
+    parser.add_argument("--presets", nargs="+", choices=("paper", "tuned"), default=None,
+                        help="presets (default: both)")
+    parser.add_argument("--scenarios", nargs="+", choices=SCENARIOS, default=None,
+                        help="scenarios (default: all three)")
+    parser.add_argument("--quick", action="store_true",
+                        help="1 seed, 2 attempts of at most 8 s: every cell in a few minutes "
+                             "(other flags override)")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="local worker processes (default: one per core)")
+    parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                        help="run on this Dask scheduler instead of a local pool")
+    parser.add_argument("--quiet", action="store_true", help="no progress display")
+    parser.set_defaults(run=run)
+
+
+def settings_from_args(args) -> PlanSettings:
+    from evofql.experiments.reproduction import QUICK
+
+    base = QUICK if args.quick else DEFAULTS
+    tables = (3, 4, 5) if args.table == "all" else (int(args.table),)
+    pick = {"seeds": args.seeds, "budget": args.budget, "transfer_budget": args.transfer_budget,
+            "time_limit_s": args.time_limit,
+            "presets": tuple(args.presets) if args.presets else None,
+            "scenarios": tuple(args.scenarios) if args.scenarios else None}
+    values = {k: v if v is not None else getattr(base, k) for k, v in pick.items()}
+    return PlanSettings(tables=tables, **values)
+
+
+def run(args) -> int:
+    from rich.console import Console
+
+    from evofql.experiments.progress import job_progress
+    from evofql.experiments.reproduction import reproduce
+    from evofql.experiments.tables import CELL_LEGEND
+
+    settings = settings_from_args(args)
+    console = Console()
+    with job_progress(console, disable=args.quiet) as on_change:
+        outcome = reproduce(settings, args.out, workers=args.workers, scheduler=args.scheduler,
+                            on_change=on_change)
+    for table in outcome.tables:
+        console.print(rich_table(table))
+    console.print(CELL_LEGEND, markup=False)
+    for claim in outcome.claims:
+        console.print(f"{claim.preset}: {claim.claim}: {claim.verdict} ({claim.detail})",
+                      markup=False)
+    failed = [r for r in outcome.results if r.status == "failed"]
+    counts = {s: sum(r.status == s for r in outcome.results) for s in ("done", "skipped")}
+    console.print(f"{counts['done']} runs done, {counts['skipped']} skipped (finished before), "
+                  f"{len(failed)} failed; tables in {args.out / 'tables'}; "
+                  f"report: evofql report {args.out}")
+    return 1 if failed else 0
+
+
+def rich_table(table):
+    """``table`` as a :class:`rich.table.Table`, our cells beside the paper's."""
+    from rich.table import Table as RichTable
+    from rich.text import Text
+
+    shown = RichTable(title=table.title, show_lines=True)
+    shown.add_column("Model")
+    for column in table.columns:
+        shown.add_column(f"{column}\nours")
+        shown.add_column("paper", style="dim")
+    for row in table.rows:
+        cells = []
+        for column in table.columns:
+            cells += [Text(table.ours(row, column)), Text(table.paper(row, column))]
+        shown.add_row(row, *cells)
+    return shown

@@ -1,0 +1,167 @@
+"""Run jobs on a local process pool or a Dask cluster, through the same code path.
+
+Both :class:`concurrent.futures.ProcessPoolExecutor` (spawn context: MuJoCo's GL contexts
+and ``fork`` do not mix) and ``distributed.Client(address).get_executor()`` are
+:class:`concurrent.futures.Executor` s; :func:`run_jobs` only submits to one and waits on the
+futures. At most ``slots`` jobs are in flight (one per worker core), so "running" is exact
+and a Table V job is submitted only once its source run has finished.
+
+Finished runs (:func:`~evofql.experiments.jobs.is_finished`) are skipped; a job that fails
+(its worker returns "failed", or the worker process dies) is reported with its error, its
+dependants are not started, and every other job goes on.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import contextlib
+import multiprocessing
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from evofql.experiments.jobs import Job, is_finished
+from evofql.experiments.worker import run_training_job, single_threaded
+
+
+@dataclass
+class JobCounts:
+    """Where a batch of jobs stands, for the progress display."""
+
+    total: int
+    skipped: int = 0
+    done: int = 0
+    failed: int = 0
+    running: int = 0
+    started_at: float = field(default_factory=time.perf_counter)
+    seconds_per_job: list[float] = field(default_factory=list)
+    slots: int = 1
+
+    @property
+    def left(self) -> int:
+        return self.total - self.skipped - self.done - self.failed - self.running
+
+    def eta_s(self) -> float | None:
+        """Time left: mean wall time of the jobs finished in this session × jobs still to
+        finish (running ones count half) ÷ slots; None until one job has finished."""
+        if not self.seconds_per_job:
+            return None
+        mean = sum(self.seconds_per_job) / len(self.seconds_per_job)
+        return mean * (self.left + 0.5 * self.running) / self.slots
+
+
+@dataclass(frozen=True)
+class JobResult:
+    """What became of one job."""
+
+    job: Job
+    status: str
+    """"skipped" (finished before), "done", "failed"."""
+    seconds: float = 0.0
+    error: str | None = None
+
+
+@contextlib.contextmanager
+def make_executor(workers: int, scheduler: str | None = None
+                  ) -> Iterator[tuple[cf.Executor, int]]:
+    """Yield an executor and its number of slots (concurrent single-threaded jobs).
+
+    Parameters
+    ----------
+    workers : int
+        Local pool size (ignored with a scheduler).
+    scheduler : str, optional
+        Address of a Dask scheduler, ``tcp://HOST:PORT``; its workers' threads are the slots.
+    """
+    if scheduler is None:
+        if workers < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        pool = cf.ProcessPoolExecutor(max_workers=workers,
+                                      mp_context=multiprocessing.get_context("spawn"),
+                                      initializer=single_threaded)
+        with pool:
+            yield pool, workers
+        return
+    from distributed import Client
+
+    try:
+        client = Client(scheduler, timeout="20s")
+    except OSError as error:
+        raise OSError(f"cannot reach the Dask scheduler at {scheduler}: {error}") from error
+    with client:
+        slots = sum(client.nthreads().values())
+        if slots < 1:
+            raise RuntimeError(f"the Dask cluster at {scheduler} has no workers")
+        yield client.get_executor(pure=False), slots
+
+
+def run_jobs(jobs: Sequence[Job], executor: cf.Executor, slots: int, *,
+             on_change: Callable[[JobCounts, JobResult | None], None] | None = None
+             ) -> list[JobResult]:
+    """Do every unfinished job of ``jobs`` on ``executor``, ``slots`` at a time.
+
+    ``on_change(counts, result)`` is called after every change (``result`` is the job that
+    just ended, or None when jobs were submitted). Returns one result per job, in order.
+    """
+    counts = JobCounts(total=len(jobs), slots=slots)
+    results: dict[str, JobResult] = {}
+    waiting: list[Job] = []
+    for job in jobs:
+        if is_finished(job):
+            results[job.key] = JobResult(job, "skipped")
+            counts.skipped += 1
+        else:
+            waiting.append(job)
+    # Sources of Table V first, so that their dependants can start early.
+    needed = {job.depends_on for job in waiting if job.depends_on}
+    waiting.sort(key=lambda job: job.key not in needed)
+    in_flight: dict[cf.Future, tuple[Job, float]] = {}
+
+    def notify(result: JobResult | None) -> None:
+        if on_change is not None:
+            on_change(counts, result)
+
+    def finish(job: JobResult) -> None:
+        results[job.job.key] = job
+        if job.status == "done":
+            counts.done += 1
+        else:
+            counts.failed += 1
+        notify(job)
+
+    notify(None)
+    while waiting or in_flight:
+        for job in list(waiting):
+            if len(in_flight) >= slots:
+                break
+            source = results.get(job.depends_on) if job.depends_on else None
+            if job.depends_on and source is None:
+                continue
+            waiting.remove(job)
+            if source is not None and source.status == "failed":
+                finish(JobResult(job, "failed", error=f"its source run {job.depends_on} failed"))
+                continue
+            future = executor.submit(run_training_job, job.config, job.run_dir)
+            in_flight[future] = (job, time.perf_counter())
+            counts.running += 1
+            notify(None)
+        if not in_flight:
+            if waiting:  # every waiting job depends on one that is not in this batch
+                for job in waiting:
+                    finish(JobResult(job, "failed", error=f"{job.depends_on} is not planned"))
+                waiting.clear()
+            break
+        ended, _ = cf.wait(in_flight, return_when=cf.FIRST_COMPLETED)
+        for future in ended:
+            job, started = in_flight.pop(future)
+            counts.running -= 1
+            seconds = time.perf_counter() - started
+            try:
+                report: dict[str, Any] = future.result()
+            except Exception as error:  # e.g. a worker process that died
+                report = {"status": "failed", "error": f"{type(error).__name__}: {error}"}
+            if report["status"] == "done":
+                counts.seconds_per_job.append(seconds)
+            finish(JobResult(job, report["status"], seconds, report.get("error")))
+    return [results[job.key] for job in jobs]

@@ -1,0 +1,42 @@
+"""Progress of a batch of jobs: runs done, running, left and failed, and the time left."""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable, Iterator
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from evofql.experiments.executor import JobCounts, JobResult
+
+
+def _duration(seconds: float | None) -> str:
+    if seconds is None:
+        return "estimating"
+    minutes, secs = divmod(round(seconds), 60)
+    hours, minutes = divmod(minutes, 60)
+    return f"{hours}:{minutes:02d}:{secs:02d}"
+
+
+@contextlib.contextmanager
+def job_progress(console: Console, *, disable: bool = False
+                 ) -> Iterator[Callable[[JobCounts, JobResult | None], None]]:
+    """Yield the ``on_change`` callback of :func:`~evofql.experiments.executor.run_jobs`;
+    each failure is printed as it happens, with its error."""
+    progress = Progress(TextColumn("runs"), BarColumn(), MofNCompleteColumn(),
+                        TextColumn("{task.fields[status]}"), TimeElapsedColumn(),
+                        console=console, disable=disable)
+    task = progress.add_task("runs", total=None, status="")
+
+    def on_change(counts: JobCounts, result: JobResult | None) -> None:
+        finished = counts.skipped + counts.done + counts.failed
+        progress.update(task, total=counts.total, completed=finished, status=(
+            f"done {counts.done}, skipped {counts.skipped}, running {counts.running}, "
+            f"left {counts.left}, failed {counts.failed}, "
+            f"time left ≈ {_duration(counts.eta_s())}"))
+        if result is not None and result.status == "failed":
+            progress.console.print(f"[red]failed[/] {result.job.key}: {result.error}")
+
+    with progress:
+        yield on_change

@@ -1,0 +1,136 @@
+"""Figures of the report: learning curves with seed bands, successful trajectories (Fig. 8),
+failure modes (Fig. 9), reward responses (Figs. 5–6), memberships (Fig. 3), a flow field
+(Fig. 1b). Each function writes one PNG and returns its path; figures are drawn on the Agg
+canvas directly (no pyplot state), except where an existing plot function is reused.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from evofql.experiments.failure_modes import FailureExample
+from evofql.experiments.jobs import MODELS, Job, is_finished, read_attempts, run_key
+from evofql.experiments.tables import SCENARIO_LABELS, model_label, success_trajectories
+from evofql.plots.scenario import draw_scenario
+from evofql.scenario import load_scenario
+
+MODEL_COLOURS = {("r0", False): "#ff7f0e", ("r1", False): "#1f77b4", ("r0", True): "#d62728",
+                 ("r1", True): "#2ca02c"}
+MAX_TRAJECTORIES = 12
+"""Successful attempts drawn per scenario in the Fig. 8 panels."""
+
+
+def _save(figure: Figure, path: Path) -> Path:
+    FigureCanvasAgg(figure)
+    figure.savefig(path, dpi=100)
+    return path
+
+
+def _finished(jobs: dict[str, Job], preset: str, scenario: str, reward: str, evolution: bool,
+              seeds: int) -> list[Job]:
+    keys = [run_key(preset, scenario, reward, evolution, s) for s in range(seeds)]
+    return [jobs[k] for k in keys if k in jobs and is_finished(jobs[k])]
+
+
+def plot_learning_curves(jobs: dict[str, Job], preset: str, scenarios: Sequence[str],
+                         seeds: int, path: Path) -> Path:
+    """Closest approach to the target so far, per attempt: median over seeds and the band
+    from the 25th to the 75th percentile, one line per model, one panel per scenario."""
+    figure = Figure(figsize=(5 * len(scenarios), 3.6), layout="constrained")
+    axes = figure.subplots(1, len(scenarios), squeeze=False)[0]
+    for ax, scenario in zip(axes, scenarios, strict=True):
+        for reward, evolution in MODELS:
+            runs = _finished(jobs, preset, scenario, reward, evolution, seeds)
+            curves = [np.minimum.accumulate([float(r["min_target_distance_m"])
+                                             for r in read_attempts(Path(j.run_dir))])
+                      for j in runs]
+            if not curves:
+                continue
+            length = min(len(c) for c in curves)
+            stack = np.array([c[:length] for c in curves])
+            attempts = np.arange(1, length + 1)
+            colour = MODEL_COLOURS[(reward, evolution)]
+            low, mid, high = np.percentile(stack, [25, 50, 75], axis=0)
+            ax.plot(attempts, mid, color=colour,
+                    label=f"{model_label(reward, evolution)} ({len(curves)} seeds)")
+            ax.fill_between(attempts, low, high, color=colour, alpha=0.2, lw=0)
+        ax.set_title(f"{SCENARIO_LABELS[scenario]} ({scenario}), preset '{preset}'",
+                     fontsize=9)
+        ax.set_xlabel("attempt")
+        ax.set_ylabel("closest approach so far (m)")
+        ax.set_ylim(bottom=0)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return _save(figure, path)
+
+
+def plot_successes(jobs: dict[str, Job], preset: str, scenarios: Sequence[str], seeds: int,
+                   path: Path) -> Path:
+    """Fig. 8: successful attempts over each map, coloured by model (at most
+    :data:`MAX_TRAJECTORIES` per scenario, in model then seed order)."""
+    figure = Figure(figsize=(4.5 * len(scenarios), 4.8), layout="constrained")
+    axes = figure.subplots(1, len(scenarios), squeeze=False)[0]
+    for ax, scenario in zip(axes, scenarios, strict=True):
+        draw_scenario(ax, load_scenario(scenario))
+        drawn = 0
+        for reward, evolution in MODELS:
+            for job in _finished(jobs, preset, scenario, reward, evolution, seeds):
+                for xy in success_trajectories(Path(job.run_dir),
+                                               read_attempts(Path(job.run_dir))):
+                    if drawn >= MAX_TRAJECTORIES:
+                        break
+                    ax.plot(xy[:, 0], xy[:, 1], lw=1.2, color=MODEL_COLOURS[(reward, evolution)])
+                    drawn += 1
+        for (reward, evolution), colour in MODEL_COLOURS.items():
+            ax.plot([], [], color=colour, label=model_label(reward, evolution))
+        ax.legend(fontsize=7, loc="upper left")
+        ax.set_title(f"{SCENARIO_LABELS[scenario]}: {drawn} successful attempts drawn"
+                     if drawn else f"{SCENARIO_LABELS[scenario]}: no successful attempt",
+                     fontsize=9)
+    return _save(figure, path)
+
+
+def plot_failures(examples: Sequence[FailureExample], kind: str, path: Path) -> Path | None:
+    """Fig. 9: the examples of one failure mode over their maps; None if there are none."""
+    chosen = [e for e in examples if e.kind == kind][:3]
+    if not chosen:
+        return None
+    figure = Figure(figsize=(4.5 * len(chosen), 4.8), layout="constrained")
+    axes = figure.subplots(1, len(chosen), squeeze=False)[0]
+    for ax, example in zip(axes, chosen, strict=True):
+        draw_scenario(ax, load_scenario(example.scenario))
+        ax.plot(example.xy[:, 0], example.xy[:, 1], color="#d62728", lw=1.4)
+        ax.plot(*example.xy[-1], "x", color="black", ms=9, mew=2)
+        ax.set_title(f"{example.run_dir.parent.name}/{example.run_dir.name}, attempt "
+                     f"{example.attempt}\n{example.detail}", fontsize=8)
+    figure.suptitle(kind)
+    return _save(figure, path)
+
+
+def plot_flow_field(path: Path, *, scenario: str = "curve", action: int = 1,
+                    steps: int = 3) -> Path:
+    """Fig. 1b: the flow the robot sees after ``steps`` periods of ``action`` (a2, left),
+    rendered by the MuJoCo backend (as ``evofql view-flow``)."""
+    from evofql.perception.pipeline import FlowPerception
+    from evofql.plots.perception import plot_flow_overlay
+    from evofql.robot import DriveSettings
+    from evofql.sim.backend import apply_action
+    from evofql.sim.factory import make_backend
+
+    perception = FlowPerception()
+    backend = make_backend("mujoco", load_scenario(scenario))
+    try:
+        backend.reset()
+        perception(backend.camera_frame())
+        for _ in range(steps):
+            apply_action(backend, action, DriveSettings())
+            frame = backend.camera_frame()
+            seen = perception(frame)
+    finally:
+        backend.close()
+    return plot_flow_overlay(frame, seen.flow, seen.densities, path)

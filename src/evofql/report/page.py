@@ -1,0 +1,126 @@
+"""``DIR/report/index.html``: one self-contained page (images inlined as base64 PNG data
+URIs, no scripts, no network) with the tables, the claims and the figures; the PNGs are also
+written beside it."""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+
+from evofql.experiments.failure_modes import OVERSHOOT, SIDE_SCRAPE, find_failure_examples
+from evofql.experiments.jobs import PlanSettings, is_finished, jobs_by_key, plan_jobs
+from evofql.experiments.reproduction import PLAN_FILE
+from evofql.experiments.tables import CELL_LEGEND, Table, build_tables, check_claims
+from evofql.experiments.worker import ERROR_FILE
+from evofql.report import figures
+
+STYLE = """
+body { font-family: sans-serif; max-width: 1250px; margin: 1em auto; color: #222; }
+table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }
+th, td { border: 1px solid #bbb; padding: 0.3em 0.6em; text-align: left; }
+th { background: #eef; } td.paper { color: #555; background: #f7f7f7; }
+img { max-width: 100%; border: 1px solid #ddd; margin: 0.3em 0; }
+.agrees { color: #1a7f37; } .disagrees { color: #b42318; } .mixed { color: #9a6700; }
+"""
+
+
+def load_plan(out_dir: Path) -> PlanSettings:
+    path = Path(out_dir) / PLAN_FILE
+    if not path.exists():
+        raise OSError(f"{path} not found: is {out_dir} the --out of 'evofql reproduce'?")
+    return PlanSettings.from_dict(json.loads(path.read_text()))
+
+
+def _image(path: Path | None, caption: str) -> str:
+    if path is None:
+        return f"<p><em>{html.escape(caption)}: none found in these runs.</em></p>"
+    data = base64.b64encode(Path(path).read_bytes()).decode("ascii")
+    return (f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">'
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+
+
+def table_html(table: Table) -> str:
+    head = "".join(f"<th>{html.escape(c)}</th><th>paper</th>" for c in table.columns)
+    rows = []
+    for row in table.rows:
+        cells = "".join(f"<td>{html.escape(table.ours(row, c))}</td>"
+                        f'<td class="paper">{html.escape(table.paper(row, c))}</td>'
+                        for c in table.columns)
+        rows.append(f"<tr><th>{html.escape(row)}</th>{cells}</tr>")
+    return (f'<h3 id="table{table.number}-{table.preset}">{html.escape(table.title)}</h3>'
+            f"<table><tr><th>Model</th>{head}</tr>{''.join(rows)}</table>")
+
+
+def write_report(out_dir: Path) -> Path:
+    """Write ``out_dir/report/index.html`` and its PNGs from the runs in ``out_dir``."""
+    from evofql.perception.pipeline import PerceptionSettings
+    from evofql.plots.perception import plot_memberships
+    from evofql.plots.rewards import write_reward_plots
+    from evofql.rewards import R1Settings
+
+    out_dir = Path(out_dir)
+    settings = load_plan(out_dir)
+    jobs = plan_jobs(settings, out_dir)
+    by_key = jobs_by_key(jobs)
+    report = out_dir / "report"
+    report.mkdir(parents=True, exist_ok=True)
+    tables = build_tables(settings, jobs)
+    claims = check_claims(tables)
+    finished = [j for j in jobs if is_finished(j)]
+    failed = [j for j in jobs if (Path(j.run_dir) / ERROR_FILE).exists()]
+    body = [f"<h1>evofql: Tables III–V reproduced</h1><p>{len(finished)} of {len(jobs)} runs "
+            f"finished; {len(failed)} failed. Seeds: {settings.seeds}; budget "
+            f"{settings.budget} attempts (Tables III–IV share these runs), "
+            f"{settings.transfer_budget} for Table V; time limit per attempt: "
+            f"{settings.time_limit_s or 'the scenario’s'} s.</p>",
+            f"<p>{html.escape(CELL_LEGEND)}</p>", "<h2>Tables</h2>"]
+    body += [table_html(t) for t in tables]
+    body.append("<h2>The paper’s claims against ours</h2><ul>")
+    body += [f'<li><b>{html.escape(c.preset)}</b>: {html.escape(c.claim)}: '
+             f'<b class="{c.verdict.split()[0]}">{html.escape(c.verdict)}</b> '
+             f"({html.escape(c.detail)})</li>" for c in claims]
+    body.append("</ul>")
+    if failed:
+        body.append("<h2>Failed runs</h2><ul>")
+        body += [f"<li>{html.escape(j.key)}: "
+                 f"{html.escape((Path(j.run_dir) / ERROR_FILE).read_text().splitlines()[-1])}"
+                 "</li>" for j in failed]
+        body.append("</ul>")
+    body.append("<h2>Learning curves</h2>")
+    for preset in settings.presets:
+        path = figures.plot_learning_curves(by_key, preset, settings.scenarios, settings.seeds,
+                                            report / f"learning-{preset}.png")
+        body.append(_image(path, f"closest approach so far, median and 25–75 % band over "
+                                 f"seeds, preset '{preset}'"))
+    body.append("<h2>Successful attempts (Fig. 8)</h2>")
+    for preset in settings.presets:
+        path = figures.plot_successes(by_key, preset, settings.scenarios, settings.seeds,
+                                      report / f"successes-{preset}.png")
+        body.append(_image(path, f"successful attempts, preset '{preset}'"))
+    body.append("<h2>Failure modes (Fig. 9)</h2><p>Found by the heuristics of "
+                "<code>evofql.experiments.failure_modes</code>.</p>")
+    examples = find_failure_examples((j.config["scenario"], Path(j.run_dir)) for j in finished)
+    for number, kind in enumerate((OVERSHOOT, SIDE_SCRAPE)):
+        body.append(_image(figures.plot_failures(examples, kind,
+                                                 report / f"failure-{'ab'[number]}.png"), kind))
+    body.append("<h2>Reward responses of R1 (Figs. 5–6)</h2>")
+    for preset in ("paper", "tuned"):
+        r1 = R1Settings.paper() if preset == "paper" else R1Settings.tuned()
+        for path in write_reward_plots(report, r1, name=f"{preset}-r1"):
+            body.append(_image(path, f"{path.stem}, preset '{preset}'"))
+    body.append("<h2>Membership functions (Fig. 3) and a flow field (Fig. 1b)</h2>")
+    perception = PerceptionSettings()
+    body.append(_image(plot_memberships(report / "memberships.png",
+                                        thin_full=perception.thin_full,
+                                        thin_zero=perception.thin_zero,
+                                        shape=perception.membership_shape),
+                       "thin and dense memberships"))
+    body.append(_image(figures.plot_flow_field(report / "flow-field.png"),
+                       "optical flow after three steps of a2 (left) in scenario 1"))
+    page = report / "index.html"
+    page.write_text("<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+                    f"<title>evofql report</title><style>{STYLE}</style></head><body>"
+                    + "\n".join(body) + "</body></html>\n", encoding="utf-8")
+    return page
