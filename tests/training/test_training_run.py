@@ -1,6 +1,8 @@
 """Training runs: reproducible, resumable bit for bit, and careful with the files they own."""
 
+import csv
 import dataclasses
+import io
 import json
 
 import numpy as np
@@ -48,7 +50,8 @@ def test_a_run_writes_its_results(finished_run):
     steps = [int(line.split(",")[2]) for line in lines[1:]]
     assert all(1 <= s <= 25 for s in steps)
     assert summary.children_bred >= 1  # patience 1 over four attempts without success
-    assert "evolved" in lines[0] and any(line.endswith(",1") for line in lines[1:])
+    rows = list(csv.DictReader(io.StringIO(files["attempts.csv"].decode())))
+    assert any(row["evolved"] == "1" for row in rows)
 
 
 def test_same_seed_same_results_bit_for_bit(finished_run, tmp_path):
