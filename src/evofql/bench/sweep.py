@@ -23,8 +23,8 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser("sweep", help="runs per hour on 1 and 2 workers")
     parser.add_argument("--runs", type=int, default=4, help="runs in the batch (default 4)")
     parser.add_argument("--attempts", type=int, default=3, help="attempts per run (default 3)")
-    parser.add_argument("--time-limit", type=float, default=10.0, metavar="SECONDS",
-                        help="simulated seconds per attempt (default 10)")
+    parser.add_argument("--time-limit", type=float, default=30.0, metavar="SECONDS",
+                        help="simulated seconds per attempt (default 30)")
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2],
                         help="pool sizes to compare (default: 1 2)")
     parser.set_defaults(run=run)

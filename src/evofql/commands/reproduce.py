@@ -3,7 +3,7 @@
 Example::
 
     evofql reproduce --table all --seeds 5 --out results/      # the full default, ~3 h
-    evofql reproduce --quick --out results-quick/               # every cell, ~1–2 min
+    evofql reproduce --quick --out results-quick/               # every cell, < 1 min
 
 Every table is produced for both presets (``paper`` and ``tuned``, DESIGN.md) and printed
 beside the paper's values; ``DIR/tables/tables.csv`` and ``tables.md`` hold them, and
@@ -25,6 +25,8 @@ average 150 (R0, preset ``paper``: early collisions) to 600 (preset ``tuned``) s
 scenarios × 4 models + 2 transfers × 2 models)) × 5 seeds × 50 attempts = 8000 attempts,
 about 20 000 core-seconds: about 3 hours on 2 cores. ``--budget 100`` (DESIGN.md's Table IV
 budget) doubles that.
+``--quick`` (32 runs of 2 attempts of at most 8 s) took 36 s on 2 cores; it is a smoke
+test of every cell, not evidence: no attempt can reach a target in 8 s.
 """
 
 from __future__ import annotations

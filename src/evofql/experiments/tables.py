@@ -259,11 +259,12 @@ CELL_LEGEND = ("Cells: median [bootstrap 95 % interval] and seeds that succeeded
 
 
 def table_markdown(table: Table) -> str:
-    header = ["Model"] + [f"{c}: ours | paper" for c in table.columns]
+    header = ["Model"] + [f"{c} {side}" for c in table.columns for side in ("ours", "paper")]
     lines = [f"### {table.title}", "", "| " + " | ".join(header) + " |",
              "|" + "---|" * len(header)]
     for row in table.rows:
-        cells = [f"{table.ours(row, c)} \\| {table.paper(row, c)}" for c in table.columns]
+        cells = [text for c in table.columns for text in (table.ours(row, c),
+                                                          table.paper(row, c))]
         lines.append(f"| {row} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 

@@ -56,7 +56,7 @@ def plot_learning_curves(jobs: dict[str, Job], preset: str, scenarios: Sequence[
             attempts = np.arange(1, length + 1)
             colour = MODEL_COLOURS[(reward, evolution)]
             low, mid, high = np.percentile(stack, [25, 50, 75], axis=0)
-            ax.plot(attempts, mid, color=colour,
+            ax.plot(attempts, mid, color=colour, marker="o" if length < 20 else None, ms=3,
                     label=f"{model_label(reward, evolution)} ({len(curves)} seeds)")
             ax.fill_between(attempts, low, high, color=colour, alpha=0.2, lw=0)
         ax.set_title(f"{SCENARIO_LABELS[scenario]} ({scenario}), preset '{preset}'",

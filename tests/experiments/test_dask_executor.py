@@ -1,0 +1,24 @@
+from pathlib import Path
+
+import pytest
+
+from evofql.experiments.reproduction import reproduce
+from evofql.experiments.tables import tables_csv
+
+distributed = pytest.importorskip("distributed")
+
+
+def test_dask_cluster_gives_the_same_numbers_as_the_process_pool(tiny_reproduction,
+                                                                tiny_settings, tmp_path):
+    pool_dir, pool = tiny_reproduction
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        dask = reproduce(tiny_settings, tmp_path, scheduler=cluster.scheduler_address)
+    assert [r.status for r in dask.results] == ["done"] * len(pool.results)
+    assert tables_csv(dask.tables) == tables_csv(pool.tables)
+    for mine, theirs in zip(dask.results, pool.results, strict=True):
+        assert mine.job.key == theirs.job.key
+        for name in ("attempts.csv", "qtable.json"):
+            assert (Path(mine.job.run_dir) / name).read_text() == \
+                (Path(theirs.job.run_dir) / name).read_text()
+    assert pool_dir != tmp_path
