@@ -24,8 +24,9 @@ from evofql.experiments.tables import (
 )
 
 PLAN_FILE = "plan.json"
-QUICK = PlanSettings(seeds=1, budget=2, transfer_budget=2, time_limit_s=8.0)
-"""``--quick``: every cell of every table, one seed, two attempts of at most 8 s each."""
+QUICK = PlanSettings(seeds=2, budget=5, transfer_budget=5, time_limit_s=60.0)
+"""``--quick``: every cell of every table, two seeds, five attempts of at most 60 s each:
+long enough for the easier cells to reach the target, short enough for a few minutes."""
 
 
 @dataclass(frozen=True)
