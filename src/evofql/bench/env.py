@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from evofql.bench.timing import summary_ms
+from evofql.bench.timing import print_parts
 from evofql.robot import DriveSettings
 from evofql.scenario import load_scenario
 from evofql.sim.backend import apply_action
@@ -57,20 +57,14 @@ def measure(scenario_name: str, steps: int) -> dict[str, np.ndarray]:
 
 def run(args) -> int:
     from rich.console import Console
-    from rich.table import Table
 
     if args.steps < 200:
         raise ValueError(f"--steps must be at least 200, got {args.steps}")
     parts = measure(args.scenario, args.steps)
     period = DriveSettings().control_period_s
-    table = Table(title=f"simulator control step, {args.scenario}, {args.steps} steps")
-    for column in ("part", "median ms", "p10 ms", "p90 ms"):
-        table.add_column(column, justify="right" if column != "part" else "left")
-    for name, seconds in parts.items():
-        median, p10, p90 = summary_ms(seconds)
-        table.add_row(name, f"{median:.3f}", f"{p10:.3f}", f"{p90:.3f}")
     console = Console()
-    console.print(table)
+    print_parts(f"simulator control step, {args.scenario}, {args.steps} steps", parts,
+                console)
     total = float(np.median(parts["total"]))
     console.print(f"real-time factor at the {period} s control period: {period / total:.0f}x")
     return 0

@@ -14,7 +14,7 @@ import time
 import numpy as np
 
 from evofql import robot
-from evofql.bench.timing import summary_ms
+from evofql.bench.timing import print_parts
 from evofql.control.fql import FQLController, FQLSettings
 from evofql.env import NavigationEnv
 from evofql.perception.pipeline import FlowPerception
@@ -62,20 +62,14 @@ def measure(scenario: str, steps: int, seed: int) -> dict[str, np.ndarray]:
 
 def run(args) -> int:
     from rich.console import Console
-    from rich.table import Table
 
     if args.steps < 200:
         raise ValueError(f"--steps must be at least 200, got {args.steps}")
     parts = measure(args.scenario, args.steps, args.seed)
     period = robot.DriveSettings().control_period_s
-    table = Table(title=f"training control step, {args.scenario}, {args.steps} steps")
-    for column in ("part", "median ms", "p10 ms", "p90 ms"):
-        table.add_column(column, justify="left" if column == "part" else "right")
-    for name, seconds in parts.items():
-        median, p10, p90 = summary_ms(seconds)
-        table.add_row(name, f"{median:.3f}", f"{p10:.3f}", f"{p90:.3f}")
     console = Console()
-    console.print(table)
+    print_parts(f"training control step, {args.scenario}, {args.steps} steps", parts,
+                console)
     total = float(np.median(parts["total"]))
     verdict = "meets" if total <= 5e-3 else "misses"
     console.print(f"median {total * 1e3:.2f} ms: {verdict} the 5 ms target; "
