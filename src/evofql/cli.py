@@ -33,6 +33,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except ModuleNotFoundError as error:
+        # An optional dependency: the benchmarks' peers or the CoppeliaSim client.
+        print(f"evofql: error: {error}; it comes with an optional extra: "
+              "pip install 'evofql[bench]' (pyoptflow, OpenCV) or 'evofql[coppeliasim]'",
+              file=sys.stderr)
+        return 2
     except (ValueError, OSError, RuntimeError) as error:
         # Bad input (a scenario, a checkpoint, a server that does not answer) is reported
         # in one line, not as a traceback.
