@@ -33,11 +33,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
-    except ModuleNotFoundError as error:
+    except ImportError as error:
         # An optional dependency: the benchmarks' peers or the CoppeliaSim client.
-        print(f"evofql: error: {error}; it comes with an optional extra: "
-              "pip install 'evofql[bench]' (pyoptflow, OpenCV) or 'evofql[coppeliasim]'",
-              file=sys.stderr)
+        hint = "" if "pip install" in str(error) else (
+            "; it comes with an optional extra: pip install 'evofql[bench]' (pyoptflow, "
+            "OpenCV) or 'evofql[coppeliasim]'")
+        print(f"evofql: error: {error}{hint}", file=sys.stderr)
         return 2
     except (ValueError, OSError, RuntimeError) as error:
         # Bad input (a scenario, a checkpoint, a server that does not answer) is reported
