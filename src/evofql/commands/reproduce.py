@@ -3,7 +3,7 @@
 Example::
 
     evofql reproduce --table all --seeds 5 --out results/      # the full default, ~3 h
-    evofql reproduce --quick --out results-quick/               # every cell, < 1 min
+    evofql reproduce --quick --out results-quick/               # every cell, a few minutes
 
 Every table is produced for both presets (``paper`` and ``tuned``, DESIGN.md) and printed
 beside the paper's values; ``DIR/tables/tables.csv`` and ``tables.md`` hold them, and
@@ -23,10 +23,12 @@ one control step takes 4.4–6.2 ms on one core with the runs sharing the machin
 average 150 (R0, preset ``paper``: early collisions) to 600 (preset ``tuned``) steps, about
 2.5 s of wall time per attempt on average. The default plan is 32 cells (2 presets × (3
 scenarios × 4 models + 2 transfers × 2 models)) × 5 seeds × 50 attempts = 8000 attempts,
-about 20 000 core-seconds: about 3 hours on 2 cores. ``--budget 100`` (DESIGN.md's Table IV
+about 20 000 core-seconds: about 3 hours on 2 cores. A measured smaller plan (3 seeds ×
+20 attempts, 96 runs, 1920 attempts) took 32.5 min on 2 workers, 1.6 core-seconds per
+attempt, which puts the default at 2–3 hours. ``--budget 100`` (DESIGN.md's Table IV
 budget) doubles that.
-``--quick`` (32 runs of 2 attempts of at most 8 s) took 36 s on 2 cores; it is a smoke
-test of every cell, not evidence: no attempt can reach a target in 8 s.
+``--quick`` (64 runs: 2 seeds, 5 attempts of at most 60 s) took 7 min on one worker, so
+3–4 min on 2 cores; curve cells reach the target within it, the others mostly do not.
 """
 
 from __future__ import annotations
