@@ -34,7 +34,6 @@ class JobCounts:
     done: int = 0
     failed: int = 0
     running: int = 0
-    started_at: float = field(default_factory=time.perf_counter)
     seconds_per_job: list[float] = field(default_factory=list)
     slots: int = 1
 

@@ -40,8 +40,6 @@ import numpy as np
 from numba import njit
 
 Boundary = Literal["replicate", "zero"]
-GRAY_WEIGHTS = (0.299, 0.587, 0.114)
-"""ITU-R BT.601 luma weights for R, G, B in :func:`to_gray`."""
 
 
 def to_gray(frame: np.ndarray) -> np.ndarray:
