@@ -18,6 +18,7 @@ import contextlib
 import multiprocessing
 import time
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -61,6 +62,38 @@ class JobResult:
     error: str | None = None
 
 
+class RespawningPool(cf.Executor):
+    """A local pool of single-threaded, spawned worker processes that starts afresh when
+    one of them dies.
+
+    A worker killed in the middle of a job (a crash in native code, the out-of-memory
+    killer) breaks a :class:`~concurrent.futures.ProcessPoolExecutor`: the jobs it was
+    running end with ``BrokenProcessPool`` (and are reported as failed; rerunning the
+    command resumes them from their checkpoints), and every later ``submit`` would raise.
+    This pool replaces the broken one, so the jobs still waiting run.
+    """
+
+    def __init__(self, workers: int):
+        self.workers = workers
+        self._pool = self._start()
+
+    def _start(self) -> cf.ProcessPoolExecutor:
+        return cf.ProcessPoolExecutor(max_workers=self.workers,
+                                      mp_context=multiprocessing.get_context("spawn"),
+                                      initializer=single_threaded)
+
+    def submit(self, fn, /, *args, **kwargs) -> cf.Future:
+        try:
+            return self._pool.submit(fn, *args, **kwargs)
+        except BrokenProcessPool:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = self._start()
+            return self._pool.submit(fn, *args, **kwargs)
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        self._pool.shutdown(wait=wait, cancel_futures=cancel_futures)
+
+
 @contextlib.contextmanager
 def make_executor(workers: int, scheduler: str | None = None
                   ) -> Iterator[tuple[cf.Executor, int]]:
@@ -76,10 +109,7 @@ def make_executor(workers: int, scheduler: str | None = None
     if scheduler is None:
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
-        pool = cf.ProcessPoolExecutor(max_workers=workers,
-                                      mp_context=multiprocessing.get_context("spawn"),
-                                      initializer=single_threaded)
-        with pool:
+        with RespawningPool(workers) as pool:
             yield pool, workers
         return
     from distributed import Client
