@@ -15,14 +15,11 @@ import numpy as np
 from gymnasium import spaces
 
 from evofql import robot
-from evofql.rewards import RewardFunction, SensorStep, make_reward
+from evofql.rewards import COLLISION_DISTANCE_M, RewardFunction, SensorStep, make_reward
 from evofql.robot import DriveSettings
 from evofql.scenario import Scenario, load_scenario
 from evofql.sim.backend import Backend, apply_action
 from evofql.sim.factory import make_backend
-
-COLLISION_DISTANCE_M = 0.14
-"""d_l (Section III.A): a central sonar at or below this distance is a collision."""
 
 ENV_IDS = {"evofql/Curve-v0": "curve", "evofql/SCurve-v0": "s-curve", "evofql/Maze-v0": "maze"}
 
