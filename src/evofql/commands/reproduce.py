@@ -21,14 +21,16 @@ and the others go on.
 Size of the default (measured on the 2-core development machine, MuJoCo, software GL):
 one control step takes 4.4–6.2 ms on one core with the runs sharing the machine; attempts
 average 150 (R0, preset ``paper``: early collisions) to 600 (preset ``tuned``) steps, about
-2.5 s of wall time per attempt on average. The default plan is 32 cells (2 presets × (3
-scenarios × 4 models + 2 transfers × 2 models)) × 5 seeds × 50 attempts = 8000 attempts,
-about 20 000 core-seconds: about 3 hours on 2 cores. A measured smaller plan (3 seeds ×
-20 attempts, 96 runs, 1920 attempts) took 32.5 min on 2 workers, 1.6 core-seconds per
-attempt, which puts the default at 2–3 hours. ``--budget 100`` (DESIGN.md's Table IV
-budget) doubles that.
-``--quick`` (64 runs: 2 seeds, 5 attempts of at most 60 s) took 7 min on one worker, so
-3–4 min on 2 cores; curve cells reach the target within it, the others mostly do not.
+2.5 s of wall time per attempt on average. The default plan is 26 sets of runs (2 presets ×
+(3 scenarios × 2 R1 models + 2 transfers × 2 models), plus 3 scenarios × 2 R0 models that
+both presets share) × 5 seeds × 50 attempts = 6500 attempts. A measured smaller plan (3
+seeds × 20 attempts, 96 runs before the R0 runs were shared, 1920 attempts) took 32.5 min
+on 2 workers, 1.6 core-seconds per attempt, which puts the default at 1.5–2.5 hours on 2
+cores (the longer runs have more of the long, successful attempts). ``--budget 100``
+(DESIGN.md's Table IV budget) doubles that.
+``--quick`` (2 seeds, 5 attempts of at most 60 s; 64 runs before the R0 runs were shared,
+52 now) took 7 min on one worker, so 3–4 min on 2 cores; curve cells reach the target
+within it, the others mostly do not.
 """
 
 from __future__ import annotations

@@ -4,6 +4,8 @@
   solutions within the budget (Table IV) are both read from the same ``attempts.csv``. One
   run per preset × scenario × reward (R0, R1) × evolution (evo, non evo) × seed, of
   ``budget`` attempts, in ``runs/<preset>/<scenario>/<reward>-<evo|noevo>/seed-NN``.
+  R0 reads none of the R1 settings that tell the presets apart, so both presets share one
+  set of R0 runs, in ``runs/r0/…`` (saving a fifth of the default plan).
 - Table V: R1 with and without evolution on scenario k+1, started from the final Q-table of
   the same preset, seed and variant's R1 run on scenario k (1 → 2, 2 → 3), of
   ``transfer_budget`` attempts, in ``runs/<preset>/transfer-<from>-to-<to>/r1-<evo>/seed-NN``.
@@ -94,9 +96,15 @@ class PlanSettings:
         return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
 
 
+R0_PRESET = "paper"
+"""The preset recorded for the R0 runs that both presets share."""
+
+
 def run_key(preset: str, group: str, reward: str, evolution: bool, seed: int) -> str:
-    """``runs/<preset>/<scenario or transfer>/<variant>/seed-NN``."""
-    return f"runs/{preset}/{group}/{variant_name(reward, evolution)}/seed-{seed:02d}"
+    """``runs/<preset>/<scenario or transfer>/<variant>/seed-NN``; R0 runs under
+    ``runs/r0/`` whatever the preset (they are the same runs)."""
+    owner = "r0" if reward == "r0" else preset
+    return f"runs/{owner}/{group}/{variant_name(reward, evolution)}/seed-{seed:02d}"
 
 
 def transfer_group(source: str, target: str) -> str:
@@ -111,6 +119,8 @@ def job_config(preset: str, scenario: str, reward: str, evolution: bool, seed: i
 
     from evofql.training.config import preset_config
 
+    if reward == "r0":
+        preset = R0_PRESET
     config = preset_config(preset, scenario=scenario, reward=reward, seed=seed,
                            attempts=attempts, time_limit_s=time_limit_s,
                            init_qtable=init_qtable)
