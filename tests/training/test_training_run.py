@@ -38,7 +38,7 @@ def finished_run(tmp_path_factory):
 def test_a_run_writes_its_results(finished_run):
     directory, summary = finished_run
     files = run_files(directory)
-    for name in ("config.json", "attempts.csv", "evolution.csv", "qtable.json",
+    for name in ("config.json", "attempts.csv", "evolution.csv", "qtable.json", "summary.json",
                  "checkpoint.json", "trajectories/attempt-0001.csv",
                  "trajectories/attempt-0004.csv"):
         assert name in files
@@ -50,6 +50,9 @@ def test_a_run_writes_its_results(finished_run):
     steps = [int(line.split(",")[2]) for line in lines[1:]]
     assert all(1 <= s <= 25 for s in steps)
     assert summary.children_bred >= 1  # patience 1 over four attempts without success
+    saved = json.loads(files["summary.json"])
+    assert saved["attempts"] == 4 and saved["spl"] == summary.spl
+    assert 5.66 < saved["shortest_path_m"] < 7.2  # around the curve, longer than the chord
     rows = list(csv.DictReader(io.StringIO(files["attempts.csv"].decode())))
     assert any(row["evolved"] == "1" for row in rows)
 

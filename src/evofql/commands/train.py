@@ -127,7 +127,8 @@ def run(args) -> int:
     first = summary.first_success if summary.first_success is not None else "none"
     print(f"{summary.attempts} attempts: {summary.successes} successes, first success at "
           f"attempt {first}, closest approach {summary.best_distance_m:.2f} m, "
+          f"SPL {summary.spl:.2f} (shortest path {summary.shortest_path_m:.2f} m), "
           f"{summary.children_bred} children bred")
-    print(f"results in {args.out}: attempts.csv, evolution.csv, qtable.json, trajectories/, "
-          f"config.json; figures: {', '.join(str(f) for f in figures)}")
+    print(f"results in {args.out}: attempts.csv, summary.json, evolution.csv, qtable.json, "
+          f"trajectories/, config.json; figures: {', '.join(str(f) for f in figures)}")
     return 0

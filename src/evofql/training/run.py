@@ -14,7 +14,8 @@ Files in the run directory (see :mod:`evofql.training.files` for the formats):
 - ``attempts.csv``: one row per attempt (:data:`ATTEMPT_FIELDS`);
 - ``evolution.csv``: one row per child bred: after which attempt, from which parents;
 - ``trajectories/attempt-NNNN.csv``: every step of every attempt (:data:`STEP_FIELDS`);
-- ``qtable.json``: the final Q-table; ``checkpoint.json``: the state for ``--resume``.
+- ``qtable.json``: the final Q-table; ``checkpoint.json``: the state for ``--resume``;
+- ``summary.json``: :class:`RunSummary` of the finished run (success rate, SPL, …).
 
 Randomness: the root seed's :class:`numpy.random.SeedSequence` is spawned into one stream
 for the controller's exploration and one for the mutation of eq. (7); the simulator is
@@ -38,6 +39,7 @@ from evofql import robot
 from evofql.control.fql import FQLController
 from evofql.env import NavigationEnv
 from evofql.evolution import EvolutionaryCorrection
+from evofql.metrics import shortest_path_length, success_weighted_by_path_length
 from evofql.perception.pipeline import FlowPerception
 from evofql.rewards import make_reward
 from evofql.scenario import Scenario, load_scenario
@@ -83,6 +85,12 @@ class RunSummary:
     """1-based attempt of the first success; None if none."""
     best_distance_m: float
     children_bred: int
+    success_rate: float
+    """Share of the attempts that succeeded."""
+    spl: float
+    """Success weighted by path length over the attempts (:mod:`evofql.metrics`)."""
+    shortest_path_m: float
+    """ℓ of SPL: the shortest path from the start to the goal region."""
 
 
 def run_dir_files(out_dir: Path) -> dict[str, Path]:
@@ -185,16 +193,25 @@ class TrainingRun:
         finally:
             if self._env is not None:
                 self._env.close()
-        return self.summary()
+        summary = self.summary()
+        document = {k: v for k, v in asdict(summary).items() if k != "out_dir"}
+        files.write_atomic(self.out_dir / "summary.json", json.dumps(document, indent=1) + "\n")
+        return summary
 
     def summary(self) -> RunSummary:
         successes = [r["attempt"] for r in self.rows if r["outcome"] == "success"]
+        shortest = shortest_path_length(training_scenario(self.config))
         return RunSummary(
             out_dir=self.out_dir, attempts=len(self.rows), successes=len(successes),
             first_success=successes[0] if successes else None,
             best_distance_m=min((r["min_target_distance_m"] for r in self.rows),
                                 default=math.inf),
             children_bred=len(self.evolution.events),
+            success_rate=len(successes) / len(self.rows) if self.rows else 0.0,
+            spl=success_weighted_by_path_length(
+                [r["outcome"] == "success" for r in self.rows],
+                [r["path_length_m"] for r in self.rows], shortest),
+            shortest_path_m=shortest,
         )
 
     def _attempt(self, attempt: int) -> tuple[dict[str, Any], list[dict[str, Any]]]:

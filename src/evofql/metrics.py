@@ -1,0 +1,85 @@
+"""Per-run navigation metrics beyond the paper's: success rate and SPL.
+
+SPL, success weighted by path length (Anderson et al., "On Evaluation of Embodied
+Navigation Agents", 2018): (1/N) Σᵢ Sᵢ ℓᵢ / max(pᵢ, ℓᵢ) over N attempts, with Sᵢ = 1 for a
+success, pᵢ the path the robot drove and ℓᵢ the shortest path from the start to the goal.
+Here ℓ is the length of the shortest 8-connected path on an occupancy grid of the walls
+inflated by the robot's clearance, from the start to the nearest cell of the goal region
+(the target disc, or the disc of the scenario's success fraction).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from evofql.robot import BODY_SIZE_M
+from evofql.scenario import Scenario
+
+CLEARANCE_M = BODY_SIZE_M[1] / 2
+"""How far the shortest path keeps from the walls: half the body's width, the least room
+the robot needs to pass."""
+GRID_M = 0.05
+"""Cell size of the occupancy grid."""
+
+
+def occupancy(scenario: Scenario, *, clearance_m: float, grid_m: float
+              ) -> tuple[np.ndarray, tuple[float, float]]:
+    """A boolean grid, True where a point is within ``clearance_m`` of a wall, and the
+    world position of cell (0, 0)."""
+    xmin, xmax, ymin, ymax = scenario.bounds(margin=0.5)
+    xs = np.arange(xmin, xmax, grid_m)
+    ys = np.arange(ymin, ymax, grid_m)
+    px, py = np.meshgrid(xs, ys, indexing="ij")
+    blocked = np.zeros(px.shape, dtype=bool)
+    for wall in scenario.walls:
+        c, s = math.cos(wall.yaw), math.sin(wall.yaw)
+        dx, dy = px - wall.center[0], py - wall.center[1]
+        along, across = c * dx + s * dy, -s * dx + c * dy
+        out_along = np.maximum(np.abs(along) - wall.length / 2, 0)
+        out_across = np.maximum(np.abs(across) - wall.thickness / 2, 0)
+        blocked |= np.hypot(out_along, out_across) <= clearance_m
+    return blocked, (float(xs[0]), float(ys[0]))
+
+
+def shortest_path_length(scenario: Scenario, *, clearance_m: float = CLEARANCE_M,
+                         grid_m: float = GRID_M) -> float:
+    """ℓ: metres from the start to the goal region around the walls; inf if none."""
+    blocked, (x0, y0) = occupancy(scenario, clearance_m=clearance_m, grid_m=grid_m)
+    target = scenario.target
+    initial = scenario.start.distance_to(target.position)
+    reach = target.radius if scenario.success_rule == "disc" else (
+        scenario.success_fraction * initial)
+    start = (round((scenario.start.x - x0) / grid_m), round((scenario.start.y - y0) / grid_m))
+    blocked[start] = False
+    nx, ny = blocked.shape
+    best = np.full(blocked.shape, np.inf)
+    best[start] = 0.0
+    queue = [(0.0, start)]
+    steps = [(dx, dy, grid_m * math.hypot(dx, dy))
+             for dx in (-1, 0, 1) for dy in (-1, 0, 1) if dx or dy]
+    while queue:
+        length, (i, j) = heapq.heappop(queue)
+        if length > best[i, j]:
+            continue
+        if math.hypot(x0 + i * grid_m - target.x, y0 + j * grid_m - target.y) <= reach:
+            return length
+        for dx, dy, cost in steps:
+            a, b = i + dx, j + dy
+            if 0 <= a < nx and 0 <= b < ny and not blocked[a, b] and length + cost < best[a, b]:
+                best[a, b] = length + cost
+                heapq.heappush(queue, (length + cost, (a, b)))
+    return math.inf
+
+
+def success_weighted_by_path_length(successes: Sequence[bool], path_lengths: Sequence[float],
+                                    shortest_m: float) -> float:
+    """SPL over attempts: mean of Sᵢ ℓ / max(pᵢ, ℓ); 0 for no attempts or no path."""
+    if not successes or not math.isfinite(shortest_m):
+        return 0.0
+    terms = [shortest_m / max(p, shortest_m) if s else 0.0
+             for s, p in zip(successes, path_lengths, strict=True)]
+    return float(np.mean(terms))
