@@ -13,6 +13,7 @@ demo: setup
 	.venv/bin/evofql train --scenario curve --reward r1 --evo --preset tuned --seed 0 \
 		--attempts 20 --out $(DEMO_OUT)/train $(if $(wildcard $(DEMO_OUT)/train/checkpoint.json),--resume)
 
-test: setup
+test:
+	bash scripts/setup.sh --tests
 	.venv/bin/ruff check src tests
 	.venv/bin/python -m pytest -n 2 -q

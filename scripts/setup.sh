@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # Set up a fresh machine for evofql: the Debian packages that headless rendering needs
 # (when missing), a virtual environment in .venv, and the package with its test extras.
+# With --tests, also chromium, which the test of the HTML report renders the page in.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(libegl1 libgl1-mesa-dri libopengl0 chromium)
+packages=(libegl1 libgl1-mesa-dri libopengl0)
+if [ "${1:-}" = "--tests" ]; then
+  packages+=(chromium)
+fi
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" \
@@ -12,7 +16,7 @@ for package in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ]; then
-    echo "installing ${missing[*]} for headless OpenGL and the report test (chromium)"
+    echo "installing ${missing[*]}"
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
   else
     echo "missing Debian packages for headless rendering: ${missing[*]}" >&2
