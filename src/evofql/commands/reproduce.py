@@ -28,9 +28,8 @@ seeds × 20 attempts, 96 runs before the R0 runs were shared, 1920 attempts) too
 on 2 workers, 1.6 core-seconds per attempt, which puts the default at 1.5–2.5 hours on 2
 cores (the longer runs have more of the long, successful attempts). ``--budget 100``
 (DESIGN.md's Table IV budget) doubles that.
-``--quick`` (2 seeds, 5 attempts of at most 60 s; 64 runs before the R0 runs were shared,
-52 now) took 7 min on one worker, so 3–4 min on 2 cores; curve cells reach the target
-within it, the others mostly do not.
+``--quick`` (2 seeds, 5 attempts of at most 60 s, 52 runs) took 3 min 17 s on 2 workers;
+curve cells reach the target within it, the others mostly do not.
 """
 
 from __future__ import annotations
