@@ -74,7 +74,7 @@ def config_from_args(args):
 
     config = preset_config(
         args.preset, scenario=str(args.scenario), reward=args.reward, seed=args.seed,
-        attempts=args.attempts, backend=getattr(args, "backend", "mujoco"),
+        attempts=args.attempts, backend=args.backend,
         init_qtable=str(args.init_qtable) if args.init_qtable else None,
         time_limit_s=args.time_limit, camera_fov_deg=args.fov,
         safety_distance_m=args.safety_distance,

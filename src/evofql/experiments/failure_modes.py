@@ -70,14 +70,14 @@ def classify_collision(steps: list[dict[str, str]]) -> tuple[str, str] | None:
 def find_failure_examples(runs: Iterable[tuple[str, Path]], *, per_kind: int = 3
                           ) -> list[FailureExample]:
     """Up to ``per_kind`` examples of each mode and scenario in ``runs`` (scenario, run dir)."""
-    from evofql.plots.training import read_rows
+    from evofql.training.files import read_csv
 
     found: list[FailureExample] = []
     for scenario, run_dir in runs:
         attempts = Path(run_dir) / "attempts.csv"
         if not attempts.exists():
             continue
-        for row in read_rows(attempts):
+        for row in read_csv(attempts):
             if row["outcome"] != "collision":
                 continue
             counts = {k: sum(e.kind == k and e.scenario == scenario for e in found)
@@ -85,7 +85,7 @@ def find_failure_examples(runs: Iterable[tuple[str, Path]], *, per_kind: int = 3
             if min(counts.values()) >= per_kind:
                 break
             number = int(row["attempt"])
-            steps = read_rows(Path(run_dir) / "trajectories" / f"attempt-{number:04d}.csv")
+            steps = read_csv(Path(run_dir) / "trajectories" / f"attempt-{number:04d}.csv")
             kind_detail = classify_collision(steps)
             if kind_detail is None or counts[kind_detail[0]] >= per_kind:
                 continue

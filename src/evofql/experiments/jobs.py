@@ -17,7 +17,6 @@ can be sent to any worker (process pool or Dask) without importing the training 
 
 from __future__ import annotations
 
-import csv
 import json
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -169,11 +168,10 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
 
 def read_attempts(run_dir: Path) -> list[dict[str, str]]:
     """Rows of a run's ``attempts.csv``; empty when the run has not written one yet."""
+    from evofql.training.files import read_csv
+
     path = Path(run_dir) / "attempts.csv"
-    if not path.exists():
-        return []
-    with open(path, newline="") as file:
-        return list(csv.DictReader(file))
+    return read_csv(path) if path.exists() else []
 
 
 def stored_config(run_dir: Path) -> dict[str, Any] | None:

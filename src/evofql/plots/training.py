@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -10,25 +9,21 @@ import numpy as np
 
 from evofql.plots.scenario import draw_scenario
 from evofql.scenario import Scenario
+from evofql.training.files import read_csv
 
 OUTCOME_COLOURS = {"success": "#2ca02c", "collision": "#d62728", "timeout": "#7f7f7f"}
 
 
-def read_rows(path: Path) -> list[dict[str, str]]:
-    with open(path, newline="") as file:
-        return list(csv.DictReader(file))
-
-
 def read_trajectory(path: Path) -> np.ndarray:
     """(steps, 2) positions of one attempt's trajectory file."""
-    rows = read_rows(path)
+    rows = read_csv(path)
     return np.array([[float(r["x"]), float(r["y"])] for r in rows]).reshape(-1, 2)
 
 
 def plot_trajectories(scenario: Scenario, run_dir: Path, path: Path, *,
                       only_successes: bool = False) -> Path:
     """Every attempt of the run in ``run_dir`` over the map, coloured by outcome."""
-    rows = read_rows(Path(run_dir) / "attempts.csv")
+    rows = read_csv(Path(run_dir) / "attempts.csv")
     fig, ax = plt.subplots(figsize=(6, 6), dpi=120)
     draw_scenario(ax, scenario)
     for row in rows:
@@ -53,7 +48,7 @@ def plot_trajectories(scenario: Scenario, run_dir: Path, path: Path, *,
 
 def plot_learning_curve(run_dir: Path, path: Path) -> Path:
     """Smallest distance to the target per attempt, outcome markers, bred children marked."""
-    rows = read_rows(Path(run_dir) / "attempts.csv")
+    rows = read_csv(Path(run_dir) / "attempts.csv")
     attempts = np.array([int(r["attempt"]) for r in rows])
     distance = np.array([float(r["min_target_distance_m"]) for r in rows])
     fig, ax = plt.subplots(figsize=(8, 3.8), dpi=120)

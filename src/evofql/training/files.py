@@ -77,6 +77,12 @@ def csv_text(fieldnames: Sequence[str], rows: Sequence[dict[str, Any]]) -> str:
     return buffer.getvalue()
 
 
+def read_csv(path: Path) -> list[dict[str, str]]:
+    """The rows of a CSV file with a header (``attempts.csv``, a trajectory file)."""
+    with open(path, newline="") as file:
+        return list(csv.DictReader(file))
+
+
 def rule_labels(num_regions: int) -> list[str]:
     """Table I's rule labels, "TTT", "TTD", …, "DDD" for three regions."""
     return ["".join(labels) for labels in itertools.product("TD", repeat=num_regions)]

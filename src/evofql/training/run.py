@@ -161,9 +161,8 @@ class TrainingRun:
         if not checkpoint_path.exists():
             raise files.CheckpointError(f"{checkpoint_path}: nothing to resume (no checkpoint)")
         checkpoint = files.load_checkpoint(checkpoint_path)
-        if checkpoint["config"] != json.loads(self.config.to_json()):
-            saved = checkpoint["config"]
-            mine = json.loads(self.config.to_json())
+        saved, mine = checkpoint["config"], json.loads(self.config.to_json())
+        if saved != mine:
             differ = sorted(k for k in set(saved) | set(mine) if saved.get(k) != mine.get(k))
             raise files.CheckpointError(
                 f"{checkpoint_path}: the run was started with other settings "
