@@ -9,6 +9,7 @@ actions a1–a4 of Table I become wheel commands in :mod:`evofql.robot`;
 
 from __future__ import annotations
 
+import math
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -49,6 +50,25 @@ class Backend(Protocol):
 
     def close(self) -> None:
         """Release the simulator (renderer, connection)."""
+
+
+def physics_steps(duration_s: float, timestep_s: float) -> int:
+    """The whole number of physics steps of ``timestep_s`` that make up ``duration_s``.
+
+    Every backend holds a wheel command for exactly this many steps (MuJoCo's
+    ``opt.timestep``, CoppeliaSim's simulation time step), so one control period is the
+    same simulated time on both. A duration that is not a whole multiple of the time step
+    (to 1e-6 of a step) is refused rather than rounded silently.
+    """
+    if not (timestep_s > 0 and math.isfinite(timestep_s)):
+        raise ValueError(f"the physics time step must be a positive number, got {timestep_s}")
+    steps = duration_s / timestep_s
+    whole = round(steps)
+    if whole < 1 or abs(steps - whole) > 1e-6:
+        raise ValueError(
+            f"a wheel command of {duration_s} s is not a whole number of the simulator's "
+            f"{timestep_s} s physics steps; choose a control period (and a4 fraction) that is")
+    return whole
 
 
 def apply_action(backend: Backend, action: int, drive: DriveSettings) -> None:

@@ -16,6 +16,7 @@ import numpy as np
 from evofql import robot
 from evofql.robot import Pose, WheelCommand
 from evofql.scenario import Scenario
+from evofql.sim.backend import physics_steps
 from evofql.sim.gl import RenderingUnavailable, choose_gl
 from evofql.sim.mjcf import build_mjcf
 
@@ -75,7 +76,7 @@ class MujocoBackend:
         mujoco.mj_forward(self.model, self.data)
 
     def drive(self, command: WheelCommand) -> None:
-        substeps = round(command.duration_s / self.model.opt.timestep)
+        substeps = physics_steps(command.duration_s, self.model.opt.timestep)
         self.data.ctrl[:] = (command.left_rad_s, command.right_rad_s)
         mujoco.mj_step(self.model, self.data, nstep=substeps)
         # mj_step leaves positions and sensors one substep behind the state; bring them up.
