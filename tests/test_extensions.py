@@ -35,7 +35,7 @@ def test_a_wider_field_of_view_sees_a_wall_beside_the_robot():
 
 
 def test_five_regions_train_a_32_rule_table(tmp_path):
-    config = preset_config("tuned", attempts=1, time_limit_s=1.0)
+    config = preset_config("tuned", num_attempts=1, time_limit_s=1.0)
     config = dataclasses.replace(config, perception=PerceptionSettings(num_regions=5))
     TrainingRun(config, tmp_path).run()
     assert load_qtable(tmp_path / "qtable.json", num_rules=32, num_actions=4).shape == (32, 4)
@@ -45,12 +45,12 @@ def test_the_safety_routine_takes_over_near_a_wall(tmp_path):
     scenario = tmp_path / "wall.yaml"
     scenario.write_text("start: {x: 0, y: 0}\ntarget: {x: 3, y: 3}\n"
                         "walls: [{from: [1.0, -2], to: [1.0, 2]}]\n")
-    config = preset_config("tuned", scenario=str(scenario), attempts=1, time_limit_s=8.0)
+    config = preset_config("tuned", scenario=str(scenario), num_attempts=1, time_limit_s=8.0)
     config = dataclasses.replace(config, safety_distance_m=0.5)
     run = TrainingRun(config, tmp_path / "run")
     learned = []
-    learn = run.controller.learn
-    run.controller.learn = lambda *a, **k: learned.append(1) or learn(*a, **k)
+    learn = run.agent.controller.learn
+    run.agent.controller.learn = lambda *a, **k: learned.append(1) or learn(*a, **k)
     run.run()
     rows = (tmp_path / "run" / "trajectories" / "attempt-0001.csv").read_text().splitlines()[1:]
     safety = [line.split(",")[-1] == "1" for line in rows]

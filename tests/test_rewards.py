@@ -187,13 +187,13 @@ def test_no_success_bonus():
 
 def test_r0_reward():
     assert R0Reward()(_step([0.6] * 4, [0.5] * 4, collision=True)) == approx(-2 * ALPHA)
-    assert R0Reward(R0Settings(alpha=1.0))(_step([0.1] * 4, [0.5] * 4)) == 1.0
+    assert R0Reward(R0Settings(reward_unit=1.0))(_step([0.1] * 4, [0.5] * 4)) == 1.0
 
 
 def test_make_reward():
     assert make_reward("r0") == R0Reward()
     assert make_reward("r1") == R1Reward(R1Settings.paper())
     assert make_reward("r1", d_max_cap=1.0, progress_gain=500.0) == R1Reward(R1Settings.tuned())
-    assert make_reward("r0", alpha=2.0).settings.alpha == 2.0
+    assert make_reward("r0", reward_unit=2.0).settings.reward_unit == 2.0
     with pytest.raises(ValueError, match="r0, r1"):
         make_reward("r2")

@@ -132,6 +132,7 @@ class NavigationEnv(gym.Env):
         reward = float(self.reward_fn(SensorStep(
             sonar_prev=sonar_prev, sonar=self._sonar, target_distance_prev=distance_prev,
             target_distance=self._target_distance, collision=collision, success=success,
+            collision_distance_m=self.collision_distance_m,
         )))
         truncated = not (collision or success) and (
             self.backend.sim_time() >= self.scenario.time_limit_s - 1e-9

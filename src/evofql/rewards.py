@@ -19,7 +19,7 @@ ends the attempt), so ``SensorStep.success`` is not read by either.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
@@ -58,6 +58,9 @@ class SensorStep:
     """The step ended in a collision (central sonar ≤ d_l, or the body touched a wall)."""
     success: bool
     """The step ended at the target (the scenario's success rule)."""
+    collision_distance_m: float = COLLISION_DISTANCE_M
+    """d_l of Table II, as the env that flagged ``collision`` used it (one owner:
+    :attr:`evofql.training.config.TrainConfig.collision_distance_m`)."""
 
 
 class RewardFunction(Protocol):
@@ -83,8 +86,8 @@ def r1(
     d_min: float,
     pd_min: float,
     d_max: float,
-    dt: float,
-    pdt: float,
+    target_distance: float,
+    target_distance_prev: float,
     *,
     alpha: float = ALPHA,
     d_l: float = COLLISION_DISTANCE_M,
@@ -96,6 +99,9 @@ def r1(
     1. d_min ≤ d_l: −2α.
     2. d_min ≥ pd_min or d_min ≥ 999: α + g α (pdt − dt)/dt.
     3. d_min ≤ pd_min: −α d_max/d_min + g α (pdt − dt)/dt.
+
+    (Table II's dt and pdt are the distances to the target after and before the step, not a
+    time step: ``target_distance`` and ``target_distance_prev`` here.)
 
     g is ``progress_gain`` (1 in the paper). A tie d_min = pd_min meets condition 2 first,
     so condition 3 is reached only when d_min < pd_min; for numbers it always holds then.
@@ -109,9 +115,10 @@ def r1(
     d_max : float
         Largest reading of the four central sonars after the step (m; 999 if one of them
         sees nothing, as the paper writes it).
-    dt, pdt : float
-        Distance to the target after and before the step (m), both ≥ 0. The divisor dt is
-        floored at :data:`TARGET_DISTANCE_FLOOR_M`, so dt = 0 gives a finite reward.
+    target_distance, target_distance_prev : float
+        dt and pdt of Table II: the distance to the target after and before the step (m),
+        both ≥ 0. The divisor dt is floored at :data:`TARGET_DISTANCE_FLOOR_M`, so dt = 0
+        gives a finite reward.
     alpha : float
         α of Table II.
     d_l : float
@@ -130,6 +137,7 @@ def r1(
     -------
     reward : float
     """
+    dt, pdt = target_distance, target_distance_prev
     if not (dt >= 0 and pdt >= 0):
         raise ValueError(f"target distances must be >= 0, got dt={dt}, pdt={pdt}")
     if d_min <= d_l:
@@ -148,26 +156,22 @@ def r1(
 class R0Settings:
     """Settings of reward R0."""
 
-    alpha: float = ALPHA
-    """α: the reward unit."""
+    reward_unit: float = ALPHA
+    """α of Table II: the reward unit."""
 
 
 @dataclass(frozen=True)
 class R1Settings:
     """Settings of reward R1 (Table II); the defaults are preset ``paper``."""
 
-    alpha: float = ALPHA
-    """α of Table II."""
-    d_l: float = COLLISION_DISTANCE_M
-    """Collision threshold d_l of Table II (m)."""
+    reward_unit: float = ALPHA
+    """α of Table II: the reward unit (not the flow's smoothness α of eq. (1))."""
     d_max_cap: float | None = None
     """Cap on every reading before d_max is taken (m); None = uncapped, 999 included."""
     progress_gain: float = 1.0
     """Factor on the progress term α (pdt − dt)/dt."""
 
     def __post_init__(self) -> None:
-        if self.d_l < 0:
-            raise ValueError(f"d_l must be >= 0, got {self.d_l}")
         if self.d_max_cap is not None and not self.d_max_cap > 0:
             raise ValueError(f"d_max_cap must be > 0 or None, got {self.d_max_cap}")
 
@@ -189,7 +193,7 @@ class R0Reward:
     settings: R0Settings = field(default_factory=R0Settings)
 
     def __call__(self, step: SensorStep) -> float:
-        return r0(step.collision, alpha=self.settings.alpha)
+        return r0(step.collision, alpha=self.settings.reward_unit)
 
 
 @dataclass(frozen=True)
@@ -207,7 +211,7 @@ class R1Reward:
 
     def __call__(self, step: SensorStep) -> float:
         if step.collision:
-            return -2.0 * self.settings.alpha
+            return -2.0 * self.settings.reward_unit
         central = list(CENTRAL_SONARS)
         readings = np.asarray(step.sonar, dtype=float)[central]
         readings_prev = np.asarray(step.sonar_prev, dtype=float)[central]
@@ -217,7 +221,8 @@ class R1Reward:
             float(readings.max()),
             float(step.target_distance),
             float(step.target_distance_prev),
-            **asdict(self.settings),
+            alpha=self.settings.reward_unit, d_l=step.collision_distance_m,
+            d_max_cap=self.settings.d_max_cap, progress_gain=self.settings.progress_gain,
         )
 
 

@@ -8,8 +8,9 @@ import pytest
 from evofql.experiments.jobs import PlanSettings
 from evofql.experiments.reproduction import reproduce
 
-TINY = PlanSettings(presets=("tuned",), scenarios=("curve", "s-curve"), seeds=1, budget=1,
-                    transfer_budget=1, time_limit_s=3.0)
+TINY = PlanSettings(presets=("tuned",), scenarios=("curve", "s-curve"), num_seeds=1,
+                    num_attempts=1,
+                    num_transfer_attempts=1, time_limit_s=3.0)
 
 
 @pytest.fixture(scope="session")

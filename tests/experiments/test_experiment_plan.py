@@ -5,7 +5,7 @@ from evofql.experiments.jobs import PlanSettings, plan_jobs
 
 def test_both_presets_share_the_r0_runs(tmp_path):
     jobs = plan_jobs(PlanSettings(presets=("paper", "tuned"), scenarios=("curve",),
-                                  tables=(3,), seeds=2), tmp_path)
+                                  tables=(3,), num_seeds=2), tmp_path)
     r0 = [job for job in jobs if job.config["reward"] == "r0"]
     r1 = [job for job in jobs if job.config["reward"] == "r1"]
     assert len(r0) == 2 * 2  # evo and non evo, two seeds, once for both presets
@@ -16,7 +16,7 @@ def test_both_presets_share_the_r0_runs(tmp_path):
 
 def test_table_five_waits_for_its_source(tmp_path):
     jobs = plan_jobs(PlanSettings(presets=("tuned",), scenarios=("curve", "s-curve"),
-                                  tables=(5,), seeds=1), tmp_path)
+                                  tables=(5,), num_seeds=1), tmp_path)
     transfer = [job for job in jobs if job.depends_on]
     keys = {job.key for job in jobs}
     assert len(transfer) == 2 and all(job.depends_on in keys for job in transfer)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from evofql.cli import main
+from evofql.rollout import Callback
 from evofql.training.config import TrainConfig, preset_config
 from evofql.training.files import CheckpointError, load_qtable, save_qtable
 from evofql.training.run import TrainingRun
@@ -16,7 +17,7 @@ from evofql.training.run import TrainingRun
 
 def tiny_config(**overrides):
     """Four 2.5 s attempts in the curve; evolution breeds after one attempt without progress."""
-    config = preset_config("tuned", scenario="curve", attempts=4, seed=7, time_limit_s=2.5)
+    config = preset_config("tuned", scenario="curve", num_attempts=4, seed=7, time_limit_s=2.5)
     config = dataclasses.replace(config, evolution=dataclasses.replace(config.evolution,
                                                                        patience=1))
     return dataclasses.replace(config, **overrides)
@@ -39,19 +40,19 @@ def test_a_run_writes_its_results(finished_run):
     directory, summary = finished_run
     files = run_files(directory)
     for name in ("config.json", "attempts.csv", "evolution.csv", "qtable.json", "summary.json",
-                 "checkpoint.json", "trajectories/attempt-0001.csv",
+                 "checkpoint.json", "finished.json", "trajectories/attempt-0001.csv",
                  "trajectories/attempt-0004.csv"):
         assert name in files
     lines = files["attempts.csv"].decode().splitlines()
-    assert lines[0].split(",")[:3] == ["attempt", "outcome", "steps"]
-    assert len(lines) == 1 + 4 and summary.attempts == 4
+    assert lines[0].split(",")[:3] == ["attempt", "outcome", "num_steps"]
+    assert len(lines) == 1 + 4 and summary.num_attempts == 4
     assert json.loads(files["config.json"])["preset"] == "tuned"
     # 2.5 s at 0.1 s a step: at most 25 steps an attempt.
     steps = [int(line.split(",")[2]) for line in lines[1:]]
     assert all(1 <= s <= 25 for s in steps)
-    assert summary.children_bred >= 1  # patience 1 over four attempts without success
+    assert summary.num_children_bred >= 1  # patience 1 over four attempts without success
     saved = json.loads(files["summary.json"])
-    assert saved["attempts"] == 4 and saved["spl"] == summary.spl
+    assert saved["num_attempts"] == 4 and saved["spl"] == summary.spl
     assert 5.66 < saved["shortest_path_m"] < 7.2  # around the curve, longer than the chord
     rows = list(csv.DictReader(io.StringIO(files["attempts.csv"].decode())))
     assert any(row["evolved"] == "1" for row in rows)
@@ -76,12 +77,13 @@ class Stop(KeyboardInterrupt):
 def test_resume_after_a_stop_between_attempts(finished_run, tmp_path):
     directory, _ = finished_run
 
-    def stop_after_two(row):
-        if row["attempt"] == 2:
-            raise Stop
+    class StopAfterTwo(Callback):
+        def on_attempt_end(self, result):
+            if result.attempt == 2:
+                raise Stop
 
     with pytest.raises(Stop):
-        TrainingRun(tiny_config(), tmp_path).run(stop_after_two)
+        TrainingRun(tiny_config(), tmp_path).run([StopAfterTwo()])
     assert len(run_files(tmp_path)["attempts.csv"].decode().splitlines()) == 1 + 2
     TrainingRun(tiny_config(), tmp_path, resume=True).run()
     assert run_files(tmp_path) == run_files(directory)
@@ -91,7 +93,7 @@ def test_resume_after_a_stop_in_the_middle_of_an_attempt(finished_run, tmp_path,
     directory, _ = finished_run
     run = TrainingRun(tiny_config(), tmp_path)
     calls = {"n": 0}
-    learn = run.controller.learn
+    learn = run.agent.controller.learn
 
     def learn_then_stop(*args, **kwargs):
         calls["n"] += 1
@@ -99,7 +101,7 @@ def test_resume_after_a_stop_in_the_middle_of_an_attempt(finished_run, tmp_path,
             raise Stop
         return learn(*args, **kwargs)
 
-    monkeypatch.setattr(run.controller, "learn", learn_then_stop)
+    monkeypatch.setattr(run.agent.controller, "learn", learn_then_stop)
     with pytest.raises(Stop):
         run.run()
     TrainingRun(tiny_config(), tmp_path, resume=True).run()
@@ -119,15 +121,15 @@ def test_a_directory_with_a_run_is_never_overwritten(finished_run):
 @pytest.mark.parametrize(("text", "message"), [
     ("{not json", "damaged checkpoint"),
     ('{"format": "something-else"}', "not an evofql checkpoint"),
-    ('{"format": "evofql-checkpoint", "version": 1, "config": {}}', "missing next_attempt"),
+    ('{"format": "evofql-checkpoint", "version": 2, "config": {}}', "missing controller"),
     ('{"format": "evofql-checkpoint", "version": 99}', "checkpoint version 99"),
 ])
 def test_a_bad_checkpoint_is_refused_and_left_alone(tmp_path, text, message):
-    TrainingRun(tiny_config(attempts=1), tmp_path).run()
+    TrainingRun(tiny_config(num_attempts=1), tmp_path).run()
     checkpoint = tmp_path / "checkpoint.json"
     checkpoint.write_text(text)
     with pytest.raises(CheckpointError, match=message):
-        TrainingRun(tiny_config(attempts=1), tmp_path, resume=True)
+        TrainingRun(tiny_config(num_attempts=1), tmp_path, resume=True)
     assert checkpoint.read_text() == text
 
 
@@ -150,7 +152,7 @@ def test_transfer_starts_from_the_given_qtable(finished_run, tmp_path):
     config = tiny_config(init_qtable=str(directory / "qtable.json"), scenario="s-curve")
     run = TrainingRun(config, tmp_path)
     expected = load_qtable(directory / "qtable.json", num_rules=8, num_actions=4)
-    assert np.array_equal(run.controller.q, expected)
+    assert np.array_equal(run.agent.q, expected)
 
 
 def test_config_round_trips_through_json():

@@ -37,7 +37,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from evofql.experiments.jobs import SCENARIOS, PlanSettings
+from evofql.experiments.jobs import QUICK, SCENARIOS, PlanSettings
 
 DEFAULTS = PlanSettings()
 
@@ -48,11 +48,12 @@ def register(subparsers) -> None:
                         help="which table (default: all; 3 and 4 share their runs)")
     parser.add_argument("--out", type=Path, required=True, help="output directory")
     parser.add_argument("--seeds", type=int, default=None,
-                        help=f"seeds per cell (default: {DEFAULTS.seeds})")
+                        help=f"seeds per cell (default: {DEFAULTS.num_seeds})")
     parser.add_argument("--budget", type=int, default=None,
-                        help=f"attempts per run, Tables III-IV (default: {DEFAULTS.budget})")
+                        help=f"attempts per run, Tables III-IV (default: {DEFAULTS.num_attempts})")
     parser.add_argument("--transfer-budget", type=int, default=None,
-                        help=f"attempts per run, Table V (default: {DEFAULTS.transfer_budget})")
+                        help="attempts per run, Table V "
+                             f"(default: {DEFAULTS.num_transfer_attempts})")
     parser.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                         help="simulated seconds per attempt (default: the scenario's, 120)")
     parser.add_argument("--presets", nargs="+", choices=("paper", "tuned"), default=None,
@@ -60,7 +61,8 @@ def register(subparsers) -> None:
     parser.add_argument("--scenarios", nargs="+", choices=SCENARIOS, default=None,
                         help="scenarios (default: all three)")
     parser.add_argument("--quick", action="store_true",
-                        help="1 seed, 2 attempts of at most 8 s: every cell in a few minutes "
+                        help=f"{QUICK.num_seeds} seeds, {QUICK.num_attempts} attempts of at "
+                             f"most {QUICK.time_limit_s:g} s: every cell in a few minutes "
                              "(other flags override)")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="local worker processes (default: one per core)")
@@ -71,11 +73,10 @@ def register(subparsers) -> None:
 
 
 def settings_from_args(args) -> PlanSettings:
-    from evofql.experiments.reproduction import QUICK
-
     base = QUICK if args.quick else DEFAULTS
     tables = (3, 4, 5) if args.table == "all" else (int(args.table),)
-    pick = {"seeds": args.seeds, "budget": args.budget, "transfer_budget": args.transfer_budget,
+    pick = {"num_seeds": args.seeds, "num_attempts": args.budget,
+            "num_transfer_attempts": args.transfer_budget,
             "time_limit_s": args.time_limit,
             "presets": tuple(args.presets) if args.presets else None,
             "scenarios": tuple(args.scenarios) if args.scenarios else None}

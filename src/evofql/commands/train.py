@@ -74,7 +74,7 @@ def config_from_args(args):
 
     config = preset_config(
         args.preset, scenario=str(args.scenario), reward=args.reward, seed=args.seed,
-        attempts=args.attempts, backend=args.backend,
+        num_attempts=args.attempts, backend=args.backend,
         init_qtable=str(args.init_qtable) if args.init_qtable else None,
         time_limit_s=args.time_limit, camera_fov_deg=args.fov,
         safety_distance_m=args.safety_distance,
@@ -113,11 +113,11 @@ def run(args) -> int:
     label = f"{scenario.name} {config.reward} {'evo' if args.evo else 'non-evo'} " \
             f"{config.preset} seed {config.seed}"
     try:
-        with attempt_progress(label, config.attempts, training.rows,
-                              disable=args.quiet) as on_attempt:
-            summary = training.run(on_attempt)
+        with attempt_progress(label, config.num_attempts, training.rows,
+                              disable=args.quiet) as progress:
+            summary = training.run([progress])
     except KeyboardInterrupt:
-        print(f"\nstopped after attempt {training.next_attempt}; the checkpoint is in "
+        print(f"\nstopped after attempt {training.num_attempts_done}; the checkpoint is in "
               f"{args.out}; continue with the same command and --resume")
         return 130
     figures = [
@@ -125,10 +125,11 @@ def run(args) -> int:
         plot_learning_curve(args.out, args.out / "learning-curve.png"),
     ]
     first = summary.first_success if summary.first_success is not None else "none"
-    print(f"{summary.attempts} attempts: {summary.successes} successes, first success at "
-          f"attempt {first}, closest approach {summary.best_distance_m:.2f} m, "
+    print(f"{summary.num_attempts} attempts: {summary.num_successes} successes, first "
+          f"success at attempt {first}, closest approach {summary.best_distance_m:.2f} m, "
           f"SPL {summary.spl:.2f} (shortest path {summary.shortest_path_m:.2f} m), "
-          f"{summary.children_bred} children bred")
+          f"{summary.num_children_bred} children bred")
     print(f"results in {args.out}: attempts.csv, summary.json, evolution.csv, qtable.json, "
           f"trajectories/, config.json; figures: {', '.join(str(f) for f in figures)}")
+    print(f"evaluate the final table greedily with: evofql evaluate {args.out}")
     return 0

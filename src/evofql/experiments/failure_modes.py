@@ -1,17 +1,18 @@
 """The failure modes of Fig. 9 (Section V), found in the attempts of the runs.
 
 The paper describes two ways the robot fails, without a rule for telling them apart; ours,
-applied to each collision's trajectory file:
+applied to each collision's trajectory file, with d_l the run's own collision distance
+(``collision_distance_m`` in its ``config.json``):
 
 - (a) *overshoot into a wall*: a new object makes a side region dense, the robot turns away
   too far and ends facing a wall whose flow is thin, and hits it face-on. Heuristic: the
-  collision was seen by the central sonars (last d_min ≤ :data:`COLLISION_DISTANCE_M`); in
+  collision was seen by the central sonars (last d_min ≤ d_l); in
   the :data:`WINDOW_STEPS` steps before it the heading turned by at least
   :data:`MIN_TURN_DEG`; at the start of that window a side region was the densest; at the
   collision the centre region was "thin" (density ≤ :data:`THIN_DENSITY`).
 - (b) *side scrape*: the 60° camera misses a wall near the side of the robot, which drives
   along it until its body touches. Heuristic: a collision that the central sonars did not
-  see (last d_min > :data:`COLLISION_DISTANCE_M`), i.e. ended by body contact.
+  see (last d_min > d_l), i.e. ended by body contact.
 """
 
 from __future__ import annotations
@@ -22,8 +23,6 @@ from pathlib import Path
 
 import numpy as np
 
-COLLISION_DISTANCE_M = 0.14
-"""d_l of Table II: the central sonars' collision threshold."""
 WINDOW_STEPS = 30
 """Steps (3 s at the 0.1 s control period) before the collision that are looked at."""
 MIN_TURN_DEG = 45.0
@@ -46,12 +45,15 @@ class FailureExample:
     detail: str
 
 
-def classify_collision(steps: list[dict[str, str]]) -> tuple[str, str] | None:
-    """(kind, detail) of a collision's trajectory rows, or None if neither mode fits."""
+def classify_collision(steps: list[dict[str, str]], collision_distance_m: float
+                       ) -> tuple[str, str] | None:
+    """(kind, detail) of a collision's trajectory rows, or None if neither mode fits.
+
+    ``collision_distance_m`` is d_l of the run (Table II)."""
     if not steps:
         return None
     last_d_min = float(steps[-1]["d_min_central_m"])
-    if last_d_min > COLLISION_DISTANCE_M:
+    if last_d_min > collision_distance_m:
         seen = "nothing" if last_d_min >= 999 else f"{last_d_min:.2f} m"
         return SIDE_SCRAPE, f"body contact; the central sonars saw {seen}"
     window = steps[-WINDOW_STEPS:]
@@ -70,14 +72,17 @@ def classify_collision(steps: list[dict[str, str]]) -> tuple[str, str] | None:
 def find_failure_examples(runs: Iterable[tuple[str, Path]], *, per_kind: int = 3
                           ) -> list[FailureExample]:
     """Up to ``per_kind`` examples of each mode and scenario in ``runs`` (scenario, run dir)."""
-    from evofql.training.files import read_csv
+    from evofql.training.config import TrainConfig
+    from evofql.training.run_dir import RunDir
 
     found: list[FailureExample] = []
     for scenario, run_dir in runs:
-        attempts = Path(run_dir) / "attempts.csv"
-        if not attempts.exists():
+        run = RunDir(run_dir)
+        settings = run.read_settings()
+        if settings is None:
             continue
-        for row in read_csv(attempts):
+        d_l = TrainConfig.from_dict(settings).collision_distance_m
+        for row in run.read_attempts():
             if row["outcome"] != "collision":
                 continue
             counts = {k: sum(e.kind == k and e.scenario == scenario for e in found)
@@ -85,8 +90,8 @@ def find_failure_examples(runs: Iterable[tuple[str, Path]], *, per_kind: int = 3
             if min(counts.values()) >= per_kind:
                 break
             number = int(row["attempt"])
-            steps = read_csv(Path(run_dir) / "trajectories" / f"attempt-{number:04d}.csv")
-            kind_detail = classify_collision(steps)
+            steps = run.read_trajectory(number)
+            kind_detail = classify_collision(steps, d_l)
             if kind_detail is None or counts[kind_detail[0]] >= per_kind:
                 continue
             xy = np.array([[float(s["x"]), float(s["y"])] for s in steps])

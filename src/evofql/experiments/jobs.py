@@ -3,12 +3,12 @@
 - Tables III and IV share their runs: attempts to the first success (Table III) and the
   solutions within the budget (Table IV) are both read from the same ``attempts.csv``. One
   run per preset × scenario × reward (R0, R1) × evolution (evo, non evo) × seed, of
-  ``budget`` attempts, in ``runs/<preset>/<scenario>/<reward>-<evo|noevo>/seed-NN``.
+  ``num_attempts`` attempts, in ``runs/<preset>/<scenario>/<reward>-<evo|noevo>/seed-NN``.
   R0 reads none of the R1 settings that tell the presets apart, so both presets share one
   set of R0 runs, in ``runs/r0/…`` (saving a fifth of the default plan).
 - Table V: R1 with and without evolution on scenario k+1, started from the final Q-table of
   the same preset, seed and variant's R1 run on scenario k (1 → 2, 2 → 3), of
-  ``transfer_budget`` attempts, in ``runs/<preset>/transfer-<from>-to-<to>/r1-<evo>/seed-NN``.
+  ``num_transfer_attempts`` attempts, in ``runs/<preset>/transfer-<from>-to-<to>/r1-<evo>/seed-NN``.
   Such a job depends on its source run and is scheduled after that one has finished.
 
 A job carries its :class:`~evofql.training.config.TrainConfig` as a plain dict, so that it
@@ -17,7 +17,6 @@ can be sent to any worker (process pool or Dask) without importing the training 
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -50,8 +49,8 @@ class Job:
     """Key of the job whose final Q-table this one starts from (Table V), or None."""
 
     @property
-    def attempts(self) -> int:
-        return int(self.config["attempts"])
+    def num_attempts(self) -> int:
+        return int(self.config["num_attempts"])
 
 
 @dataclass(frozen=True)
@@ -61,17 +60,18 @@ class PlanSettings:
     tables: tuple[int, ...] = (3, 4, 5)
     presets: tuple[str, ...] = ("paper", "tuned")
     scenarios: tuple[str, ...] = SCENARIOS
-    seeds: int = 5
-    budget: int = 50
-    """Attempts per run for Tables III and IV."""
-    transfer_budget: int = 50
+    num_seeds: int = 5
+    num_attempts: int = 50
+    """Attempts per run for Tables III and IV (the budget)."""
+    num_transfer_attempts: int = 50
     """Attempts per run for Table V."""
     time_limit_s: float | None = None
     """Simulated seconds per attempt; None: the scenario's (120 s)."""
 
     def __post_init__(self) -> None:
-        if self.seeds < 1 or self.budget < 1 or self.transfer_budget < 1:
-            raise ValueError("seeds, budget and transfer budget must all be >= 1")
+        if min(self.num_seeds, self.num_attempts, self.num_transfer_attempts) < 1:
+            raise ValueError("the numbers of seeds, attempts and transfer attempts must all "
+                             "be >= 1")
         unknown = set(self.scenarios) - set(SCENARIOS)
         if unknown:
             raise ValueError(f"unknown scenarios {sorted(unknown)}; "
@@ -87,13 +87,21 @@ class PlanSettings:
 
     def to_dict(self) -> dict[str, Any]:
         return {"tables": list(self.tables), "presets": list(self.presets),
-                "scenarios": list(self.scenarios), "seeds": self.seeds, "budget": self.budget,
-                "transfer_budget": self.transfer_budget, "time_limit_s": self.time_limit_s}
+                "scenarios": list(self.scenarios), "num_seeds": self.num_seeds,
+                "num_attempts": self.num_attempts,
+                "num_transfer_attempts": self.num_transfer_attempts,
+                "time_limit_s": self.time_limit_s}
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PlanSettings:
-        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
+        """The settings of a ``plan.json`` document (its ``provenance`` key is ignored)."""
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()
+                      if k != "provenance"})
 
+
+QUICK = PlanSettings(num_seeds=2, num_attempts=5, num_transfer_attempts=5, time_limit_s=60.0)
+"""``reproduce --quick``: every cell of every table, two seeds, five attempts of at most 60 s
+each: long enough for the easier cells to reach the target, short enough for a few minutes."""
 
 R0_PRESET = "paper"
 """The preset recorded for the R0 runs that both presets share."""
@@ -111,7 +119,7 @@ def transfer_group(source: str, target: str) -> str:
 
 
 def job_config(preset: str, scenario: str, reward: str, evolution: bool, seed: int,
-            attempts: int, time_limit_s: float | None,
+            num_attempts: int, time_limit_s: float | None,
             init_qtable: str | None = None) -> dict[str, Any]:
     """The :class:`~evofql.training.config.TrainConfig` dict of one run of a table."""
     import dataclasses
@@ -121,7 +129,7 @@ def job_config(preset: str, scenario: str, reward: str, evolution: bool, seed: i
     if reward == "r0":
         preset = R0_PRESET
     config = preset_config(preset, scenario=scenario, reward=reward, seed=seed,
-                           attempts=attempts, time_limit_s=time_limit_s,
+                           num_attempts=num_attempts, time_limit_s=time_limit_s,
                            init_qtable=init_qtable)
     config = dataclasses.replace(
         config, evolution=dataclasses.replace(config.evolution, enabled=evolution))
@@ -141,7 +149,7 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
         jobs.setdefault(key, Job(key, config, str(out_dir / key), depends_on))
 
     transfers = settings.transfers()
-    seeds = range(settings.seeds)
+    seeds = range(settings.num_seeds)
     for preset in settings.presets:
         sources = {source for source, _ in transfers}
         for scenario in settings.scenarios:
@@ -152,7 +160,7 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
                     continue
                 for seed in seeds:
                     add(run_key(preset, scenario, reward, evolution, seed),
-                        job_config(preset, scenario, reward, evolution, seed, settings.budget,
+                        job_config(preset, scenario, reward, evolution, seed, settings.num_attempts,
                                 settings.time_limit_s))
         for source, target in transfers:
             for evolution in (False, True):
@@ -161,29 +169,17 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
                     qtable = str(out_dir / source_key / "qtable.json")
                     add(run_key(preset, transfer_group(source, target), "r1", evolution, seed),
                         job_config(preset, target, "r1", evolution, seed,
-                                settings.transfer_budget, settings.time_limit_s, qtable),
+                                settings.num_transfer_attempts, settings.time_limit_s, qtable),
                         depends_on=source_key)
     return list(jobs.values())
 
 
-def read_attempts(run_dir: Path) -> list[dict[str, str]]:
-    """Rows of a run's ``attempts.csv``; empty when the run has not written one yet."""
-    from evofql.training.files import read_csv
-
-    path = Path(run_dir) / "attempts.csv"
-    return read_csv(path) if path.exists() else []
-
-
-def stored_config(run_dir: Path) -> dict[str, Any] | None:
-    path = Path(run_dir) / "config.json"
-    return json.loads(path.read_text()) if path.exists() else None
-
-
 def is_finished(job: Job) -> bool:
-    """Whether ``job``'s directory holds its run, with the same settings, every attempt done."""
-    stored = stored_config(Path(job.run_dir))
-    same = stored == json.loads(json.dumps(job.config))
-    return same and len(read_attempts(Path(job.run_dir))) >= job.attempts
+    """Whether ``job``'s directory holds its finished run, with the job's settings
+    (:meth:`evofql.training.run_dir.RunDir.is_finished`)."""
+    from evofql.training.run_dir import RunDir
+
+    return RunDir(job.run_dir).is_finished(job.config)
 
 
 def jobs_by_key(jobs: Sequence[Job]) -> dict[str, Job]:

@@ -22,11 +22,9 @@ from evofql.experiments.tables import (
     tables_csv,
     tables_markdown,
 )
+from evofql.provenance import provenance
 
 PLAN_FILE = "plan.json"
-QUICK = PlanSettings(seeds=2, budget=5, transfer_budget=5, time_limit_s=60.0)
-"""``--quick``: every cell of every table, two seeds, five attempts of at most 60 s each:
-long enough for the easier cells to reach the target, short enough for a few minutes."""
 
 
 @dataclass(frozen=True)
@@ -49,7 +47,8 @@ def save_plan(settings: PlanSettings, out_dir: Path) -> PlanSettings:
                              "use the same flags or another --out")
         settings = replace(settings, tables=tuple(sorted(set(saved.tables) | set(settings.tables))))
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(settings.to_dict(), indent=2) + "\n")
+    path.write_text(json.dumps({**settings.to_dict(), "provenance": provenance()},
+                               indent=2) + "\n")
     return settings
 
 

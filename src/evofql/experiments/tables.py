@@ -34,10 +34,10 @@ from evofql.experiments.jobs import (
     Job,
     PlanSettings,
     is_finished,
-    read_attempts,
     run_key,
     transfer_group,
 )
+from evofql.training.run_dir import RunDir
 
 BOOTSTRAP_RESAMPLES = 2000
 BOOTSTRAP_SEED = 0
@@ -128,15 +128,13 @@ def first_success(rows: Sequence[dict[str, str]], budget: int) -> int | None:
 
 def success_trajectories(run_dir: Path, rows: Sequence[dict[str, str]]) -> list[np.ndarray]:
     """(steps, 2) positions of every successful attempt of a run, in attempt order."""
-    from evofql.plots.training import read_trajectory
-
-    return [read_trajectory(Path(run_dir) / "trajectories" / f"attempt-{int(r['attempt']):04d}.csv")
-            for r in rows if r["outcome"] == "success"]
+    run = RunDir(run_dir)
+    return [run.trajectory_xy(int(r["attempt"])) for r in rows if r["outcome"] == "success"]
 
 
 def attempts_cell(runs: Sequence[tuple[Job, list[dict[str, str]]]]) -> CellStats:
     """Table III / V: attempts to the first success over the finished runs of a cell."""
-    firsts = [first_success(rows, job.attempts) for job, rows in runs]
+    firsts = [first_success(rows, job.num_attempts) for job, rows in runs]
     hits = tuple(float(f) for f in firsts if f is not None)
     return CellStats(hits, len(runs), len(hits))
 
@@ -146,7 +144,7 @@ def solutions_cells(runs: Sequence[tuple[Job, list[dict[str, str]]]]
     """Table IV: (solutions, distinct solutions) per run within the budget."""
     solutions, distinct = [], []
     for job, rows in runs:
-        within = rows[:job.attempts]
+        within = rows[:job.num_attempts]
         solutions.append(float(sum(r["outcome"] == "success" for r in within)))
         distinct.append(float(count_distinct(success_trajectories(Path(job.run_dir), within))))
     succeeded = sum(s > 0 for s in solutions)
@@ -183,14 +181,14 @@ class Table:
 
 def _finished_runs(jobs: dict[str, Job], keys: Sequence[str]
                    ) -> list[tuple[Job, list[dict[str, str]]]]:
-    return [(jobs[k], read_attempts(Path(jobs[k].run_dir))) for k in keys
+    return [(jobs[k], RunDir(jobs[k].run_dir).read_attempts()) for k in keys
             if k in jobs and is_finished(jobs[k])]
 
 
 def build_tables(settings: PlanSettings, jobs: Sequence[Job]) -> list[Table]:
     """Every table of ``settings``, one per preset, from the finished runs of ``jobs``."""
     by_key = {job.key: job for job in jobs}
-    seeds = range(settings.seeds)
+    seeds = range(settings.num_seeds)
     tables = []
     for preset in settings.presets:
         def keys(group: str, reward: str, evolution: bool, preset: str = preset) -> list[str]:

@@ -45,19 +45,19 @@ def run_training_job(config: dict[str, Any], run_dir: str) -> dict[str, Any]:
     try:
         from evofql.training.config import TrainConfig
         from evofql.training.run import TrainingRun
+        from evofql.training.run_dir import RunDir
 
         train_config = TrainConfig.from_dict(config)
         out.mkdir(parents=True, exist_ok=True)
         (out / ERROR_FILE).unlink(missing_ok=True)
-        resume = (out / "checkpoint.json").exists()
-        if not resume and (out / "config.json").exists():
-            (out / "config.json").unlink()
-            shutil.rmtree(out / "trajectories", ignore_errors=True)
-        training = TrainingRun(train_config, out, resume=resume)
-        before = training.next_attempt
+        if not RunDir(out).has_checkpoint() and RunDir(out).holds_run():
+            RunDir(out).file(RunDir.CONFIG).unlink()  # stopped before its first attempt ended
+            shutil.rmtree(out / RunDir.TRAJECTORIES, ignore_errors=True)
+        training = TrainingRun(train_config, out, resume=RunDir(out).has_checkpoint())
+        before = training.num_attempts_done
         summary = training.run()
         return {"status": "done", "run_dir": run_dir, "seconds": time.perf_counter() - start,
-                "attempts_done": summary.attempts - before}
+                "attempts_done": summary.num_attempts - before}
     except Exception as error:  # a failed job is reported, the others go on
         out.mkdir(parents=True, exist_ok=True)
         (out / ERROR_FILE).write_text(traceback.format_exc())

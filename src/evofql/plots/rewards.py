@@ -14,14 +14,13 @@ so no global matplotlib state is touched.
 
 from __future__ import annotations
 
-from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from evofql.rewards import R1Settings, r1
+from evofql.rewards import COLLISION_DISTANCE_M, R1Settings, r1
 from evofql.robot import NO_DETECTION, SONAR_RANGE_M, WHEEL_RADIUS_M, DriveSettings
 
 _DRIVE = DriveSettings()
@@ -38,7 +37,8 @@ FIXED_D_MAX_M = SONAR_RANGE_M
 def _r1(
     settings: R1Settings, d_min: float, pd_min: float, d_max: float, dt: float, pdt: float
 ) -> float:
-    return r1(d_min, pd_min, d_max, dt, pdt, **asdict(settings))
+    return r1(d_min, pd_min, d_max, dt, pdt, alpha=settings.reward_unit,
+              d_max_cap=settings.d_max_cap, progress_gain=settings.progress_gain)
 
 
 def _save(figure: Figure, path: Path) -> Path:
@@ -52,7 +52,7 @@ def plot_condition2(settings: R1Settings, path: Path) -> Path:
     dt = FIXED_TARGET_DISTANCE_M
     progress = np.linspace(-2 * STEP_PROGRESS_M, 2 * STEP_PROGRESS_M, 81)
     # d_min = pd_min = 0.6 m: condition 2 (d_min >= pd_min), clear of d_l.
-    rewards = [_r1(settings, 0.6, 0.6, 1.0, dt, dt + p) / settings.alpha for p in progress]
+    rewards = [_r1(settings, 0.6, 0.6, 1.0, dt, dt + p) / settings.reward_unit for p in progress]
     figure = Figure(figsize=(6.0, 4.0), layout="constrained")
     axes = figure.add_subplot()
     axes.plot(progress * 100, rewards, color="tab:green")
@@ -81,9 +81,9 @@ def plot_condition3(settings: R1Settings, path: Path) -> Path:
 
     d_min = FIXED_D_MIN_M
     d_max = np.linspace(d_min, SONAR_RANGE_M, 60)
-    rewards = [_r1(settings, d_min, d_min + 0.01, m, dt, pdt) / settings.alpha for m in d_max]
+    rewards = [_r1(settings, d_min, d_min + 0.01, m, dt, pdt) / settings.reward_unit for m in d_max]
     red.plot(d_max, rewards, color="tab:red")
-    nothing = _r1(settings, d_min, d_min + 0.01, NO_DETECTION, dt, pdt) / settings.alpha
+    nothing = _r1(settings, d_min, d_min + 0.01, NO_DETECTION, dt, pdt) / settings.reward_unit
     capped = "" if settings.d_max_cap is None else f", capped at {settings.d_max_cap:g} m"
     red.text(
         0.03,
@@ -98,9 +98,10 @@ def plot_condition3(settings: R1Settings, path: Path) -> Path:
     red.grid(alpha=0.3)
 
     d_max_fixed = FIXED_D_MAX_M
-    d_min_values = np.linspace(settings.d_l + 0.01, d_max_fixed, 80)
+    d_min_values = np.linspace(COLLISION_DISTANCE_M + 0.01, d_max_fixed, 80)
     rewards = [
-        _r1(settings, m, m + 0.01, d_max_fixed, dt, pdt) / settings.alpha for m in d_min_values
+        _r1(settings, m, m + 0.01, d_max_fixed, dt, pdt) / settings.reward_unit
+        for m in d_min_values
     ]
     blue.plot(d_min_values, rewards, color="tab:blue")
     blue.set_xlabel("d_min (m)")

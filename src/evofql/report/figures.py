@@ -14,10 +14,11 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from evofql.experiments.failure_modes import FailureExample
-from evofql.experiments.jobs import MODELS, Job, is_finished, read_attempts, run_key
+from evofql.experiments.jobs import MODELS, Job, is_finished, run_key
 from evofql.experiments.tables import SCENARIO_LABELS, model_label, success_trajectories
 from evofql.plots.scenario import draw_scenario
 from evofql.scenario import load_scenario
+from evofql.training.run_dir import RunDir
 
 MODEL_COLOURS = {("r0", False): "#ff7f0e", ("r1", False): "#1f77b4", ("r0", True): "#d62728",
                  ("r1", True): "#2ca02c"}
@@ -47,7 +48,7 @@ def plot_learning_curves(jobs: dict[str, Job], preset: str, scenarios: Sequence[
         for reward, evolution in MODELS:
             runs = _finished(jobs, preset, scenario, reward, evolution, seeds)
             curves = [np.minimum.accumulate([float(r["min_target_distance_m"])
-                                             for r in read_attempts(Path(j.run_dir))])
+                                             for r in RunDir(j.run_dir).read_attempts()])
                       for j in runs]
             if not curves:
                 continue
@@ -81,7 +82,7 @@ def plot_successes(jobs: dict[str, Job], preset: str, scenarios: Sequence[str], 
         for reward, evolution in MODELS:
             for job in _finished(jobs, preset, scenario, reward, evolution, seeds):
                 for xy in success_trajectories(Path(job.run_dir),
-                                               read_attempts(Path(job.run_dir))):
+                                               RunDir(job.run_dir).read_attempts()):
                     if drawn >= MAX_TRAJECTORIES:
                         break
                     ax.plot(xy[:, 0], xy[:, 1], lw=1.2, color=MODEL_COLOURS[(reward, evolution)])

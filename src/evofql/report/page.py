@@ -71,9 +71,9 @@ def write_report(out_dir: Path) -> Path:
     finished = [j for j in jobs if is_finished(j)]
     failed = [j for j in jobs if (Path(j.run_dir) / ERROR_FILE).exists()]
     body = [f"<h1>evofql: Tables III–V reproduced</h1><p>{len(finished)} of {len(jobs)} runs "
-            f"finished; {len(failed)} failed. Seeds: {settings.seeds}; budget "
-            f"{settings.budget} attempts (Tables III–IV share these runs), "
-            f"{settings.transfer_budget} for Table V; time limit per attempt: "
+            f"finished; {len(failed)} failed. Seeds: {settings.num_seeds}; budget "
+            f"{settings.num_attempts} attempts (Tables III–IV share these runs), "
+            f"{settings.num_transfer_attempts} for Table V; time limit per attempt: "
             f"{settings.time_limit_s or 'the scenario’s'} s.</p>",
             f"<p>{html.escape(CELL_LEGEND)}</p>", "<h2>Tables</h2>"]
     body += [table_html(t) for t in tables]
@@ -90,13 +90,13 @@ def write_report(out_dir: Path) -> Path:
         body.append("</ul>")
     body.append("<h2>Learning curves</h2>")
     for preset in settings.presets:
-        path = figures.plot_learning_curves(by_key, preset, settings.scenarios, settings.seeds,
+        path = figures.plot_learning_curves(by_key, preset, settings.scenarios, settings.num_seeds,
                                             report / f"learning-{preset}.png")
         body.append(_image(path, f"closest approach so far, median and 25–75 % band over "
                                  f"seeds, preset '{preset}'"))
     body.append("<h2>Successful attempts (Fig. 8)</h2>")
     for preset in settings.presets:
-        path = figures.plot_successes(by_key, preset, settings.scenarios, settings.seeds,
+        path = figures.plot_successes(by_key, preset, settings.scenarios, settings.num_seeds,
                                       report / f"successes-{preset}.png")
         body.append(_image(path, f"successful attempts, preset '{preset}'"))
     body.append("<h2>Failure modes (Fig. 9)</h2><p>Found by the heuristics of "

@@ -19,7 +19,7 @@ from typing import Any
 from evofql.control.fql import FQLSettings
 from evofql.evolution import EvolutionSettings
 from evofql.perception.pipeline import PerceptionSettings
-from evofql.rewards import R0Settings, R1Settings
+from evofql.rewards import COLLISION_DISTANCE_M, R0Settings, R1Settings
 from evofql.robot import CAMERA_FOV_DEG, DriveSettings
 
 PRESETS = ("paper", "tuned")
@@ -38,7 +38,7 @@ class TrainConfig:
     """"paper" or "tuned": which R1 settings the run started from (recorded, see module)."""
     seed: int = 0
     """Root seed; the controller and the evolution draw from streams spawned from it."""
-    attempts: int = 50
+    num_attempts: int = 50
     """Number of attempts (episodes) in the run."""
     init_qtable: str | None = None
     """Q-table file to start from (transfer, Table V); None: every q = initial_q."""
@@ -48,6 +48,9 @@ class TrainConfig:
     """Simulated seconds before an attempt is truncated; None: the scenario's own."""
     camera_fov_deg: float = CAMERA_FOV_DEG
     """Field of view of the camera (the paper's 60°; Section V proposes a wider one)."""
+    collision_distance_m: float = COLLISION_DISTANCE_M
+    """d_l of Table II: a central sonar at or below it is a collision. The one owner of d_l:
+    the env's collision test, R1's condition 1 and the failure modes all read it here."""
     safety_distance_m: float | None = None
     """Section V's hybrid extension: when a central sonar reads below this distance, the
     robot runs the escape routine (a4) instead of the controller's action, and the
@@ -64,8 +67,11 @@ class TrainConfig:
             raise ValueError(f"reward must be one of {', '.join(REWARDS)}, got {self.reward!r}")
         if self.preset not in PRESETS:
             raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {self.preset!r}")
-        if self.attempts < 1:
-            raise ValueError(f"attempts must be >= 1, got {self.attempts}")
+        if self.num_attempts < 1:
+            raise ValueError(f"num_attempts must be >= 1, got {self.num_attempts}")
+        if not self.collision_distance_m >= 0:
+            raise ValueError(
+                f"collision_distance_m must be >= 0, got {self.collision_distance_m}")
 
     def reward_settings(self) -> R0Settings | R1Settings:
         return self.r1 if self.reward == "r1" else self.r0

@@ -38,7 +38,10 @@ from evofql.robot import ACTION_NAMES
 QTABLE_FORMAT = "evofql-qtable"
 CHECKPOINT_FORMAT = "evofql-checkpoint"
 FORMAT_VERSION = 1
-CHECKPOINT_PARTS = ("config", "next_attempt", "controller", "evolution", "rng", "rows")
+"""Version of the Q-table format."""
+CHECKPOINT_VERSION = 2
+"""Version of the checkpoint format (2: attempts counted by their rows, ``num_*`` names)."""
+CHECKPOINT_PARTS = ("config", "controller", "evolution", "rng", "rows")
 
 
 class CheckpointError(ValueError):
@@ -102,7 +105,7 @@ def save_qtable(path: Path, q: np.ndarray) -> None:
 
 def load_qtable(path: Path, *, num_rules: int, num_actions: int) -> np.ndarray:
     """Read a Q-table file, checking that it fits ``num_rules`` × ``num_actions``."""
-    document = _read_json(Path(path), "Q-table")
+    document = read_json(Path(path), "Q-table")
     if document.get("format") != QTABLE_FORMAT:
         raise CheckpointError(f"{path}: not an evofql Q-table (format is "
                               f"{document.get('format')!r}, expected {QTABLE_FORMAT!r})")
@@ -120,26 +123,27 @@ def load_qtable(path: Path, *, num_rules: int, num_actions: int) -> np.ndarray:
 
 
 def save_checkpoint(path: Path, state: dict[str, Any]) -> None:
-    document = {"format": CHECKPOINT_FORMAT, "version": FORMAT_VERSION, **state}
+    document = {"format": CHECKPOINT_FORMAT, "version": CHECKPOINT_VERSION, **state}
     write_atomic(path, json.dumps(document))
 
 
 def load_checkpoint(path: Path) -> dict[str, Any]:
     """Read and check a checkpoint; raise :class:`CheckpointError` if it cannot be used."""
-    document = _read_json(Path(path), "checkpoint")
+    document = read_json(Path(path), "checkpoint")
     if document.get("format") != CHECKPOINT_FORMAT:
         raise CheckpointError(f"{path}: not an evofql checkpoint (format is "
                               f"{document.get('format')!r}, expected {CHECKPOINT_FORMAT!r})")
-    if document.get("version") != FORMAT_VERSION:
+    if document.get("version") != CHECKPOINT_VERSION:
         raise CheckpointError(f"{path}: checkpoint version {document.get('version')!r}, this "
-                              f"evofql reads version {FORMAT_VERSION}")
+                              f"evofql reads version {CHECKPOINT_VERSION}")
     missing = [part for part in CHECKPOINT_PARTS if part not in document]
     if missing:
         raise CheckpointError(f"{path}: damaged checkpoint, missing {', '.join(missing)}")
     return document
 
 
-def _read_json(path: Path, what: str) -> dict[str, Any]:
+def read_json(path: Path, what: str) -> dict[str, Any]:
+    """The JSON object in ``path``; :class:`CheckpointError` naming the file if it is not one."""
     try:
         document = json.loads(path.read_text())
     except FileNotFoundError:

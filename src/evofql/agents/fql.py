@@ -1,0 +1,95 @@
+"""The paper's navigator as a policy: flow perception and the fuzzy Q-learning controller.
+
+Each step (Fig. 2): the camera frame → optical flow → region densities (eq. 3) → rule
+strengths φ (Table I) → each rule's ε-greedy action and their φ-weighted vote → the action;
+after the environment step, the new frame is perceived and the TD update of eqs. (4)–(6)
+uses the reward and the new φ. With Section V's sonar safety routine, a central sonar below
+``safety_distance_m`` makes the agent run the escape action a4 instead, and that step is
+neither chosen nor learned by the controller.
+
+In ``greedy`` mode (evaluation) every rule takes its best action (ε = 0, ties broken at
+random) and nothing is learned.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from evofql import robot
+from evofql.control.fql import FQLController, FQLSettings, select_action
+from evofql.perception.pipeline import FlowPerception, PerceptionOutput, PerceptionSettings
+from evofql.rollout import Transition
+
+SAFETY_ACTION = 3
+"""a4, back then turn right: the escape routine of the sonar safety extension."""
+
+
+class FQLAgent:
+    """Perception plus FQL controller behind :class:`evofql.rollout.Policy`.
+
+    Parameters
+    ----------
+    perception : PerceptionSettings
+    fql : FQLSettings
+    rng : numpy.random.Generator
+        Exploration and tie-break draws; checkpoint its ``bit_generator.state`` beside
+        :meth:`state_dict` to resume bit for bit.
+    q : ndarray, shape (num_rules, num_actions), optional
+        Starting table; default all ``fql.initial_q``.
+    safety_distance_m : float or None
+        Section V's hybrid extension (None: off, as in the paper).
+    greedy : bool
+        ε = 0 and no learning (evaluation of a frozen table).
+    """
+
+    def __init__(self, *, perception: PerceptionSettings | None = None,
+                 fql: FQLSettings | None = None, rng: np.random.Generator,
+                 q: np.ndarray | None = None, safety_distance_m: float | None = None,
+                 greedy: bool = False):
+        self.perception = FlowPerception(perception)
+        self.controller = FQLController(self.perception.num_rules, robot.NUM_ACTIONS,
+                                        settings=fql or FQLSettings(), rng=rng, q=q)
+        self.safety_distance_m = safety_distance_m
+        self.greedy = greedy
+        self.seen: PerceptionOutput | None = None
+        """The perception of the latest observation."""
+        self._details: dict[str, Any] = {}
+
+    @property
+    def q(self) -> np.ndarray:
+        """A copy of the live Q-table."""
+        return self.controller.q
+
+    def reset(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> None:
+        self.controller.end_attempt()
+        self.perception.reset()
+        self.seen = self.perception(observation["image"])
+
+    def _too_close(self, observation: dict[str, np.ndarray]) -> bool:
+        if self.safety_distance_m is None:
+            return False
+        return bool(observation["sonar"][list(robot.CENTRAL_SONARS)].min()
+                    < self.safety_distance_m)
+
+    def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+        phi = self.seen.strengths
+        too_close = self._too_close(observation)
+        self._details = {"top_rule": int(np.argmax(phi)) + 1, "safety": int(too_close)}
+        if too_close:
+            return SAFETY_ACTION
+        if self.greedy:
+            action, _ = select_action(self.controller.q, phi, exploration=0.0,
+                                      rng=self.controller.rng)
+            return int(action)
+        return self.controller.act(phi)
+
+    def observe(self, transition: Transition) -> None:
+        self.seen = self.perception(transition.observation["image"])
+        if self.controller.awaiting_reward:
+            self.controller.learn(transition.reward, self.seen.strengths,
+                                  terminal=transition.terminated)
+
+    def step_details(self) -> dict[str, Any]:
+        return {**self._details, "densities": self.seen.densities}

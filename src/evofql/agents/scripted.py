@@ -1,0 +1,51 @@
+"""A policy that plays a fixed sequence of actions and perceives every frame.
+
+For ``view-flow``, the report's flow figure and recorded drives: the robot's motion is
+chosen in advance, and the perception is the FQL agent's, so :attr:`ScriptedAgent.seen`
+is what the controller would have seen.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from evofql.perception.pipeline import FlowPerception, PerceptionOutput, PerceptionSettings
+from evofql.rollout import Transition
+
+
+class ScriptedAgent:
+    """Plays ``actions`` in order (then repeats the last one), perceiving each frame.
+
+    Parameters
+    ----------
+    actions : sequence of int
+        0 = a1 … 3 = a4.
+    perception : PerceptionSettings, optional
+    """
+
+    def __init__(self, actions: Sequence[int], *, perception: PerceptionSettings | None = None):
+        if not actions:
+            raise ValueError("a scripted drive needs at least one action")
+        self.actions = [int(a) for a in actions]
+        self.perception = FlowPerception(perception)
+        self.seen: PerceptionOutput | None = None
+        self._next = 0
+
+    def reset(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> None:
+        self.perception.reset()
+        self.seen = self.perception(observation["image"])
+        self._next = 0
+
+    def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+        action = self.actions[min(self._next, len(self.actions) - 1)]
+        self._next += 1
+        return action
+
+    def observe(self, transition: Transition) -> None:
+        self.seen = self.perception(transition.observation["image"])
+
+    def step_details(self) -> dict[str, Any]:
+        return {"densities": self.seen.densities}

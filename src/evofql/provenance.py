@@ -1,0 +1,53 @@
+"""Where a result came from: the package, its commit, and the libraries that compute it.
+
+Recorded in every run's ``config.json`` and every reproduction's ``plan.json`` and shown by
+``evofql report``. Runs are bit-for-bit reproducible only between equal versions of these:
+MuJoCo's physics and rendering, NumPy's random streams and numba's compiled kernels may
+change results from one version to the next.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import platform
+import subprocess
+from pathlib import Path
+from typing import Any
+
+LIBRARIES = ("mujoco", "numpy", "numba", "gymnasium")
+"""Libraries whose versions can change a run's numbers."""
+
+
+def package_version() -> str:
+    """The installed evofql's version (one source: ``pyproject.toml``)."""
+    try:
+        return importlib.metadata.version("evofql")
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def git_commit() -> str | None:
+    """The commit of the checkout evofql is imported from, if it is one (None otherwise);
+    ``-dirty`` is appended when tracked files differ from it."""
+    source = Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(["git", "-C", str(source), "rev-parse", "HEAD"],
+                                capture_output=True, text=True, timeout=10, check=True)
+        status = subprocess.run(["git", "-C", str(source), "status", "--porcelain",
+                                 "--untracked-files=no"],
+                                capture_output=True, text=True, timeout=10, check=True)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return commit.stdout.strip() + ("-dirty" if status.stdout.strip() else "")
+
+
+def provenance() -> dict[str, Any]:
+    """The package version, git commit and library versions, as a JSON-safe dict."""
+    versions = {}
+    for name in LIBRARIES:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = None
+    return {"evofql": package_version(), "git_commit": git_commit(),
+            "python": platform.python_version(), **versions}

@@ -1,0 +1,188 @@
+"""The run directory: the one place that knows where a training run's files are and how they
+are read and written.
+
+Layout (every file written atomically, :func:`evofql.training.files.write_atomic`)::
+
+    config.json          every setting (TrainConfig.to_dict), plus "provenance"
+    attempts.csv         one row per attempt (ATTEMPT_FIELDS)
+    evolution.csv        one row per child bred (EVOLUTION_FIELDS)
+    trajectories/attempt-NNNN.csv   every step of attempt NNNN (STEP_FIELDS)
+    qtable.json          the Q-table after the last attempt
+    checkpoint.json      the state to resume from, written after each attempt's other files
+    summary.json         what the run achieved, when it is finished
+    finished.json        written last, atomically: the run is finished
+
+A run counts as finished only when ``finished.json`` exists (and, for a planned job, its
+``config.json`` holds the job's settings): a run killed while writing its last attempt has
+no marker and is resumed, never counted.
+
+Attempts are numbered from 1 (``attempt`` columns, file names, ``bred_after_attempt``).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from evofql.training import files
+
+ATTEMPT_FIELDS = (
+    "attempt", "outcome", "num_steps", "sim_time_s", "path_length_m", "min_target_distance_m",
+    "final_target_distance_m", "reward_sum", "evolved", "num_safety_steps",
+)
+"""Columns of ``attempts.csv``; ``evolved`` is 1 when the attempt started from a bred child;
+``num_safety_steps`` counts the steps the sonar safety routine took over (0 when it is off)."""
+STEP_FIELDS = (
+    "step", "sim_time_s", "x", "y", "yaw", "action", "reward", "d_min_central_m",
+    "target_distance_m", "densities", "top_rule", "safety",
+)
+"""Columns of a trajectory file; ``action`` is 1-based (a1–a4); ``densities`` are eq. (3)'s,
+left to right, joined by spaces; ``top_rule`` is the rule with the largest φ (1-based,
+Table I) when the action was chosen; ``safety`` is 1 where the sonar safety routine chose
+the action instead. A policy without perception leaves ``densities`` and ``top_rule`` empty."""
+EVOLUTION_FIELDS = ("bred_after_attempt", "parent_attempts", "parent_scores_m")
+"""Columns of ``evolution.csv``: the attempt after which a child was bred, its parents'
+attempt numbers and scores (closest approaches, m), space-separated."""
+PROVENANCE_KEY = "provenance"
+"""The key of ``config.json`` that holds :func:`evofql.provenance.provenance`."""
+
+
+class RunDir:
+    """A training run's directory.
+
+    Parameters
+    ----------
+    path : Path
+        The directory (need not exist yet).
+    """
+
+    CONFIG = "config.json"
+    ATTEMPTS = "attempts.csv"
+    EVOLUTION = "evolution.csv"
+    TRAJECTORIES = "trajectories"
+    QTABLE = "qtable.json"
+    CHECKPOINT = "checkpoint.json"
+    SUMMARY = "summary.json"
+    FINISHED = "finished.json"
+
+    def __init__(self, path: Path | str):
+        self.path = Path(path)
+
+    def __repr__(self) -> str:
+        return f"RunDir({str(self.path)!r})"
+
+    def file(self, name: str) -> Path:
+        """The path of one of the run's files (a class constant such as ``RunDir.CONFIG``)."""
+        return self.path / name
+
+    def trajectory_file(self, attempt: int) -> Path:
+        return self.path / self.TRAJECTORIES / f"attempt-{attempt:04d}.csv"
+
+    # --- settings ---------------------------------------------------------------------------
+
+    def holds_run(self) -> bool:
+        """Whether a run was started here (a config or a checkpoint exists)."""
+        return self.file(self.CONFIG).exists() or self.file(self.CHECKPOINT).exists()
+
+    def write_config(self, settings: dict[str, Any], provenance: dict[str, Any]) -> None:
+        document = {**settings, PROVENANCE_KEY: provenance}
+        files.write_atomic(self.file(self.CONFIG),
+                           json.dumps(document, indent=2, sort_keys=True) + "\n")
+
+    def _config_document(self) -> dict[str, Any] | None:
+        path = self.file(self.CONFIG)
+        if not path.exists():
+            return None
+        return files.read_json(path, "run config")
+
+    def read_settings(self) -> dict[str, Any] | None:
+        """The run's settings (``TrainConfig.to_dict()``), None if there is no config."""
+        document = self._config_document()
+        if document is None:
+            return None
+        return {k: v for k, v in document.items() if k != PROVENANCE_KEY}
+
+    def read_provenance(self) -> dict[str, Any] | None:
+        document = self._config_document()
+        return None if document is None else document.get(PROVENANCE_KEY)
+
+    # --- per attempt ------------------------------------------------------------------------
+
+    def write_trajectory(self, attempt: int, steps: Sequence[dict[str, Any]]) -> None:
+        files.write_atomic(self.trajectory_file(attempt), files.csv_text(STEP_FIELDS, steps))
+
+    def read_trajectory(self, attempt: int) -> list[dict[str, str]]:
+        return files.read_csv(self.trajectory_file(attempt))
+
+    def trajectory_xy(self, attempt: int) -> np.ndarray:
+        """(steps, 2) positions of one attempt."""
+        rows = self.read_trajectory(attempt)
+        return np.array([[float(r["x"]), float(r["y"])] for r in rows]).reshape(-1, 2)
+
+    def write_attempts(self, rows: Sequence[dict[str, Any]]) -> None:
+        files.write_atomic(self.file(self.ATTEMPTS), files.csv_text(ATTEMPT_FIELDS, rows))
+
+    def read_attempts(self) -> list[dict[str, str]]:
+        """Rows of ``attempts.csv``; empty when the run has not written one yet."""
+        path = self.file(self.ATTEMPTS)
+        return files.read_csv(path) if path.exists() else []
+
+    def write_evolution(self, rows: Sequence[dict[str, Any]]) -> None:
+        files.write_atomic(self.file(self.EVOLUTION), files.csv_text(EVOLUTION_FIELDS, rows))
+
+    def read_evolution(self) -> list[dict[str, str]]:
+        path = self.file(self.EVOLUTION)
+        return files.read_csv(path) if path.exists() else []
+
+    def save_qtable(self, q: np.ndarray) -> None:
+        files.save_qtable(self.file(self.QTABLE), q)
+
+    def load_qtable(self, *, num_rules: int, num_actions: int) -> np.ndarray:
+        return files.load_qtable(self.file(self.QTABLE), num_rules=num_rules,
+                                 num_actions=num_actions)
+
+    def save_checkpoint(self, state: dict[str, Any]) -> None:
+        files.save_checkpoint(self.file(self.CHECKPOINT), state)
+
+    def has_checkpoint(self) -> bool:
+        return self.file(self.CHECKPOINT).exists()
+
+    def load_checkpoint(self) -> dict[str, Any]:
+        return files.load_checkpoint(self.file(self.CHECKPOINT))
+
+    # --- the end ----------------------------------------------------------------------------
+
+    def finish(self, summary: dict[str, Any]) -> None:
+        """Write ``summary.json``, then the marker that makes the run finished."""
+        files.write_atomic(self.file(self.SUMMARY),
+                           json.dumps(_json_safe(summary), indent=1) + "\n")
+        files.write_atomic(self.file(self.FINISHED), json.dumps(
+            {"num_attempts": int(summary["num_attempts"])}) + "\n")
+
+    def read_summary(self) -> dict[str, Any] | None:
+        path = self.file(self.SUMMARY)
+        return files.read_json(path, "run summary") if path.exists() else None
+
+    def is_finished(self, settings: dict[str, Any] | None = None) -> bool:
+        """Whether the run here is finished (its marker exists) and, if ``settings`` are
+        given, was run with exactly those settings."""
+        if not self.file(self.FINISHED).exists():
+            return False
+        if settings is None:
+            return True
+        return self.read_settings() == json.loads(json.dumps(settings))
+
+    def clear_finished(self) -> None:
+        """Remove the marker (before a finished run's files change again)."""
+        self.file(self.FINISHED).unlink(missing_ok=True)
+
+
+def _json_safe(document: dict[str, Any]) -> dict[str, Any]:
+    """Infinities (a run that never came near) as None, the rest unchanged."""
+    return {k: None if isinstance(v, float) and not math.isfinite(v) else v
+            for k, v in document.items()}
