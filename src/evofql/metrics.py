@@ -50,9 +50,7 @@ def shortest_path_length(scenario: Scenario, *, clearance_m: float = CLEARANCE_M
     """ℓ: metres from the start to the goal region around the walls; inf if none."""
     blocked, (x0, y0) = occupancy(scenario, clearance_m=clearance_m, grid_m=grid_m)
     target = scenario.target
-    initial = scenario.start.distance_to(target.position)
-    reach = target.radius if scenario.success_rule == "disc" else (
-        scenario.success_fraction * initial)
+    reach = scenario.goal_radius_m()
     start = (round((scenario.start.x - x0) / grid_m), round((scenario.start.y - y0) / grid_m))
     blocked[start] = False
     nx, ny = blocked.shape
