@@ -163,11 +163,13 @@ class Scenario:
                             f"{MAX_START_DRAWS} draws (xy_m={self.jitter.xy_m:g}, "
                             f"yaw_deg={self.jitter.yaw_deg:g})")
 
-    def body_clear_of_walls(self, pose: Pose) -> bool:
-        """Whether the robot's body box (``robot.BODY_SIZE_M``) at ``pose`` overlaps no wall."""
+    def body_clear_of_walls(self, pose: Pose, *, margin_m: float = 0.0) -> bool:
+        """Whether the robot's body box (``robot.BODY_SIZE_M``) at ``pose``, grown by
+        ``margin_m`` on every side, overlaps no wall."""
         body = Wall(center=(pose.x + BODY_CENTER_X_M * math.cos(pose.yaw),
                             pose.y + BODY_CENTER_X_M * math.sin(pose.yaw)),
-                    length=BODY_SIZE_M[0], thickness=BODY_SIZE_M[1], yaw=pose.yaw,
+                    length=BODY_SIZE_M[0] + 2 * margin_m,
+                    thickness=BODY_SIZE_M[1] + 2 * margin_m, yaw=pose.yaw,
                     height=BODY_SIZE_M[2], texture="flat")
         return not any(_boxes_overlap(body, wall) for wall in self.walls)
 

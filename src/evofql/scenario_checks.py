@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -52,6 +52,24 @@ class ReachRule:
 
 
 @dataclass(frozen=True)
+class GreedyDescentMap:
+    """Where a greedy descent of the straight-line distance to the target succeeds."""
+
+    free: np.ndarray
+    """bool, shape (nx, ny): cells reachable from the start (robot centre clear of walls)."""
+    reaches_goal: np.ndarray
+    """bool, shape (nx, ny): free cells whose descent ends in the goal region."""
+    origin: tuple[float, float]
+    """World position (x, y) of cell (0, 0)."""
+    grid_m: float
+
+    @property
+    def share(self) -> float:
+        """Share (0–1) of the free cells whose descent reaches the goal."""
+        return float(self.reaches_goal[self.free].mean())
+
+
+@dataclass(frozen=True)
 class ReachReport:
     """The two figures of a scenario, and the rule they are judged by."""
 
@@ -59,9 +77,13 @@ class ReachReport:
     shortest_path_m: float
     """ℓ: metres from the start to the goal region around the walls (inf if none)."""
     time_limit_s: float
-    greedy_share: float
-    """Share (0–1) of the reachable free space whose greedy descent reaches the goal."""
+    descent: GreedyDescentMap = field(repr=False, compare=False)
     rule: ReachRule
+
+    @property
+    def greedy_share(self) -> float:
+        """Share (0–1) of the reachable free space whose greedy descent reaches the goal."""
+        return self.descent.share
 
     @property
     def drive_time_s(self) -> float:
@@ -164,11 +186,11 @@ def greedy_descent_ends(distance: np.ndarray, free: np.ndarray, goal: np.ndarray
         step = jumped
 
 
-def greedy_descent_share(scenario: Scenario, *, clearance_m: float = CLEARANCE_M,
-                         grid_m: float = GRID_M) -> float:
-    """Share of the free space reachable from the start whose greedy descent of the
-    straight-line distance to the target ends inside the goal region (the target disc, or
-    the disc of the success fraction from the nominal start: ``Scenario.goal_radius_m``)."""
+def greedy_descent_map(scenario: Scenario, *, clearance_m: float = CLEARANCE_M,
+                       grid_m: float = GRID_M) -> GreedyDescentMap:
+    """Greedy descent from every cell reachable from the start, on the grid of walls
+    inflated by ``clearance_m``; the goal region is the target disc, or the disc of the
+    success fraction from the nominal start (``Scenario.goal_radius_m``)."""
     blocked, origin = occupancy(scenario, clearance_m=clearance_m, grid_m=grid_m)
     start = _start_cell(scenario, origin, grid_m)
     blocked[start] = False
@@ -178,14 +200,22 @@ def greedy_descent_share(scenario: Scenario, *, clearance_m: float = CLEARANCE_M
     distance = np.hypot(xs[:, None] - scenario.target.x, ys[None, :] - scenario.target.y)
     goal = distance <= scenario.goal_radius_m()
     ends = greedy_descent_ends(distance, free, goal)
-    return float(goal.ravel()[ends[free]].mean())
+    reaches = free & goal.ravel()[ends]
+    return GreedyDescentMap(free=free, reaches_goal=reaches, origin=origin, grid_m=grid_m)
+
+
+def greedy_descent_share(scenario: Scenario, *, clearance_m: float = CLEARANCE_M,
+                         grid_m: float = GRID_M) -> float:
+    """Share of the free space reachable from the start whose greedy descent of the
+    straight-line distance to the target reaches the goal (:func:`greedy_descent_map`)."""
+    return greedy_descent_map(scenario, clearance_m=clearance_m, grid_m=grid_m).share
 
 
 def check_reach(scenario: Scenario, rule: ReachRule | None = None) -> ReachReport:
     """Measure both figures of ``scenario`` against ``rule`` (the default rule if None)."""
     return ReachReport(scenario=scenario.source, shortest_path_m=shortest_path_length(scenario),
                        time_limit_s=scenario.time_limit_s,
-                       greedy_share=greedy_descent_share(scenario), rule=rule or ReachRule())
+                       descent=greedy_descent_map(scenario), rule=rule or ReachRule())
 
 
 def warn_if_out_of_reach(scenario: Scenario, rule: ReachRule | None = None) -> ReachReport:
@@ -196,15 +226,18 @@ def warn_if_out_of_reach(scenario: Scenario, rule: ReachRule | None = None) -> R
     return report
 
 
-def straight_run_m(scenario: Scenario, *, step_m: float = 0.02, limit_m: float = 20.0
-                   ) -> float:
-    """How far the robot drives straight ahead from the nominal start before its body
-    touches a wall (to ``step_m``; ``limit_m`` if it never does)."""
+def straight_run_m(scenario: Scenario, *, margin_m: float = 0.0, step_m: float = 0.02,
+                   limit_m: float = 20.0) -> float:
+    """How far the robot drives straight ahead from the nominal start before its body,
+    grown by ``margin_m`` on every side, touches a wall (to ``step_m``; ``limit_m`` if it
+    never does); a negative margin shrinks it. A run that lengthens by about ``|margin_m|``
+    when the body shrinks ends head-on against a wall; one that lengthens much more ended
+    where the end of a wall clipped the side of the robot."""
     start = scenario.start
     for k in range(math.ceil(limit_m / step_m) + 1):
         run = k * step_m
         pose = Pose(x=start.x + run * math.cos(start.yaw),
                            y=start.y + run * math.sin(start.yaw), yaw=start.yaw)
-        if not scenario.body_clear_of_walls(pose):
+        if not scenario.body_clear_of_walls(pose, margin_m=margin_m):
             return max(run - step_m, 0.0)
     return limit_m

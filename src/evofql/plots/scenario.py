@@ -1,4 +1,5 @@
-"""Top-down pictures of a scenario: walls, start, target, and the sonar rays at a pose."""
+"""Top-down pictures of a scenario: walls, start, target, the sonar rays at a pose, and where
+a greedy descent of the distance to the target gets stuck (:mod:`evofql.scenario_checks`)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from matplotlib.patches import Circle, Polygon
 from evofql import robot
 from evofql.robot import Pose
 from evofql.scenario import Scenario
+from evofql.scenario_checks import GreedyDescentMap
 
 WALL_COLOURS = {"noise": "#6b5f4b", "checker": "#46535e", "flat": "#b0b0b0"}
 
@@ -52,15 +54,35 @@ def draw_sonars(ax, pose: Pose, ranges: np.ndarray) -> None:
             ax.plot(*end, ".", ms=3, color="#ff7f0e" if central else "#1f77b4")
 
 
+def draw_greedy_descent(ax, descent: GreedyDescentMap) -> None:
+    """Shade the free space: light green where the greedy descent reaches the goal, light
+    red where it sticks at a wall."""
+    shade = np.full((*descent.free.shape, 4), 0.0)
+    shade[descent.reaches_goal] = (0.17, 0.63, 0.17, 0.12)
+    shade[descent.free & ~descent.reaches_goal] = (0.84, 0.15, 0.16, 0.18)
+    x0, y0, cell = descent.origin[0], descent.origin[1], descent.grid_m
+    nx, ny = descent.free.shape
+    ax.imshow(shade.transpose(1, 0, 2), origin="lower", interpolation="nearest",
+              extent=(x0 - cell / 2, x0 + (nx - 0.5) * cell, y0 - cell / 2,
+                      y0 + (ny - 0.5) * cell))
+
+
 def plot_scenario(scenario: Scenario, path: Path, *, pose: Pose | None = None,
-                  sonar_ranges: np.ndarray | None = None) -> Path:
-    """Write a top-down PNG of ``scenario``, with sonar rays when a pose and ranges are given."""
+                  sonar_ranges: np.ndarray | None = None,
+                  descent: GreedyDescentMap | None = None) -> Path:
+    """Write a top-down PNG of ``scenario``, with sonar rays when a pose and ranges are given
+    and the greedy-descent shading when ``descent`` is."""
     fig, ax = plt.subplots(figsize=(6, 6), dpi=120)
+    if descent is not None:
+        draw_greedy_descent(ax, descent)
     draw_scenario(ax, scenario)
     if pose is not None and sonar_ranges is not None:
         draw_sonars(ax, pose, sonar_ranges)
-    ax.set_title(f"{scenario.name}: walls, start (red), target (green), sonars "
-                 "(orange = central)", fontsize=9)
+    title = f"{scenario.name}: walls, start (red), target (green), sonars (orange = central)"
+    if descent is not None:
+        title += (f"\ngreedy descent reaches the goal from {descent.share:.0%} of the space "
+                  "(green); stuck at walls (red)")
+    ax.set_title(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
