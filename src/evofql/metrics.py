@@ -17,20 +17,27 @@ from collections.abc import Sequence
 import numpy as np
 
 from evofql.robot import BODY_SIZE_M
-from evofql.scenario import Scenario
+from evofql.scenario import Scenario, ScenarioError
 
 CLEARANCE_M = BODY_SIZE_M[1] / 2
 """How far the shortest path keeps from the walls: half the body's width, the least room
 the robot needs to pass."""
 GRID_M = 0.05
 """Cell size of the occupancy grid."""
+MAX_GRID_CELLS = 4_000_000
+"""Most cells an occupancy grid may have (100 m × 100 m at 5 cm)."""
 
 
 def occupancy(scenario: Scenario, *, clearance_m: float, grid_m: float
               ) -> tuple[np.ndarray, tuple[float, float]]:
     """A boolean grid, True where a point is within ``clearance_m`` of a wall, and the
-    world position of cell (0, 0)."""
+    world position of cell (0, 0); a :class:`ScenarioError` for a scenario too large to grid."""
     xmin, xmax, ymin, ymax = scenario.bounds(margin=0.5)
+    cells = math.ceil((xmax - xmin) / grid_m) * math.ceil((ymax - ymin) / grid_m)
+    if cells > MAX_GRID_CELLS:
+        raise ScenarioError(f"{scenario.source}: spans {xmax - xmin:.0f} m x {ymax - ymin:.0f} m, "
+                            f"too large for an occupancy grid of {grid_m:g} m cells "
+                            f"(at most {MAX_GRID_CELLS} cells)")
     xs = np.arange(xmin, xmax, grid_m)
     ys = np.arange(ymin, ymax, grid_m)
     px, py = np.meshgrid(xs, ys, indexing="ij")
