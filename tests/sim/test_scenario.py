@@ -2,9 +2,11 @@
 
 import math
 
+import numpy as np
 import pytest
 import yaml
 
+from evofql.robot import Pose
 from evofql.scenario import ScenarioError, load_scenario
 
 MINIMAL = {
@@ -103,3 +105,73 @@ def test_not_yaml_and_not_a_file(tmp_path):
         load_scenario(write(tmp_path, "start: [unclosed"))
     with pytest.raises(ScenarioError, match="Did you mean 's-curve'"):
         load_scenario("s_curve")
+
+
+JITTERED = dict(MINIMAL, start={"x": 0.0, "y": 0.0, "yaw_deg": 90,
+                                "jitter": {"xy_m": 0.2, "yaw_deg": 10}})
+
+
+def test_start_pose_without_rng_or_jitter_is_the_nominal_start(tmp_path):
+    jittered = load_scenario(write(tmp_path, JITTERED))
+    assert jittered.jitter.xy_m == 0.2 and jittered.jitter.yaw_deg == 10
+    assert jittered.start_pose() == jittered.start
+    still = load_scenario(write(tmp_path, MINIMAL, "still.yaml"))
+    assert still.jitter.xy_m == 0 and still.jitter.yaw_deg == 0
+    assert still.start_pose(np.random.default_rng(0)) == still.start
+
+
+def test_jittered_starts_are_uniform_over_the_disc_and_the_yaw_interval(tmp_path):
+    jittered = load_scenario(write(tmp_path, JITTERED))
+    poses = [jittered.start_pose(np.random.default_rng(seed)) for seed in range(2000)]
+    radii = np.array([math.hypot(p.x, p.y) for p in poses])
+    yaw_offsets = np.degrees([p.yaw for p in poses]) - 90
+    assert radii.max() <= 0.2 and yaw_offsets.min() >= -10 and yaw_offsets.max() <= 10
+    # Uniform in area: half the draws fall inside radius 0.2 / √2 (not inside 0.1, as a
+    # radius uniform in [0, 0.2] would give); the yaw offset has mean 0 and variance 10²/3.
+    assert np.mean(radii <= 0.2 / math.sqrt(2)) == pytest.approx(0.5, abs=0.04)
+    assert np.mean(yaw_offsets) == pytest.approx(0, abs=0.5)
+    assert np.var(yaw_offsets) == pytest.approx(100 / 3, rel=0.1)
+
+
+def test_jittered_start_is_the_same_for_the_same_seed(tmp_path):
+    jittered = load_scenario(write(tmp_path, JITTERED))
+    draws = [jittered.start_pose(np.random.default_rng(7)) for _ in range(2)]
+    assert draws[0] == draws[1] != jittered.start
+
+
+def test_jittered_start_is_never_inside_a_wall(tmp_path):
+    # A wall 0.3 m to the left of the start: the body (half width 0.19 m) overlaps it from
+    # part of the 0.3 m disc, so some draws must be redrawn.
+    data = dict(MINIMAL, start={"x": 0, "y": 0, "yaw_deg": 0,
+                                "jitter": {"xy_m": 0.3, "yaw_deg": 20}},
+                walls=[{"from": [-2, 0.45], "to": [2, 0.45]}])
+    near_wall = load_scenario(write(tmp_path, data))
+    rng = np.random.default_rng(0)
+    raw = [Pose(r * math.cos(t), r * math.sin(t), 0.0)
+           for r, t in zip(0.3 * np.sqrt(rng.random(500)), rng.uniform(0, 2 * math.pi, 500),
+                           strict=True)]
+    assert not all(near_wall.body_clear_of_walls(p) for p in raw)
+    poses = [near_wall.start_pose(np.random.default_rng(seed)) for seed in range(300)]
+    assert all(near_wall.body_clear_of_walls(p) for p in poses)
+    assert max(p.y for p in poses) < 0.4 - 0.19
+
+
+def test_a_start_with_no_room_fails_clearly(tmp_path):
+    data = dict(MINIMAL, start={"x": 0, "y": -1, "yaw_deg": 0, "jitter": {"xy_m": 0.05}})
+    boxed = load_scenario(write(tmp_path, data))
+    with pytest.raises(ScenarioError, match=r"mine.yaml: start.jitter: no start pose clear of "
+                                            r"the walls in 100 draws"):
+        boxed.start_pose(np.random.default_rng(0))
+
+
+@pytest.mark.parametrize(("jitter", "message"), [
+    ({"xy_m": -0.1}, r"start.jitter.xy_m: must be >= 0, got -0.1"),
+    ({"yaw_deg": 200}, r"start.jitter.yaw_deg: must be <= 180, got 200"),
+    ({"xy": 0.1}, r"start.jitter.xy: unknown key; did you mean 'xy_m'"),
+    ({"yaw_deg": "ten"}, r"start.jitter.yaw_deg: expected a number, got 'ten'"),
+    ([0.1, 10], r"start.jitter: expected a mapping, got list"),
+])
+def test_bad_jitter_names_the_key(tmp_path, jitter, message):
+    data = dict(MINIMAL, start={"x": 0, "y": 0, "jitter": jitter})
+    with pytest.raises(ScenarioError, match=message):
+        load_scenario(write(tmp_path, data))
