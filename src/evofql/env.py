@@ -40,8 +40,9 @@ class NavigationEnv(gym.Env):
     **Reward**: any :class:`evofql.rewards.RewardFunction` of one step; by default R1 of
     Table II as written (``"r1"``); ``"r0"`` or a callable may be given.
 
-    **Start**: the scenario's start pose, at rest; the start is deterministic, so a seed
-    only seeds :attr:`np_random` for wrappers and agents.
+    **Start**: the scenario's start pose, at rest; with the scenario's ``start.jitter``, a
+    pose drawn from :attr:`np_random` around it (:meth:`~evofql.scenario.Scenario.start_pose`),
+    so ``reset(seed=...)`` decides the start. Without jitter the start is deterministic.
 
     **Episode end**: *terminated* on a collision (a central sonar, indices 2–5, reads
     ≤ ``collision_distance_m``, or the body touches a wall) or on success (the scenario's
@@ -112,7 +113,10 @@ class NavigationEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
-        self.backend.reset(self.scenario)
+        jitter = self.scenario.jitter
+        start = (self.scenario.start_pose(self.np_random)
+                 if jitter.xy_m > 0 or jitter.yaw_deg > 0 else None)
+        self.backend.reset(self.scenario, start=start)
         self._initial_distance = self._distance()
         self._target_distance = self._initial_distance
         return self._observe(), self._info(collision=False, success=False)

@@ -8,7 +8,7 @@ import pytest
 from evofql import robot
 from evofql.robot import DriveSettings, WheelCommand
 from evofql.scenario import load_scenario, parse_scenario
-from evofql.sim.backend import Backend, apply_action
+from evofql.sim.backend import apply_action, physics_steps
 from evofql.sim.mujoco_backend import MujocoBackend
 
 
@@ -30,8 +30,20 @@ def open_floor():
     backend.close()
 
 
-def test_implements_the_backend_protocol(open_floor):
-    assert isinstance(open_floor, Backend)
+def test_reset_to_a_given_start_pose(open_floor):
+    open_floor.reset(start=robot.Pose(0.5, -0.25, math.radians(30)))
+    pose = open_floor.pose()
+    assert (pose.x, pose.y) == pytest.approx((0.5, -0.25), abs=1e-9)
+    assert pose.yaw == pytest.approx(math.radians(30), abs=1e-9)
+    assert open_floor.sim_time() == 0.0
+    open_floor.reset()
+    assert (open_floor.pose().x, open_floor.pose().y) == pytest.approx((0.0, 0.0), abs=1e-9)
+
+
+def test_a_command_that_is_not_a_whole_number_of_physics_steps_is_refused(open_floor):
+    with pytest.raises(ValueError, match="whole number"):
+        open_floor.drive(WheelCommand(1.0, 1.0, 0.0503))
+    assert physics_steps(0.1, 0.002) == 50
 
 
 def test_sonar_reads_a_wall_ahead_within_a_millimetre():

@@ -13,6 +13,7 @@ from evofql.rollout import Callback
 from evofql.training.config import TrainConfig, preset_config
 from evofql.training.files import CheckpointError, load_qtable, save_qtable
 from evofql.training.run import TrainingRun
+from evofql.training.run_dir import RunDir
 
 
 def tiny_config(**overrides):
@@ -181,3 +182,36 @@ def test_train_command_end_to_end(tmp_path, capsys):
     (out / "checkpoint.json").write_text("garbage")
     assert main([*argv, "--resume"]) == 2
     assert "damaged checkpoint" in capsys.readouterr().err
+
+
+def test_a_run_is_finished_only_once_its_marker_is_written(finished_run, tmp_path):
+    directory, _ = finished_run
+    run_dir = RunDir(directory)
+    assert run_dir.is_finished() and run_dir.is_finished(tiny_config().to_dict())
+    assert not run_dir.is_finished(tiny_config(seed=99).to_dict())
+
+    class StopAfterLast(Callback):
+        def on_attempt_end(self, result):
+            if result.attempt == 4:
+                raise Stop
+
+    with pytest.raises(Stop):  # every attempt's files written, the marker not yet
+        TrainingRun(tiny_config(), tmp_path).run([StopAfterLast()])
+    assert len(RunDir(tmp_path).read_attempts()) == 4 and not RunDir(tmp_path).is_finished()
+    TrainingRun(tiny_config(), tmp_path, resume=True).run()
+    assert RunDir(tmp_path).is_finished()
+
+
+def test_resume_without_a_checkpoint_starts_afresh_and_says_so(finished_run, tmp_path, capsys):
+    directory, _ = finished_run
+    TrainingRun(tiny_config(), tmp_path, resume=True).run()
+    assert "starting the run afresh" in capsys.readouterr().err
+    assert run_files(tmp_path) == run_files(directory)
+
+
+def test_config_records_provenance_and_resume_ignores_it(finished_run):
+    directory, _ = finished_run
+    document = json.loads((directory / "config.json").read_text())
+    provenance = document["provenance"]
+    assert provenance["evofql"] and provenance["mujoco"] and provenance["numpy"]
+    assert RunDir(directory).read_settings() == json.loads(json.dumps(tiny_config().to_dict()))

@@ -9,6 +9,6 @@ Any object with the methods of :class:`evofql.rollout.Policy` works too.
 """
 
 from evofql.agents.fql import FQLAgent
-from evofql.agents.scripted import ScriptedAgent
+from evofql.agents.scripted import ScriptedAgent, drive_and_perceive
 
-__all__ = ["FQLAgent", "ScriptedAgent"]
+__all__ = ["FQLAgent", "ScriptedAgent", "drive_and_perceive"]

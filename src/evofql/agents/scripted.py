@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from evofql.perception.pipeline import FlowPerception, PerceptionOutput, PerceptionSettings
-from evofql.rollout import Transition
+from evofql.rollout import Callback, Step, Transition, rollout
 
 
 class ScriptedAgent:
@@ -49,3 +49,28 @@ class ScriptedAgent:
 
     def step_details(self) -> dict[str, Any]:
         return {"densities": self.seen.densities}
+
+
+class _LastFrame(Callback):
+    def __init__(self, num_steps: int):
+        self.num_steps = num_steps
+        self.frame: np.ndarray | None = None
+
+    def on_attempt_start(self, attempt, observation, info) -> None:
+        self.frame = observation["image"]
+
+    def on_step(self, step: Step) -> bool:
+        self.frame = step.transition.observation["image"]
+        return step.index < self.num_steps
+
+
+def drive_and_perceive(env, actions: Sequence[int], *,
+                       perception: PerceptionSettings | None = None
+                       ) -> tuple[np.ndarray, PerceptionOutput]:
+    """Play ``actions`` from the start of ``env``'s scenario (one attempt of
+    :func:`evofql.rollout.rollout`, cut short if it ends first); return the last camera frame
+    and what the perception saw in it."""
+    agent = ScriptedAgent(actions, perception=perception)
+    last = _LastFrame(len(actions))
+    rollout(env, agent, num_attempts=1, callbacks=[last])
+    return last.frame, agent.seen

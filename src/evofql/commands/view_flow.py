@@ -27,28 +27,23 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    """Reset, run the action for ``--steps`` periods, perceive every frame, draw the last."""
-    from evofql.perception.pipeline import FlowPerception
+    """Run the action for ``--steps`` periods from the start, perceiving every frame (the
+    rollout loop with a scripted policy), and draw the last."""
+    from evofql.agents import drive_and_perceive
+    from evofql.env import NavigationEnv
+    from evofql.perception.pipeline import PerceptionSettings
     from evofql.plots.perception import plot_flow_overlay, plot_memberships
-    from evofql.robot import DriveSettings
-    from evofql.sim.backend import apply_action
 
     if args.steps < 1:
         raise ValueError(f"--steps must be >= 1, got {args.steps}")
     scenario = load_scenario(args.scenario)
     args.out.mkdir(parents=True, exist_ok=True)
-    perception = FlowPerception()
-    backend = backend_from_args(args, scenario)
+    env = NavigationEnv(scenario, backend=backend_from_args(args, scenario))
     try:
-        backend.reset()
-        perception(backend.camera_frame())
-        for _ in range(args.steps):
-            apply_action(backend, args.action, DriveSettings())
-            frame = backend.camera_frame()
-            seen = perception(frame)
+        frame, seen = drive_and_perceive(env, [args.action] * args.steps)
     finally:
-        backend.close()
-    s = perception.settings
+        env.close()
+    s = PerceptionSettings()
     flow_path = plot_flow_overlay(
         frame, seen.flow, seen.densities, args.out / f"{scenario.name}-flow.png"
     )

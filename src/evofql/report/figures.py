@@ -117,21 +117,13 @@ def plot_flow_field(path: Path, *, scenario: str = "curve", action: int = 1,
                     steps: int = 3) -> Path:
     """Fig. 1b: the flow the robot sees after ``steps`` periods of ``action`` (a2, left),
     rendered by the MuJoCo backend (as ``evofql view-flow``)."""
-    from evofql.perception.pipeline import FlowPerception
+    from evofql.agents import drive_and_perceive
+    from evofql.env import NavigationEnv
     from evofql.plots.perception import plot_flow_overlay
-    from evofql.robot import DriveSettings
-    from evofql.sim.backend import apply_action
-    from evofql.sim.factory import make_backend
 
-    perception = FlowPerception()
-    backend = make_backend("mujoco", load_scenario(scenario))
+    env = NavigationEnv(scenario)
     try:
-        backend.reset()
-        perception(backend.camera_frame())
-        for _ in range(steps):
-            apply_action(backend, action, DriveSettings())
-            frame = backend.camera_frame()
-            seen = perception(frame)
+        frame, seen = drive_and_perceive(env, [action] * steps)
     finally:
-        backend.close()
+        env.close()
     return plot_flow_overlay(frame, seen.flow, seen.densities, path)

@@ -25,9 +25,10 @@ class Backend(Protocol):
     scenario: Scenario
     """The scenario the robot is in now."""
 
-    def reset(self, scenario: Scenario | None = None) -> None:
-        """Put the robot at the start pose of ``scenario`` (default: the current one), at
-        rest, with simulated time at 0. A new scenario rebuilds the world."""
+    def reset(self, scenario: Scenario | None = None, *, start: Pose | None = None) -> None:
+        """Put the robot at the start pose of ``scenario`` (default: the current one), or at
+        ``start`` when given (a jittered start), at rest, with simulated time at 0. A new
+        scenario rebuilds the world."""
 
     def drive(self, command: WheelCommand) -> None:
         """Hold the wheel speeds of ``command`` for its duration of simulated time."""

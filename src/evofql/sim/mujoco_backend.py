@@ -68,11 +68,14 @@ class MujocoBackend:
         self._scene_option.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False
         self.reset()
 
-    def reset(self, scenario: Scenario | None = None) -> None:
+    def reset(self, scenario: Scenario | None = None, *, start: Pose | None = None) -> None:
         if scenario is not None and scenario != self.scenario:
             self._build(scenario)
-            return
         mujoco.mj_resetData(self.model, self.data)
+        if start is not None:
+            # The free joint's position and orientation; the height stays the model's.
+            self.data.qpos[0:2] = (start.x, start.y)
+            self.data.qpos[3:7] = (math.cos(start.yaw / 2), 0.0, 0.0, math.sin(start.yaw / 2))
         mujoco.mj_forward(self.model, self.data)
 
     def drive(self, command: WheelCommand) -> None:

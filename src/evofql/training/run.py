@@ -53,9 +53,11 @@ def training_scenario(config: TrainConfig) -> Scenario:
     return scenario
 
 
-def make_env(config: TrainConfig, backend: Backend | None = None) -> NavigationEnv:
-    """The environment of ``config``: its scenario, reward, d_l, drive and camera."""
-    scenario = training_scenario(config)
+def make_env(config: TrainConfig, backend: Backend | None = None, *,
+             scenario: Scenario | None = None) -> NavigationEnv:
+    """The environment of ``config``: its scenario (or ``scenario``), reward, d_l, drive and
+    camera."""
+    scenario = scenario or training_scenario(config)
     backend = backend or make_backend(config.backend, scenario,
                                       camera_fov_deg=config.camera_fov_deg)
     reward_settings = config.r1 if config.reward == "r1" else config.r0

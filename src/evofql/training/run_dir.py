@@ -11,6 +11,7 @@ Layout (every file written atomically, :func:`evofql.training.files.write_atomic
     checkpoint.json      the state to resume from, written after each attempt's other files
     summary.json         what the run achieved, when it is finished
     finished.json        written last, atomically: the run is finished
+    evaluation/          what ``evofql evaluate`` found (episodes.csv, evaluation.json)
 
 A run counts as finished only when ``finished.json`` exists (and, for a planned job, its
 ``config.json`` holds the job's settings): a run killed while writing its last attempt has
@@ -69,6 +70,8 @@ class RunDir:
     CHECKPOINT = "checkpoint.json"
     SUMMARY = "summary.json"
     FINISHED = "finished.json"
+    EVALUATION = "evaluation"
+    """The folder ``evofql evaluate`` writes into by default."""
 
     def __init__(self, path: Path | str):
         self.path = Path(path)
