@@ -16,9 +16,9 @@ import pytest
 
 pytest.importorskip("coppeliasim_zmqremoteapi_client")
 
-from fake_coppeliasim import FakeCoppeliaSim, gradient_image, stock_world
+from fake_coppeliasim import FakeCoppeliaSim, World, gradient_image, stock_world
 
-from evofql.robot import NO_DETECTION, WheelCommand
+from evofql.robot import NO_DETECTION, Pose, WheelCommand
 from evofql.scenario import load_scenario
 from evofql.sim.backend import Backend
 from evofql.sim.coppeliasim import (
@@ -85,13 +85,48 @@ def test_drive_sets_both_motors_and_steps_for_the_duration(server, scenario):
     backend = connect(server, scenario, use_open_scene=True)
     server.calls.clear()
     backend.drive(WheelCommand(1.5, -0.5, 0.1))
+    left = handle(server, "/PioneerP3DX/leftMotor")
+    right = handle(server, "/PioneerP3DX/rightMotor")
     assert server.calls == [
-        ("sim.setJointTargetVelocity", [handle(server, "/PioneerP3DX/leftMotor"), 1.5]),
-        ("sim.setJointTargetVelocity", [handle(server, "/PioneerP3DX/rightMotor"), -0.5]),
+        ("sim.setJointTargetVelocity", [left, 1.5]),
+        ("sim.setJointTargetVelocity", [right, -0.5]),
         ("sim.step", []),
         ("sim.step", []),
+        ("sim.getJointTargetVelocity", [left]),
+        ("sim.getJointTargetVelocity", [right]),
     ]
     assert backend.sim_time() == pytest.approx(0.1)
+    backend.close()
+
+
+def test_drive_refuses_a_duration_that_is_no_whole_number_of_steps(server, scenario):
+    backend = connect(server, scenario, use_open_scene=True)  # the fake's step is 0.05 s
+    server.calls.clear()
+    with pytest.raises(ValueError, match=r"0\.07 s is not a whole number"):
+        backend.drive(WheelCommand(1.0, 1.0, 0.07))
+    assert "sim.step" not in server.names()  # refused before anything moved
+    backend.drive(WheelCommand(1.0, 1.0, 0.15))
+    assert server.names().count("sim.step") == 3
+    backend.close()
+
+
+def test_reset_to_a_given_start_pose_for_one_attempt(server, scenario):
+    backend = connect(server, scenario, use_open_scene=True)
+    robot = handle(server, "/PioneerP3DX")
+    server.calls.clear()
+    backend.reset(start=Pose(0.3, -0.2, 1.25))
+    placed = [args for name, args in server.calls
+              if name in ("sim.setObjectPosition", "sim.setObjectOrientation")
+              and args[0] == robot]
+    assert placed == [[robot, [0.3, -0.2, 0.1], -1], [robot, [0, 0, 1.25], -1]]
+    assert server.names()[-1] == "sim.startSimulation"
+    assert backend.sim_time() == 0.0
+    assert backend.scenario.start == scenario.start  # the scenario itself is unchanged
+    server.calls.clear()
+    backend.reset()  # the next attempt starts from the scenario's pose again
+    placed = [args[1] for name, args in server.calls
+              if name == "sim.setObjectPosition" and args[0] == robot]
+    assert placed == [[scenario.start.x, scenario.start.y, 0.1]]
     backend.close()
 
 
@@ -115,11 +150,12 @@ def test_added_camera_is_rendered_on_request(server, scenario):
     backend.close()
 
 
-def test_sonars_map_detections_and_999(server, scenario):
+def test_sonars_map_detections_and_999_from_the_first_observation(server, scenario):
     sonar = [handle(server, f"/PioneerP3DX/ultrasonicSensor[{i}]") for i in range(16)]
     server.world.proximity = {sonar[0]: (1, 0.25), sonar[3]: (1, 1.5), sonar[15]: (1, 1.0),
                               sonar[7]: (0, 0.4)}
     backend = connect(server, scenario, use_open_scene=True)
+    assert not server.world.sensed  # just reset: no step has run a sensing pass yet
     ranges = backend.sonar_ranges()
     assert ranges.dtype == np.float64
     assert ranges.shape == (16,)
@@ -128,6 +164,11 @@ def test_sonars_map_detections_and_999(server, scenario):
     assert ranges[3] == NO_DETECTION  # beyond the 1 m range
     assert ranges[7] == NO_DETECTION  # not detecting
     assert np.count_nonzero(ranges == NO_DETECTION) == 14
+    sensed = {args[1] for name, args in server.calls if name == "sim.checkProximitySensor"}
+    wall_handles = server.world.objects["/Wall"]
+    walls = {args[0] for name, args in server.calls
+             if name == "sim.addItemToCollection" and args[2] in wall_handles}
+    assert sensed == walls and len(walls) == 1  # the sonars sense the walls' collection only
     backend.close()
 
 
@@ -146,8 +187,7 @@ def test_pose_and_contact(server, scenario):
 
 
 def test_build_mode_creates_walls_target_and_loads_robot(scenario):
-    with FakeCoppeliaSim(stock_world()) as server:
-        server.world.objects.clear()
+    with FakeCoppeliaSim(World()) as server:  # an empty scene
         backend = connect(server, scenario)
         names = server.names()
         assert names.count("sim.loadModel") == 1

@@ -19,11 +19,15 @@ import numpy as np
 from evofql import robot
 from evofql.robot import Pose, WheelCommand
 from evofql.scenario import Scenario
+from evofql.sim.backend import physics_steps
 from evofql.sim.coppeliasim import scene
 from evofql.sim.coppeliasim.connection import Connection, CoppeliaSimError
 
 STOP_POLL_S = 0.01
 """Pause between checks that the simulation has stopped."""
+MOTOR_TOLERANCE_RAD_S = 1e-6
+"""How far a wheel joint's target velocity may be from the one set before it counts as
+changed by something else (the model's demo script)."""
 
 
 class CoppeliaSimBackend:
@@ -49,9 +53,11 @@ class CoppeliaSimBackend:
     Per attempt, :meth:`reset` stops the simulation and waits until it has stopped
     (CoppeliaSim restores the scene's initial state on stop), rebuilds the world for a new
     scenario, sets stepping, places the robot and the target, and starts the simulation;
-    simulated time is then 0. Yaw is read from the robot base's x axis and set as the
-    rotation about the world z, which assumes the model's base frame has x forward and
-    z up, as the stock model has.
+    simulated time is then 0. The sonars sense on demand, against the walls only
+    (``sim.checkProximitySensor``), so they read from the first observation on, before
+    any simulation step has run its sensing pass. Yaw is read from the robot base's x
+    axis and set as the rotation about the world z, which assumes the model's base frame
+    has x forward and z up, as the stock model has.
     """
 
     def __init__(self, scenario: Scenario, *, host: str = "localhost", port: int = 23000,
@@ -82,7 +88,9 @@ class CoppeliaSimBackend:
                 )
             scene.load_robot(self._sim)
             names = scene.CURRENT_NAMES
-        return scene.robot_handles(self._sim, names, camera_fov_deg=self.camera_fov_deg)
+        return scene.robot_handles(self._sim, names,
+                                   program_version=self._connection.program_version,
+                                   camera_fov_deg=self.camera_fov_deg)
 
     def _setup_world(self, scenario: Scenario) -> scene.WorldHandles:
         if self.use_open_scene:
@@ -102,8 +110,11 @@ class CoppeliaSimBackend:
                 )
             time.sleep(STOP_POLL_S)
 
-    def reset(self, scenario: Scenario | None = None) -> None:
-        """Stop, (re)build for a new ``scenario``, place robot and target, start at t = 0."""
+    def reset(self, scenario: Scenario | None = None, *, start: Pose | None = None) -> None:
+        """Stop, (re)build for a new ``scenario``, place robot and target, start at t = 0.
+
+        ``start``, when given, replaces the scenario's start pose for this attempt only.
+        """
         sim = self._sim
         self._stop()
         if scenario is not None and scenario != self.scenario:
@@ -111,7 +122,8 @@ class CoppeliaSimBackend:
             self._world = self._setup_world(scenario)
             self.scenario = scenario
         sim.setStepping(True)
-        start, target = self.scenario.start, self.scenario.target
+        start = self.scenario.start if start is None else start
+        target = self.scenario.target
         base_z = sim.getObjectPosition(self._robot.base, sim.handle_world)[2]
         sim.setObjectPosition(self._robot.base, [start.x, start.y, base_z], sim.handle_world)
         sim.setObjectOrientation(self._robot.base, [0, 0, start.yaw], sim.handle_world)
@@ -121,12 +133,30 @@ class CoppeliaSimBackend:
         sim.startSimulation()
 
     def drive(self, command: WheelCommand) -> None:
-        """Set both wheel joints' target velocities and step for the command's duration."""
+        """Set both wheel joints' target velocities and step for the command's duration.
+
+        The duration must be a whole number of the scene's simulation time steps
+        (:func:`~evofql.sim.backend.physics_steps`). Afterwards both joints must still hold
+        the velocities set here; if not, something else in the scene drives them (the stock
+        model's demo script, left enabled) and :class:`CoppeliaSimError` says so.
+        """
         sim = self._sim
-        sim.setJointTargetVelocity(self._robot.left_motor, command.left_rad_s)
-        sim.setJointTargetVelocity(self._robot.right_motor, command.right_rad_s)
-        for _ in range(max(1, round(command.duration_s / self._dt))):
+        steps = physics_steps(command.duration_s, self._dt)
+        motors = ((self._robot.left_motor, command.left_rad_s),
+                  (self._robot.right_motor, command.right_rad_s))
+        for joint, velocity in motors:
+            sim.setJointTargetVelocity(joint, velocity)
+        for _ in range(steps):
             sim.step()
+        for joint, velocity in motors:
+            held = float(sim.getJointTargetVelocity(joint))
+            if abs(held - velocity) > MOTOR_TOLERANCE_RAD_S:
+                raise CoppeliaSimError(
+                    f"CoppeliaSim at {self._connection.address}: a wheel joint of the P3-DX "
+                    f"was set to {velocity:g} rad/s but holds {held:g} rad/s after "
+                    f"{steps} steps; another script drives the motors (the model's demo "
+                    "script is still enabled?): disable it or remove it from the scene"
+                )
 
     def camera_frame(self) -> np.ndarray:
         """The camera image, uint8 (256, 256, 3) RGB, row 0 at the top.
@@ -134,7 +164,7 @@ class CoppeliaSimBackend:
         CoppeliaSim sends RGB bytes with the bottom row first; they are flipped here.
         """
         sim = self._sim
-        if self._robot.camera_added:
+        if self._robot.camera_explicit:
             sim.handleVisionSensor(self._robot.camera)
         data, (width, height) = sim.getVisionSensorImg(self._robot.camera)
         if (height, width) != robot.CAMERA_RESOLUTION:
@@ -146,10 +176,17 @@ class CoppeliaSimBackend:
         return np.ascontiguousarray(image[::-1])
 
     def sonar_ranges(self) -> np.ndarray:
-        """The 16 sonar distances (m); nothing detected, or farther than 1 m, reads 999."""
+        """The 16 sonar distances (m) to the walls; nothing detected, or farther than 1 m,
+        reads 999.
+
+        Each sonar senses now, against the wall collection only (the robot's own body
+        and the target are never seen), rather than reporting the last sensing pass of a
+        simulation step, which has not run yet right after :meth:`reset`.
+        """
         ranges = np.full(robot.NUM_SONARS, robot.NO_DETECTION)
+        walls = self._world.wall_collection
         for index, handle in enumerate(self._robot.sonars):
-            detected, distance, *_ = self._sim.readProximitySensor(handle)
+            detected, distance, *_ = self._sim.checkProximitySensor(handle, walls)
             if detected > 0 and distance <= robot.SONAR_RANGE_M:
                 ranges[index] = distance
         return ranges

@@ -7,7 +7,11 @@ texture, the target a thin green disc aliased ``Target``, and the stock P3-DX lo
 ``models/robots/mobile/pioneer p3dx.ttm`` unless the scene already holds one. In *open*
 mode the open scene must already hold them under those names. In both, the robot's
 camera (Section II.A: 256 × 256, 60°) is its child aliased ``camera``, added here if
-missing.
+missing, and the stock model's demo script is disabled.
+
+Walls and the target are the objects with those aliases *at the scene root*: a path
+``/Wall`` with an ``index`` matches that alias at any depth of the hierarchy, so objects
+with a parent are left out.
 
 Names assumed (CoppeliaSim ≥ 4.3): ``/PioneerP3DX`` with ``leftMotor``, ``rightMotor``
 and ``ultrasonicSensor[0]`` … ``[15]``; the same model saved by older versions names them
@@ -42,6 +46,17 @@ TEXTURE_TILE_M = {"noise": 2.0, "checker": 0.4}
 """Side of one texture tile on the wall, as in the MuJoCo scene."""
 TEXTURE_COLORS = ((0.85, 0.8, 0.65), (0.15, 0.15, 0.2))
 CAMERA_NEAR_FAR_M = (0.01, 20.0)
+TEXTURE_REPEAT_UV = 4 | 8
+"""``sim.setShapeTexture`` options bits 2 and 3: repeat along u and v (else it clamps)."""
+COLLECTION_OVERRIDES_FLAGS = 1
+"""``sim.createCollection`` option bit 0: the collection's objects count as collidable,
+measurable and detectable whatever their own flags (else only collidable shapes are
+tested for contact)."""
+SCRIPT_OBJECTS_VERSION = 40700
+"""CoppeliaSim 4.7.0: scripts are scene objects (``/PioneerP3DX/Script``) whose
+parameters ``sim.setObjectInt32Param`` sets; before it, script handles are no object
+handles and need ``sim.setScriptInt32Param``."""
+SCRIPT_ALIAS = "Script"
 
 
 @dataclass(frozen=True)
@@ -73,10 +88,11 @@ class RobotHandles:
     right_motor: int
     sonars: tuple[int, ...]
     camera: int
-    camera_added: bool
-    """Whether the backend added the camera (explicitly handled: it renders on request)."""
+    camera_explicit: bool
+    """Whether the camera is explicitly handled (it renders only on request), as the one
+    the backend adds is; read from the scene, so a camera left by an earlier backend counts."""
     collection: int
-    """The robot's whole tree, for collision checks."""
+    """The robot's whole tree, for collision checks (overriding the shapes' flags)."""
 
 
 @dataclass(frozen=True)
@@ -100,11 +116,16 @@ def require(sim: Any, path: str, what: str) -> int:
 
 
 def find_all(sim: Any, path: str) -> list[int]:
-    """Handles of every object at ``path``, in CoppeliaSim's order."""
+    """Handles of every object that ``path`` matches (at any depth), in CoppeliaSim's order."""
     handles: list[int] = []
     while (handle := find(sim, path, len(handles))) != -1:
         handles.append(handle)
     return handles
+
+
+def find_roots(sim: Any, alias: str) -> list[int]:
+    """Handles of the objects aliased ``alias`` that sit at the scene root (no parent)."""
+    return [h for h in find_all(sim, f"/{alias}") if int(sim.getObjectParent(h)) == -1]
 
 
 def robot_paths(sim: Any) -> RobotPaths | None:
@@ -121,19 +142,15 @@ def load_robot(sim: Any) -> None:
     sim.loadModel(f"{resources}/{PIONEER_MODEL_FILE}")
 
 
-def robot_handles(sim: Any, names: RobotPaths, *,
+def robot_handles(sim: Any, names: RobotPaths, *, program_version: int,
                   camera_fov_deg: float = robot.CAMERA_FOV_DEG) -> RobotHandles:
     """Look up the robot's parts, disable its demo script, add the camera if missing."""
     base = require(sim, names.base, "the P3-DX")
-    script = int(sim.getScript(sim.scripttype_childscript, base))
-    if script != -1:
-        # The stock model's child script is a Braitenberg demo that drives the motors itself.
-        sim.setObjectInt32Param(script, sim.scriptintparam_enabled, 0)
+    disable_demo_script(sim, base, names.base, program_version)
     camera = find(sim, f"{names.base}/{CAMERA_ALIAS}")
-    added = camera == -1
-    if added:
+    if camera == -1:
         camera = add_camera(sim, base, fov_deg=camera_fov_deg)
-    collection = sim.createCollection(0)
+    collection = sim.createCollection(COLLECTION_OVERRIDES_FLAGS)
     sim.addItemToCollection(collection, sim.handle_tree, base, 0)
     return RobotHandles(
         base=base,
@@ -142,9 +159,28 @@ def robot_handles(sim: Any, names: RobotPaths, *,
         sonars=tuple(require(sim, path, f"P3-DX sonar {i}") for i, path in
                      enumerate(names.sonars)),
         camera=camera,
-        camera_added=added,
+        camera_explicit=bool(int(sim.getExplicitHandling(camera)) & 1),
         collection=collection,
     )
+
+
+def disable_demo_script(sim: Any, base: int, base_path: str, program_version: int) -> None:
+    """Disable the model's simulation script, a Braitenberg demo that drives the motors.
+
+    ``sim.getScript`` finds a 4.6 child script, and a 4.7+ script object only when it is a
+    direct child of the base; otherwise the script object is looked up by path. A script
+    that is found neither way is not there to disable; the backend still notices anything
+    that drives the motors besides itself (:meth:`CoppeliaSimBackend.drive`).
+    """
+    script = int(sim.getScript(sim.scripttype_childscript, base))
+    if script == -1 and program_version >= SCRIPT_OBJECTS_VERSION:
+        script = find(sim, f"{base_path}/{SCRIPT_ALIAS}")
+    if script == -1:
+        return
+    if program_version < SCRIPT_OBJECTS_VERSION:
+        sim.setScriptInt32Param(script, sim.scriptintparam_enabled, 0)
+    else:
+        sim.setObjectInt32Param(script, sim.scriptintparam_enabled, 0)
 
 
 def add_camera(sim: Any, base: int, *, fov_deg: float = robot.CAMERA_FOV_DEG) -> int:
@@ -179,14 +215,17 @@ def texture_pixels(kind: str) -> bytes:
     return np.round(255 * (light * (1 - mix) + dark * mix)).astype(np.uint8).tobytes()
 
 
-def create_texture(sim: Any, kind: str) -> int:
-    """A texture id holding ``kind``'s tile (CoppeliaSim makes a plane for it; removed)."""
+def create_texture(sim: Any, kind: str) -> tuple[int, int]:
+    """A texture holding ``kind``'s tile: ``(texture id, helper plane)``.
+
+    CoppeliaSim makes a plane that carries the new texture. A texture is deleted with its
+    last user, so the plane may be removed only once the walls use the texture too.
+    """
     plane, texture, _ = sim.createTexture(
         "", 0, None, [1.0, 1.0], None, 0, [TEXTURE_PIXELS, TEXTURE_PIXELS]
     )
     sim.writeTexture(texture, 0, texture_pixels(kind))
-    sim.removeObjects([plane])
-    return int(texture)
+    return int(texture), int(plane)
 
 
 def create_wall(sim: Any, wall: Wall, textures: dict[str, int]) -> int:
@@ -209,8 +248,8 @@ def create_wall(sim: Any, wall: Wall, textures: dict[str, int]) -> int:
         sim.setShapeColor(handle, None, sim.colorcomponent_ambient_diffuse, list(FLAT_RGB))
     else:
         tile = TEXTURE_TILE_M[wall.texture]
-        sim.setShapeTexture(handle, textures[wall.texture], sim.texturemap_cube, 0,
-                            [tile, tile])
+        sim.setShapeTexture(handle, textures[wall.texture], sim.texturemap_cube,
+                            TEXTURE_REPEAT_UV, [tile, tile])
     return int(handle)
 
 
@@ -228,30 +267,41 @@ def create_target(sim: Any, radius: float) -> int:
 
 
 def build_world(sim: Any, scenario: Scenario) -> WorldHandles:
-    """Replace any ``Wall`` and ``Target`` objects by the scenario's (simulation stopped)."""
-    old = find_all(sim, f"/{WALL_ALIAS}") + find_all(sim, f"/{TARGET_ALIAS}")
+    """Replace the root ``Wall`` and ``Target`` objects by the scenario's (simulation stopped)."""
+    old = find_roots(sim, WALL_ALIAS) + find_roots(sim, TARGET_ALIAS)
     if old:
         sim.removeObjects(old)
     kinds = sorted({wall.texture for wall in scenario.walls} - {"flat"})
-    textures = {kind: create_texture(sim, kind) for kind in kinds}
+    made = {kind: create_texture(sim, kind) for kind in kinds}
+    textures = {kind: texture for kind, (texture, _) in made.items()}
     walls = tuple(create_wall(sim, wall, textures) for wall in scenario.walls)
+    if made:
+        sim.removeObjects([plane for _, plane in made.values()])
     target = create_target(sim, scenario.target.radius)
     return WorldHandles(walls, wall_collection(sim, walls), target)
 
 
 def open_world(sim: Any) -> WorldHandles:
     """The walls and target that the open scene already holds."""
-    walls = tuple(find_all(sim, f"/{WALL_ALIAS}"))
+    walls = tuple(find_roots(sim, WALL_ALIAS))
     if not walls:
         raise MissingObjectError(
-            f"CoppeliaSim scene has no object /{WALL_ALIAS} (the walls, in open-scene mode)"
+            f"CoppeliaSim scene has no object /{WALL_ALIAS} at its root (the walls, in "
+            "open-scene mode)"
         )
-    target = require(sim, f"/{TARGET_ALIAS}", "the target disc, in open-scene mode")
+    targets = find_roots(sim, TARGET_ALIAS)
+    if not targets:
+        raise MissingObjectError(
+            f"CoppeliaSim scene has no object /{TARGET_ALIAS} at its root (the target disc, "
+            "in open-scene mode)"
+        )
+    target = targets[0]
     return WorldHandles(walls, wall_collection(sim, walls), target)
 
 
 def wall_collection(sim: Any, walls: tuple[int, ...]) -> int:
-    collection = sim.createCollection(0)
+    """A collection of ``walls`` (overriding their flags), for contacts and the sonars."""
+    collection = sim.createCollection(COLLECTION_OVERRIDES_FLAGS)
     for wall in walls:
         sim.addItemToCollection(collection, sim.handle_single, wall, 0)
     return int(collection)
