@@ -1,0 +1,87 @@
+"""A CoppeliaSim that stops answering, or dies, in the middle of a run (issue 13, item 4).
+
+Either gives a one-line error naming ``host:port`` and the timeout within
+``--coppeliasim-timeout``, and a training run stopped that way resumes from its
+checkpoint with a fresh server and ends as a run that never stopped.
+"""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+pytest.importorskip("coppeliasim_zmqremoteapi_client")
+
+from fake_coppeliasim import FakeCoppeliaSim, World, stock_world
+
+from evofql.cli import main
+from evofql.robot import WheelCommand
+from evofql.scenario import load_scenario
+from evofql.sim.coppeliasim import CoppeliaSimBackend, CoppeliaSimTimeoutError
+from evofql.training.config import TrainConfig
+from evofql.training.run import TrainingRun
+
+TIMEOUT_S = 0.3
+STEPS_PER_ATTEMPT = 6
+"""The fake's 0.05 s steps in a 0.3 s attempt of 0.1 s control periods."""
+
+
+def connect(server):
+    return CoppeliaSimBackend(load_scenario("curve"), host="127.0.0.1", port=server.port,
+                              timeout_s=TIMEOUT_S)
+
+
+@pytest.mark.parametrize("fault", ["stall_after_steps", "die_after_steps"])
+def test_a_server_lost_mid_drive_is_named_within_the_timeout(fault):
+    with FakeCoppeliaSim(stock_world(with_walls=True)) as server:
+        backend = connect(server)
+        setattr(server, fault, 2)  # during the second step of the command
+        start = time.monotonic()
+        with pytest.raises(CoppeliaSimTimeoutError) as error:
+            backend.drive(WheelCommand(1.0, 1.0, 0.1))
+        assert time.monotonic() - start < TIMEOUT_S + 1.5  # not hanging: one timeout
+        message = str(error.value)
+        assert f"127.0.0.1:{server.port}" in message
+        assert f"within {TIMEOUT_S:g} s" in message
+        assert "\n" not in message
+        backend.close()  # returns at once: the client is already dropped
+        assert server.dead == (fault == "die_after_steps")
+
+
+def training_config():
+    return TrainConfig(attempts=3, backend="coppeliasim", time_limit_s=0.3, seed=1)
+
+
+def train(out_dir, *, resume=False, die_after_steps=None):
+    with FakeCoppeliaSim(World()) as server:
+        server.die_after_steps = die_after_steps
+        return TrainingRun(training_config(), out_dir, resume=resume,
+                           backend=connect(server)).run()
+
+
+def test_a_run_whose_server_dies_resumes_with_a_fresh_one(tmp_path):
+    stopped = tmp_path / "stopped"
+    with pytest.raises(CoppeliaSimTimeoutError):
+        train(stopped, die_after_steps=STEPS_PER_ATTEMPT + 3)  # during attempt 2
+    assert (stopped / "checkpoint.json").exists()
+    assert not (stopped / "summary.json").exists()
+    summary = train(stopped, resume=True)
+    assert summary.attempts == 3
+    train(tmp_path / "whole")
+    for name in ("attempts.csv", "qtable.json", "summary.json"):
+        assert (stopped / name).read_text() == (tmp_path / "whole" / name).read_text()
+
+
+def test_the_command_line_reports_a_dead_server_in_one_line(tmp_path, capsys):
+    with FakeCoppeliaSim(World()) as server:
+        server.die_after_steps = 3
+        status = main(["train", "--backend", "coppeliasim", "--host", "127.0.0.1",
+                       "--port", str(server.port), "--coppeliasim-timeout", str(TIMEOUT_S),
+                       "--attempts", "2", "--time-limit", "0.3", "--quiet",
+                       "--out", str(tmp_path / "run")])
+    assert status == 2
+    error = capsys.readouterr().err
+    assert error.count("\n") == 1
+    assert error.startswith("evofql: error: no reply from CoppeliaSim at 127.0.0.1:")
+    assert f"within {TIMEOUT_S:g} s" in error
