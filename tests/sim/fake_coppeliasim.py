@@ -28,7 +28,8 @@ It also behaves as CoppeliaSim does where the backend once got it wrong (issue 1
   shapes' flags (option 1): the stock model's shapes are not all collidable.
 - ``sim.getObject`` with an ``index`` matches an alias at any depth; objects have parents.
 - **Faults**: ``stall_after_steps`` (stops answering at that ``sim.step``) and
-  ``die_after_steps`` (closes its socket there, as a killed process).
+  ``die_after_steps`` (closes its socket there, as a killed process); ``callback``
+  answers the next request with a callback request, as a rogue server could.
 """
 
 from __future__ import annotations
@@ -179,6 +180,8 @@ class FakeCoppeliaSim:
         """Stop answering at this ``sim.step`` request (1 = the first one served)."""
         self.die_after_steps: int | None = None
         """Close the socket at this ``sim.step`` request, as a killed CoppeliaSim."""
+        self.callback: str | None = None
+        """Answer the next request by asking the client to run this function instead."""
         self.steps = 0
         self.calls: list[tuple[str, list[Any]]] = []
         self._context = zmq.Context()
@@ -227,7 +230,10 @@ class FakeCoppeliaSim:
                 if self.steps == self.stall_after_steps:
                     self.mute = True
                     continue
-            if self.protocol == 1:
+            if self.callback is not None:
+                reply = {"func": self.callback, "args": ["from the server"]}
+                self.callback = None
+            elif self.protocol == 1:
                 reply = {"success": False,
                          "error": "The client ZeroMQ remote API version does not match"}
             elif func == "_*executed*_" and pending_step:

@@ -18,7 +18,11 @@ from fake_coppeliasim import FakeCoppeliaSim, World, stock_world
 from evofql.cli import main
 from evofql.robot import WheelCommand
 from evofql.scenario import load_scenario
-from evofql.sim.coppeliasim import CoppeliaSimBackend, CoppeliaSimTimeoutError
+from evofql.sim.coppeliasim import (
+    CallbackRefusedError,
+    CoppeliaSimBackend,
+    CoppeliaSimTimeoutError,
+)
 from evofql.training.config import TrainConfig
 from evofql.training.run import TrainingRun
 
@@ -85,3 +89,18 @@ def test_the_command_line_reports_a_dead_server_in_one_line(tmp_path, capsys):
     assert error.count("\n") == 1
     assert error.startswith("evofql: error: no reply from CoppeliaSim at 127.0.0.1:")
     assert f"within {TIMEOUT_S:g} s" in error
+
+
+def test_a_server_cannot_make_the_client_run_a_function(monkeypatch):
+    import __main__
+
+    ran = []
+    monkeypatch.setattr(__main__, "exposed", ran.append, raising=False)
+    with FakeCoppeliaSim(stock_world(with_walls=True)) as server:
+        backend = connect(server)
+        server.callback = "exposed"
+        with pytest.raises(CallbackRefusedError, match="'exposed'") as error:
+            backend.sonar_ranges()
+        assert f"127.0.0.1:{server.port}" in str(error.value)
+        assert ran == []  # the official client alone would have called it
+        backend.close()

@@ -7,6 +7,7 @@ Needs the optional extra ``pip install evofql[coppeliasim]`` (the official
 
 from evofql.sim.coppeliasim.backend import CoppeliaSimBackend
 from evofql.sim.coppeliasim.connection import (
+    CallbackRefusedError,
     Connection,
     CoppeliaSimError,
     CoppeliaSimTimeoutError,
@@ -15,6 +16,7 @@ from evofql.sim.coppeliasim.connection import (
 )
 
 __all__ = [
+    "CallbackRefusedError",
     "Connection",
     "CoppeliaSimBackend",
     "CoppeliaSimError",

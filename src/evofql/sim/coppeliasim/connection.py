@@ -8,6 +8,11 @@ that socket receive and send timeouts and no linger, turns a timeout into
 REQ socket whose reply never came cannot send again. It also recognises a server of the
 older protocol 1 (CoppeliaSim 4.3–4.5, replies ``{"success", "ret" | "error"}``) and a
 CoppeliaSim older than 4.6, and says so with both versions.
+
+The client connects to ``tcp://host:port`` only (one REQ socket, nothing bound). Left to
+itself it would also run any function of the ``__main__`` module that a reply names (the
+protocol's callbacks, ``{"func": name, "args": [...]}``), with the server's arguments; the
+backend registers no callbacks, so such a reply is refused here instead.
 """
 
 from __future__ import annotations
@@ -46,11 +51,25 @@ class MissingObjectError(CoppeliaSimError):
     """An object the backend needs is not in the scene; the message names its path."""
 
 
+class CallbackRefusedError(CoppeliaSimError):
+    """The server asked the client to run one of its functions (a callback); refused."""
+
+
+STEP_REPLIES = ("_*wait*_", "_*repeat*_")
+"""The only ``func`` replies the backend expects: the server's flow control of a call."""
+
+
 class _CheckedClient(RemoteAPIClient):
-    """The official client, but a protocol-1 reply raises :class:`ProtocolMismatchError`."""
+    """The official client, but a protocol-1 reply raises :class:`ProtocolMismatchError`
+    and a callback request :class:`CallbackRefusedError`."""
 
     def _recv(self) -> Any:
         reply = super()._recv()
+        if isinstance(reply, dict) and "func" in reply and reply["func"] not in STEP_REPLIES:
+            raise CallbackRefusedError(
+                f"the server asked this client to run {str(reply['func'])[:80]!r}; the "
+                "backend registers no callbacks, so it was refused and the connection closed"
+            )
         if isinstance(reply, dict) and "success" in reply:
             raise ProtocolMismatchError(
                 f"the server speaks ZMQ remote API protocol 1 (CoppeliaSim 4.3–4.5), this "
@@ -142,9 +161,9 @@ class Connection:
                 f"{self.timeout_s:g} s: check that CoppeliaSim (≥ 4.6) is running, that its ZMQ "
                 "remote API add-on is enabled, and the --host/--port"
             ) from None
-        except ProtocolMismatchError as error:
-            self.close()
-            raise ProtocolMismatchError(f"CoppeliaSim at {self.address}: {error}") from None
+        except (ProtocolMismatchError, CallbackRefusedError) as error:
+            self.close()  # the REQ socket now waits for a send the server does not expect
+            raise type(error)(f"CoppeliaSim at {self.address}: {error}") from None
         except CoppeliaSimError:
             raise
         except Exception as error:  # the client raises bare Exception for a server error
