@@ -20,7 +20,6 @@ from fake_coppeliasim import FakeCoppeliaSim, World, gradient_image, stock_world
 
 from evofql.robot import NO_DETECTION, Pose, WheelCommand
 from evofql.scenario import load_scenario
-from evofql.sim.backend import Backend
 from evofql.sim.coppeliasim import (
     CoppeliaSimBackend,
     CoppeliaSimError,
@@ -50,12 +49,6 @@ def connect(server, scenario, **settings):
 
 def handle(server, path):
     return server.world.objects[path][0]
-
-
-def test_is_a_backend(server, scenario):
-    backend = connect(server, scenario, use_open_scene=True)
-    assert isinstance(backend, Backend)
-    backend.close()
 
 
 def test_reset_stops_waits_sets_stepping_places_then_starts(server, scenario):

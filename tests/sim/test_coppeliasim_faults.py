@@ -54,7 +54,7 @@ def test_a_server_lost_mid_drive_is_named_within_the_timeout(fault):
 
 
 def training_config():
-    return TrainConfig(attempts=3, backend="coppeliasim", time_limit_s=0.3, seed=1)
+    return TrainConfig(num_attempts=3, backend="coppeliasim", time_limit_s=0.3, seed=1)
 
 
 def train(out_dir, *, resume=False, die_after_steps=None):
@@ -71,7 +71,7 @@ def test_a_run_whose_server_dies_resumes_with_a_fresh_one(tmp_path):
     assert (stopped / "checkpoint.json").exists()
     assert not (stopped / "summary.json").exists()
     summary = train(stopped, resume=True)
-    assert summary.attempts == 3
+    assert summary.num_attempts == 3
     train(tmp_path / "whole")
     for name in ("attempts.csv", "qtable.json", "summary.json"):
         assert (stopped / name).read_text() == (tmp_path / "whole" / name).read_text()
