@@ -3,10 +3,10 @@ import io
 import json
 from pathlib import Path
 
+from evofql.experiments.csv_tables import tables_csv
 from evofql.experiments.executor import make_executor, run_jobs
 from evofql.experiments.jobs import Job, job_config, plan_jobs
 from evofql.experiments.reproduction import reproduce
-from evofql.experiments.tables import tables_csv
 
 
 def test_tiny_reproduction_gives_every_table_with_its_rows_and_columns(tiny_reproduction):

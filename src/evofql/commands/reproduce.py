@@ -118,11 +118,11 @@ def rich_table(table):
     shown = RichTable(title=table.title, show_lines=True)
     shown.add_column("Model")
     for column in table.columns:
-        shown.add_column(f"{column}\nours")
+        shown.add_column(f"{column.label}\nours")
         shown.add_column("paper", style="dim")
     for row in table.rows:
         cells = []
         for column in table.columns:
             cells += [Text(table.ours(row, column)), Text(table.paper(row, column))]
-        shown.add_row(row, *cells)
+        shown.add_row(row.label, *cells)
     return shown

@@ -12,16 +12,12 @@ import json
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from evofql.experiments.claims import Claim, check_claims
+from evofql.experiments.csv_tables import tables_csv
 from evofql.experiments.executor import JobResult, make_executor, run_jobs
 from evofql.experiments.jobs import PlanSettings, plan_jobs
-from evofql.experiments.tables import (
-    Claim,
-    Table,
-    build_tables,
-    check_claims,
-    tables_csv,
-    tables_markdown,
-)
+from evofql.experiments.markdown_tables import tables_markdown
+from evofql.experiments.tables import Table, build_tables
 from evofql.provenance import provenance
 
 PLAN_FILE = "plan.json"

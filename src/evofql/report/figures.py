@@ -13,9 +13,10 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from evofql.experiments.cells import ModelRow, ScenarioColumn, scenario_name
 from evofql.experiments.failure_modes import FailureExample
 from evofql.experiments.jobs import MODELS, Job, is_finished, run_key
-from evofql.experiments.tables import SCENARIO_LABELS, model_label, success_trajectories
+from evofql.experiments.tables import success_trajectories
 from evofql.plots.scenario import draw_scenario
 from evofql.scenario import load_scenario
 from evofql.training.run_dir import RunDir
@@ -58,9 +59,9 @@ def plot_learning_curves(jobs: dict[str, Job], preset: str, scenarios: Sequence[
             colour = MODEL_COLOURS[(reward, evolution)]
             low, mid, high = np.percentile(stack, [25, 50, 75], axis=0)
             ax.plot(attempts, mid, color=colour, marker="o" if length < 20 else None, ms=3,
-                    label=f"{model_label(reward, evolution)} ({len(curves)} seeds)")
+                    label=f"{ModelRow(reward, evolution).label} ({len(curves)} seeds)")
             ax.fill_between(attempts, low, high, color=colour, alpha=0.2, lw=0)
-        ax.set_title(f"{SCENARIO_LABELS[scenario]} ({scenario}), preset '{preset}'",
+        ax.set_title(f"{ScenarioColumn(scenario).label}, preset '{preset}'",
                      fontsize=9)
         ax.set_xlabel("attempt")
         ax.set_ylabel("closest approach so far (m)")
@@ -88,10 +89,10 @@ def plot_successes(jobs: dict[str, Job], preset: str, scenarios: Sequence[str], 
                     ax.plot(xy[:, 0], xy[:, 1], lw=1.2, color=MODEL_COLOURS[(reward, evolution)])
                     drawn += 1
         for (reward, evolution), colour in MODEL_COLOURS.items():
-            ax.plot([], [], color=colour, label=model_label(reward, evolution))
+            ax.plot([], [], color=colour, label=ModelRow(reward, evolution).label)
         ax.legend(fontsize=7, loc="upper left")
-        ax.set_title(f"{SCENARIO_LABELS[scenario]}: {drawn} successful attempts drawn"
-                     if drawn else f"{SCENARIO_LABELS[scenario]}: no successful attempt",
+        ax.set_title(f"{scenario_name(scenario)}: {drawn} successful attempts drawn"
+                     if drawn else f"{scenario_name(scenario)}: no successful attempt",
                      fontsize=9)
     return _save(figure, path)
 

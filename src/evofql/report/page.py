@@ -9,10 +9,11 @@ import html
 import json
 from pathlib import Path
 
+from evofql.experiments.claims import check_claims
 from evofql.experiments.failure_modes import OVERSHOOT, SIDE_SCRAPE, find_failure_examples
 from evofql.experiments.jobs import PlanSettings, is_finished, jobs_by_key, plan_jobs
 from evofql.experiments.reproduction import PLAN_FILE
-from evofql.experiments.tables import CELL_LEGEND, Table, build_tables, check_claims
+from evofql.experiments.tables import CELL_LEGEND, Table, build_tables
 from evofql.experiments.worker import ERROR_FILE
 from evofql.report import figures
 
@@ -42,13 +43,13 @@ def _image(path: Path | None, caption: str) -> str:
 
 
 def table_html(table: Table) -> str:
-    head = "".join(f"<th>{html.escape(c)}</th><th>paper</th>" for c in table.columns)
+    head = "".join(f"<th>{html.escape(c.label)}</th><th>paper</th>" for c in table.columns)
     rows = []
     for row in table.rows:
         cells = "".join(f"<td>{html.escape(table.ours(row, c))}</td>"
                         f'<td class="paper">{html.escape(table.paper(row, c))}</td>'
                         for c in table.columns)
-        rows.append(f"<tr><th>{html.escape(row)}</th>{cells}</tr>")
+        rows.append(f"<tr><th>{html.escape(row.label)}</th>{cells}</tr>")
     return (f'<h3 id="table{table.number}-{table.preset}">{html.escape(table.title)}</h3>'
             f"<table><tr><th>Model</th>{head}</tr>{''.join(rows)}</table>")
 
