@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
+from evofql.provenance import provenance
 from evofql.report.page import write_report
+from evofql.training.run_dir import RunDir
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
@@ -34,6 +36,26 @@ def test_report_is_self_contained(tiny_reproduction):
     assert text.count("data:image/png;base64,") >= 8
     assert "http://" not in text and "https://" not in text and "<script" not in text
     assert (out / "report" / "flow-field.png").exists()
+    versions = provenance()
+    assert f"<th>NumPy</th><td>{versions['numpy']}</td>" in text
+    assert f"<th>MuJoCo</th><td>{versions['mujoco']}</td>" in text
+    assert f"<th>Python</th><td>{versions['python']}</td>" in text
+    assert "All 10 finished runs were made with these versions." in text
+
+
+def test_report_names_the_runs_made_with_other_versions(tiny_reproduction, tmp_path):
+    out = tmp_path / "copy"
+    shutil.copytree(tiny_reproduction[0], out, ignore=shutil.ignore_patterns("report"))
+    run = RunDir(out / "runs/tuned/curve/r1-evo/seed-00")
+    older = {**run.read_provenance(), "numpy": "1.0.0", "git_commit": "abc123"}
+    run.write_config(run.read_settings(), older)
+    text = write_report(out).read_text()
+    # The copy's Table V runs start from Q-tables at the original's paths: not finished here.
+    assert "1 of 8 finished runs differ in provenance from the reproduction" in text
+    versions = provenance()
+    assert (f"1 run (runs/tuned/curve/r1-evo/seed-00): commit abc123 (reproduction: "
+            f"{versions['git_commit']}), NumPy 1.0.0 (reproduction: {versions['numpy']})"
+            in text)
 
 
 @needs_chromium

@@ -16,6 +16,8 @@ from evofql.experiments.reproduction import PLAN_FILE
 from evofql.experiments.tables import CELL_LEGEND, Table, build_tables
 from evofql.experiments.worker import ERROR_FILE
 from evofql.report import figures
+from evofql.report.provenance import check_provenance, provenance_html
+from evofql.training.run_dir import RunDir
 
 STYLE = """
 body { font-family: sans-serif; max-width: 1250px; margin: 1em auto; color: #222; }
@@ -27,11 +29,13 @@ img { max-width: 100%; border: 1px solid #ddd; margin: 0.3em 0; }
 """
 
 
-def load_plan(out_dir: Path) -> PlanSettings:
+def read_plan(out_dir: Path) -> dict:
+    """The ``plan.json`` document of the reproduction in ``out_dir``: the
+    :class:`PlanSettings` and the ``provenance`` of the last ``evofql reproduce`` there."""
     path = Path(out_dir) / PLAN_FILE
     if not path.exists():
         raise OSError(f"{path} not found: is {out_dir} the --out of 'evofql reproduce'?")
-    return PlanSettings.from_dict(json.loads(path.read_text()))
+    return json.loads(path.read_text())
 
 
 def _image(path: Path | None, caption: str) -> str:
@@ -62,7 +66,8 @@ def write_report(out_dir: Path) -> Path:
     from evofql.rewards import R1Settings
 
     out_dir = Path(out_dir)
-    settings = load_plan(out_dir)
+    plan = read_plan(out_dir)
+    settings = PlanSettings.from_dict(plan)
     jobs = plan_jobs(settings, out_dir)
     by_key = jobs_by_key(jobs)
     report = out_dir / "report"
@@ -76,6 +81,8 @@ def write_report(out_dir: Path) -> Path:
             f"{settings.num_attempts} attempts (Tables III–IV share these runs), "
             f"{settings.num_transfer_attempts} for Table V; time limit per attempt: "
             f"{settings.time_limit_s or 'the scenario’s'} s.</p>",
+            provenance_html(check_provenance(plan.get("provenance"),
+                                             {j.key: RunDir(j.run_dir) for j in finished})),
             f"<p>{html.escape(CELL_LEGEND)}</p>", "<h2>Tables</h2>"]
     body += [table_html(t) for t in tables]
     body.append("<h2>The paper’s claims against ours</h2><ul>")
