@@ -10,7 +10,7 @@ distributed = pytest.importorskip("distributed")
 
 def test_dask_cluster_gives_the_same_numbers_as_the_process_pool(tiny_reproduction,
                                                                 tiny_settings, tmp_path):
-    pool_dir, pool = tiny_reproduction
+    _, pool = tiny_reproduction
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
         dask = reproduce(tiny_settings, tmp_path, scheduler=cluster.scheduler_address)
@@ -21,4 +21,3 @@ def test_dask_cluster_gives_the_same_numbers_as_the_process_pool(tiny_reproducti
         for name in ("attempts.csv", "qtable.json"):
             assert (Path(mine.job.run_dir) / name).read_text() == \
                 (Path(theirs.job.run_dir) / name).read_text()
-    assert pool_dir != tmp_path

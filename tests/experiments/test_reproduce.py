@@ -3,6 +3,7 @@ import io
 import json
 from pathlib import Path
 
+from evofql.experiments.cells import ModelRow, ScenarioColumn, TransferColumn
 from evofql.experiments.csv_tables import tables_csv
 from evofql.experiments.executor import make_executor, run_jobs
 from evofql.experiments.jobs import Job, job_config, plan_jobs
@@ -16,10 +17,12 @@ def test_tiny_reproduction_gives_every_table_with_its_rows_and_columns(tiny_repr
                                                                (5, "tuned")]
     table3, table4, table5 = outcome.tables
     assert table4.rows == table3.rows and table4.columns == table3.columns
-    assert table3.rows == ("R0 non evo", "R1 non evo", "R0 evo", "R1 evo")
-    assert table3.columns == ("Scenario 1 (curve)", "Scenario 2 (s-curve)")
-    assert table5.columns == ("Scenario 1 to 2",)
-    assert table3.paper("R1 evo", "Scenario 2 (s-curve)") == "12"
+    assert [r.label for r in table3.rows] == ["R0 non evo", "R1 non evo", "R0 evo", "R1 evo"]
+    assert table3.columns == (ScenarioColumn("curve"), ScenarioColumn("s-curve"))
+    assert table5.columns == (TransferColumn("curve", "s-curve"),)
+    assert [r.label for r in table5.rows] == ["R1 non evo", "R1 non evo, from scratch (ours)",
+                                              "R1 evo", "R1 evo, from scratch (ours)"]
+    assert table3.paper(ModelRow("r1", True), ScenarioColumn("s-curve")) == "12"
     for table in outcome.tables:
         for row in table.rows:
             for column in table.columns:
