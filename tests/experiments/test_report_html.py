@@ -1,3 +1,4 @@
+import json
 import os
 import shutil
 import subprocess
@@ -52,10 +53,10 @@ def test_report_names_the_runs_made_with_other_versions(tiny_reproduction, tmp_p
     text = write_report(out).read_text()
     # The copy's Table V runs start from Q-tables at the original's paths: not finished here.
     assert "1 of 8 finished runs differ in provenance from the reproduction" in text
-    versions = provenance()
-    assert (f"1 run (runs/tuned/curve/r1-evo/seed-00): commit abc123 (reproduction: "
-            f"{versions['git_commit']}), NumPy 1.0.0 (reproduction: {versions['numpy']})"
-            in text)
+    planned = json.loads((out / "plan.json").read_text())["provenance"]
+    commit = planned["git_commit"] or "unknown"
+    assert (f"1 run (runs/tuned/curve/r1-evo/seed-00): commit abc123 (reproduction: {commit}), "
+            f"NumPy 1.0.0 (reproduction: {planned['numpy']})</li>" in text)
 
 
 @needs_chromium

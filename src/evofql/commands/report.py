@@ -3,7 +3,8 @@
 Writes ``DIR/report/index.html``, self-contained (every figure inlined, no network), and
 the PNGs behind it: the tables beside the paper's values and the claims checked; learning
 curves with seed bands; successful attempts (Fig. 8); failure modes found in the runs
-(Fig. 9); R1's reward responses (Figs. 5–6); the memberships (Fig. 3); a flow field (Fig. 1b).
+(Fig. 9); R1's reward responses (Figs. 5–6); the memberships (Fig. 3); a flow field (Fig. 1b);
+and the provenance: the versions ``plan.json`` records, and the runs made with other ones.
 """
 
 from __future__ import annotations

@@ -51,6 +51,11 @@ def check_provenance(plan: dict[str, Any] | None, runs: Mapping[str, RunDir]
     return ProvenanceCheck(plan, len(runs), tuple(differing))
 
 
+def _shown(value: Any) -> str:
+    """A recorded value; None (no git checkout, a library not installed) as ``unknown``."""
+    return "unknown" if value is None else str(value)
+
+
 def _ordered(provenance: dict[str, Any]) -> list[str]:
     return [k for k in LABELS if k in provenance] + sorted(set(provenance) - set(LABELS))
 
@@ -59,9 +64,10 @@ def _differences(found: dict[str, Any] | None, plan: dict[str, Any] | None) -> s
     if found is None:
         return "no provenance recorded"
     if plan is None:
-        return ", ".join(f"{LABELS.get(k, k)} {found[k]}" for k in _ordered(found))
+        return ", ".join(f"{LABELS.get(k, k)} {_shown(found[k])}" for k in _ordered(found))
     keys = _ordered({**plan, **found})
-    return ", ".join(f"{LABELS.get(k, k)} {found.get(k)} (reproduction: {plan.get(k)})"
+    return ", ".join(f"{LABELS.get(k, k)} {_shown(found.get(k))} "
+                     f"(reproduction: {_shown(plan.get(k))})"
                      for k in keys if found.get(k) != plan.get(k))
 
 
@@ -73,7 +79,7 @@ def provenance_html(check: ProvenanceCheck) -> str:
                      "record it).</p>")
     else:
         cells = "".join(f"<tr><th>{html.escape(LABELS.get(k, k))}</th>"
-                        f"<td>{html.escape(str(check.plan[k]))}</td></tr>"
+                        f"<td>{html.escape(_shown(check.plan[k]))}</td></tr>"
                         for k in _ordered(check.plan))
         parts.append(f"<p>The reproduction (plan.json) was made with:</p><table>{cells}</table>")
     if not check.differing:
