@@ -33,7 +33,8 @@ def test_zoom_makes_the_sides_denser_than_the_centre():
 
 def test_warm_start_follows_a_steady_pan():
     rows, cols = np.mgrid[0:128, 0:128].astype(float)
-    settings = PerceptionSettings(warm_start=True, pyramid_levels=1, num_iter=20, alpha=10)
+    settings = PerceptionSettings(flow_method="pyramid", warm_start=True, pyramid_levels=1,
+                                  num_iter=20, alpha=10)
     perception = FlowPerception(settings)
     for k in range(6):
         out = perception(texture(cols - 4.0 * k, rows))

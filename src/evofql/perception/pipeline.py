@@ -33,18 +33,45 @@ the frame has no texture; the 3-level pyramid fixes both. Default: downsample 2,
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, get_args
 
 import numpy as np
 
+from evofql import robot
+from evofql.perception.egomotion import RotationalFlow, commanded_yaw_change
 from evofql.perception.fuzzy import THIN_FULL, THIN_ZERO, MembershipShape, TNorm, firing_strengths
 from evofql.perception.horn_schunck import downsample, horn_schunck, to_gray
 from evofql.perception.regions import region_densities
+from evofql.robot import DriveSettings
+
+FlowMethod = Literal["ego", "pyramid", "classic"]
+EgoMotionSource = Literal["commanded", "measured"]
+DensityFlow = Literal["total", "translational"]
+CLASSIC_ALPHA = 1.0
+"""α of the classic single-scale HS (the paper's variant): ``horn_schunck``'s default."""
+CLASSIC_NUM_ITER = 100
+"""Jacobi iterations of the classic single-scale HS: ``horn_schunck``'s default."""
 
 
 @dataclass(frozen=True)
 class PerceptionSettings:
     """Settings of :class:`FlowPerception`; the defaults fit a 2.5 ms budget on one core."""
 
+    flow_method: FlowMethod = "ego"
+    """How the flow is found: "ego", the HS pyramid below started from the rotational image
+    motion the robot's own turn predicts (:mod:`evofql.perception.egomotion`), so HS finds
+    only the residual; "pyramid", the same HS pyramid started from zero (or from the last
+    flow, ``warm_start``); "classic", single-scale HS on the full frame with α = 1 and 100
+    iterations, as the paper ran it (``alpha``, ``num_iter``, ``tol``, ``pyramid_levels``
+    and ``downsample`` apply to "ego" and "pyramid" only)."""
+    ego_motion: EgoMotionSource = "measured"
+    """Where the robot's yaw change comes from: "measured", the measured yaw change passed
+    to each call (odometry; the environment's pose difference); "commanded", the kinematics
+    of the action applied (``DriveSettings``), which miss the simulated robot's yaw
+    overshoot at the start of a turn (module docstring)."""
+    densities: DensityFlow = "total"
+    """What eq. (3) is taken over: "total", the flow; "translational", the flow minus its
+    predicted rotational part, which grows with speed / depth, so that dense means near."""
     alpha: float = 20.0
     """α of eq. (1): HS smoothness weight, grey levels per pixel on the 0–255 scale."""
     num_iter: int = 10
@@ -52,7 +79,7 @@ class PerceptionSettings:
     tol: float | None = None
     """Stop HS early when no flow component changes by more than this (px); None: never."""
     warm_start: bool = False
-    """Start HS from the previous step's flow instead of zero."""
+    """Start HS from the previous step's flow instead of zero ("pyramid" and "classic")."""
     pyramid_levels: int = 3
     """Coarse-to-fine levels of HS (1 = single scale)."""
     downsample: int = 2
@@ -68,10 +95,27 @@ class PerceptionSettings:
     t_norm: TNorm = "product"
     """t-norm combining a rule's memberships into its firing strength α_i: "product", "min"."""
 
+    def __post_init__(self) -> None:
+        for name, kind in (("flow_method", FlowMethod), ("ego_motion", EgoMotionSource),
+                           ("densities", DensityFlow)):
+            if getattr(self, name) not in get_args(kind):
+                raise ValueError(f"perception setting {name} must be one of "
+                                 f"{', '.join(get_args(kind))}, got {getattr(self, name)!r}")
+        if self.flow_method == "ego" and self.warm_start:
+            raise ValueError("perception settings flow_method='ego' and warm_start=True both "
+                             "choose where HS starts; use one")
+        if self.downsample < 1:
+            raise ValueError(f"perception setting downsample must be >= 1, got {self.downsample}")
+
     @property
     def num_rules(self) -> int:
         """2**n, the number of fuzzy rules (Table I has 8)."""
         return 2**self.num_regions
+
+    @property
+    def flow_grid_factor(self) -> int:
+        """How much coarser than the frame the flow grid is (1 for "classic")."""
+        return 1 if self.flow_method == "classic" else self.downsample
 
 
 def num_rules(settings: PerceptionSettings) -> int:
@@ -87,9 +131,13 @@ class PerceptionOutput:
     """Optical flow, float32, shape (2, H / downsample, W / downsample): (u, v) in full-frame
     pixels per frame, on the (possibly downsampled) grid."""
     densities: np.ndarray
-    """Region densities R_i of eq. (3), float64, shape (n,), left to right."""
+    """Region densities R_i of eq. (3), float64, shape (n,), left to right, of the flow the
+    ``densities`` setting names."""
     strengths: np.ndarray
     """Normalised firing strengths φ_i of the 2**n rules in Table I order; they sum to 1."""
+    rotational_flow: np.ndarray | None = None
+    """The image motion predicted from the robot's own yaw change, on the grid of ``flow``;
+    None when the yaw change is not known (first frame, or no action / measurement given)."""
 
 
 def estimate_flow(
@@ -105,21 +153,26 @@ def estimate_flow(
     prev_gray, curr_gray : ndarray, shape (H, W)
         Gray frames on 0–255.
     settings : PerceptionSettings
-    initial_flow : ndarray, shape (2, H / downsample, W / downsample), optional
-        Warm start, in full-frame pixels (as returned here).
+    initial_flow : ndarray, shape (2, H / f, W / f), optional
+        Start of HS (the previous flow, or for "ego" the rotational flow), in full-frame
+        pixels on the flow grid (f = ``settings.flow_grid_factor``).
 
     Returns
     -------
-    ndarray, float32, shape (2, H / downsample, W / downsample)
+    ndarray, float32, shape (2, H / f, W / f)
         (u, v) in full-frame pixels per frame.
     """
-    factor = settings.downsample
+    factor = settings.flow_grid_factor
     prev, curr = downsample(prev_gray, factor), downsample(curr_gray, factor)
     return _flow_on_grid(prev, curr, settings, initial_flow)
 
 
 def _flow_on_grid(prev, curr, settings, initial_flow):
-    """HS on already downsampled frames; in and out in full-frame pixels."""
+    """HS of ``settings.flow_method`` on frames already on the flow grid; in and out in
+    full-frame pixels."""
+    if settings.flow_method == "classic":
+        return horn_schunck(prev, curr, alpha=CLASSIC_ALPHA, num_iter=CLASSIC_NUM_ITER,
+                            initial_flow=initial_flow)
     factor = settings.downsample
     start = None if initial_flow is None else initial_flow / np.float32(factor)
     flow = horn_schunck(
@@ -140,10 +193,24 @@ class FlowPerception:
     Parameters
     ----------
     settings : PerceptionSettings, optional
+    drive : DriveSettings, optional
+        The wheel commands of the actions, for the commanded yaw change (default: the
+        project's defaults).
+    camera_fov_deg : float
+        Vertical field of view of the frames, for the rotational flow.
     """
 
-    def __init__(self, settings: PerceptionSettings | None = None):
+    def __init__(
+        self,
+        settings: PerceptionSettings | None = None,
+        *,
+        drive: DriveSettings | None = None,
+        camera_fov_deg: float = robot.CAMERA_FOV_DEG,
+    ):
         self.settings = settings or PerceptionSettings()
+        self.drive = drive or DriveSettings()
+        self.camera_fov_deg = camera_fov_deg
+        self._rotation: RotationalFlow | None = None
         self.reset()
 
     @property
@@ -156,29 +223,56 @@ class FlowPerception:
         self._prev: np.ndarray | None = None
         self._flow: np.ndarray | None = None
 
-    def __call__(self, frame: np.ndarray) -> PerceptionOutput:
+    def yaw_change(self, action: int | None, measured_yaw_change_rad: float | None) -> float | None:
+        """The yaw change of the last control period that the ``ego_motion`` setting picks:
+        the one ``action`` commands, or the measured one; None when that one is not given."""
+        if self.settings.ego_motion == "measured":
+            return measured_yaw_change_rad
+        return None if action is None else commanded_yaw_change(action, self.drive)
+
+    def __call__(
+        self,
+        frame: np.ndarray,
+        *,
+        action: int | None = None,
+        measured_yaw_change_rad: float | None = None,
+    ) -> PerceptionOutput:
         """Perceive one camera frame.
 
         Parameters
         ----------
         frame : ndarray, uint8, shape (H, W, 3)
             RGB camera frame (gray (H, W) frames work too).
+        action : int, optional
+            The action (0 = a1 … 3 = a4) applied between the previous frame and this one;
+            None on the first frame after :meth:`reset` or when unknown.
+        measured_yaw_change_rad : float, optional
+            The robot's measured yaw change over that control period (counter-clockwise),
+            used when ``ego_motion`` is "measured".
 
         Returns
         -------
         PerceptionOutput
             On the first frame after :meth:`reset`: zero flow, zero densities and the
-            strengths of all-zero densities (the all-"thin" rule fires alone).
+            strengths of all-zero densities (the all-"thin" rule fires alone). Without a
+            known yaw change, "ego" is "pyramid" and translational densities are total ones.
         """
         s = self.settings
-        curr = downsample(to_gray(frame), s.downsample)
+        curr = downsample(to_gray(frame), s.flow_grid_factor)
+        rotation = None
         if self._prev is None:
             flow = np.zeros((2, *curr.shape), dtype=np.float32)
         else:
-            start = self._flow if s.warm_start else None
+            yaw = self.yaw_change(action, measured_yaw_change_rad)
+            rotation = None if yaw is None else self._rotational_flow(curr.shape, yaw)
+            if s.flow_method == "ego":
+                start = rotation if yaw else None
+            else:
+                start = self._flow if s.warm_start else None
             flow = _flow_on_grid(self._prev, curr, s, start)
         self._prev, self._flow = curr, flow
-        densities = region_densities(flow, s.num_regions)
+        seen = flow if s.densities == "total" or rotation is None else flow - rotation
+        densities = region_densities(seen, s.num_regions)
         strengths = firing_strengths(
             densities,
             t_norm=s.t_norm,
@@ -186,4 +280,11 @@ class FlowPerception:
             thin_zero=s.thin_zero,
             shape=s.membership_shape,
         )
-        return PerceptionOutput(flow=flow, densities=densities, strengths=strengths)
+        return PerceptionOutput(flow=flow, densities=densities, strengths=strengths,
+                                rotational_flow=rotation)
+
+    def _rotational_flow(self, shape: tuple[int, int], yaw_change_rad: float) -> np.ndarray:
+        if self._rotation is None or self._rotation.shape != tuple(shape):
+            self._rotation = RotationalFlow(shape, fov_deg=self.camera_fov_deg,
+                                            factor=self.settings.flow_grid_factor)
+        return self._rotation(yaw_change_rad)

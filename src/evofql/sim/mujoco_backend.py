@@ -83,6 +83,12 @@ class MujocoBackend:
         mujoco.mj_forward(self.model, self.data)
 
     def camera_frame(self) -> np.ndarray:
+        renderer = self._camera_renderer()
+        renderer.update_scene(self.data, self._camera_id, self._scene_option)
+        return renderer.render()
+
+    def _camera_renderer(self) -> mujoco.Renderer:
+        """The offscreen renderer of the camera, made on first use."""
         if self._renderer is None:
             height, width = robot.CAMERA_RESOLUTION
             try:
@@ -93,8 +99,67 @@ class MujocoBackend:
             for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION,
                          mujoco.mjtRndFlag.mjRND_SKYBOX):
                 flags[flag] = False
-        self._renderer.update_scene(self.data, self._camera_id, self._scene_option)
-        return self._renderer.render()
+        return self._renderer
+
+    def camera_depth(self) -> np.ndarray:
+        """The camera's depth buffer now, as in :meth:`camera_frame` but in metres.
+
+        Returns
+        -------
+        ndarray, float32, shape (256, 256)
+            Distance along the optical axis (not along the ray) to the surface seen at each
+            pixel, row 0 at the top; where nothing is hit, MuJoCo's far plane
+            (``zfar`` × the model extent).
+        """
+        renderer = self._camera_renderer()
+        renderer.enable_depth_rendering()
+        try:
+            renderer.update_scene(self.data, self._camera_id, self._scene_option)
+            return renderer.render().astype(np.float32)
+        finally:
+            renderer.disable_depth_rendering()
+
+    def camera_segmentation(self) -> np.ndarray:
+        """Which geom the camera sees at each pixel now.
+
+        Returns
+        -------
+        ndarray, int32, shape (256, 256)
+            The MuJoCo geom id per pixel, row 0 at the top; −1 where no geom is seen.
+        """
+        renderer = self._camera_renderer()
+        renderer.enable_segmentation_rendering()
+        try:
+            renderer.update_scene(self.data, self._camera_id, self._scene_option)
+            ids = renderer.render()
+        finally:
+            renderer.disable_segmentation_rendering()
+        is_geom = ids[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM)
+        return np.where(is_geom, ids[..., 0], -1).astype(np.int32)
+
+    def camera_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """The camera's pose in the world now.
+
+        Returns
+        -------
+        position : ndarray, float64, shape (3,)
+            The optical centre, metres.
+        rotation : ndarray, float64, shape (3, 3)
+            Columns are the camera's x (image right), y (image up) and z axes in the world;
+            the camera looks along −z (MuJoCo's convention).
+        """
+        position = self.data.cam_xpos[self._camera_id].copy()
+        rotation = self.data.cam_xmat[self._camera_id].reshape(3, 3).copy()
+        return position, rotation
+
+    def textured_geom_ids(self) -> frozenset[int]:
+        """Geom ids of the walls with a texture (``noise`` or ``checker``, not ``flat``):
+        the surfaces whose motion optical flow can see."""
+        return frozenset(
+            mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, f"wall{i}")
+            for i, wall in enumerate(self.scenario.walls)
+            if wall.texture != "flat"
+        )
 
     def sonar_ranges(self) -> np.ndarray:
         readings = self.data.sensordata[self._sonar_adr].astype(np.float64)

@@ -1,0 +1,205 @@
+"""``evofql bench perception``: each flow method scored against the true image motion.
+
+For every scenario asked for, the scripted drive of :mod:`evofql.bench.scripted_drive` (a
+fixed mix of a1, a2, a3) is driven once in MuJoCo; at each step every method perceives the
+same frame and is scored against the ground truth from the depth buffer and the camera
+poses (:mod:`evofql.perception.accuracy`: relative EPE on textured pixels, sign agreement of
+the regions' mean u, correlation of region ‖flow‖, left/right order, and how well total and
+translational densities rank the nearest wall). ms/frame is the median wall time of the
+method's whole perception of a frame (gray, flow, densities, strengths) on one core
+(``cv2.setNumThreads(1)``; the numba kernels are serial), and its ratio to the pyramid
+measured in the same run. The "truth" row is the ground truth itself, as a perception
+would see it: the reference for the nearness columns.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from evofql import robot
+from evofql.bench.scripted_drive import DriveStep, drive_with_truth
+from evofql.perception.accuracy import AccuracySummary, StepScores, score_step, summarize
+from evofql.perception.egomotion import RotationalFlow, commanded_yaw_change
+from evofql.perception.horn_schunck import to_gray
+from evofql.perception.pipeline import FlowPerception, PerceptionSettings
+from evofql.robot import DriveSettings
+
+SCENARIOS = ("curve", "s-curve", "maze")
+TARGETS = {"sign_agreement": 0.97, "magnitude_correlation": 0.9, "relative_epe": 0.2,
+           "ms": 1.5}
+"""Issue 10's targets for the ego-motion-compensated flow (relative EPE and ms: at most)."""
+PEER = "pyramid"
+"""The row every ms/frame is compared with."""
+
+
+@dataclass
+class Result:
+    """One method on one scenario."""
+
+    name: str
+    summary: AccuracySummary
+    ms: float
+
+
+class PipelineRow:
+    """A :class:`FlowPerception` with ``settings``, fed the drive's actions and yaw changes."""
+
+    def __init__(self, settings: PerceptionSettings, fov_deg: float):
+        self.perception = FlowPerception(settings, camera_fov_deg=fov_deg)
+
+    def __call__(self, step: DriveStep) -> tuple[np.ndarray, np.ndarray | None]:
+        if step.action is None:
+            self.perception.reset()
+        out = self.perception(step.frame, action=step.action,
+                              measured_yaw_change_rad=step.measured_yaw_change_rad)
+        return out.flow, out.rotational_flow
+
+
+class OpenCVRow:
+    """An OpenCV flow on the full gray frame (timed: gray and flow), with the commanded
+    rotational flow for the translational densities."""
+
+    def __init__(self, flow: Callable[[np.ndarray, np.ndarray], np.ndarray], fov_deg: float):
+        self.flow = flow
+        self.rotation = RotationalFlow(robot.CAMERA_RESOLUTION, fov_deg=fov_deg)
+        self.drive = DriveSettings()
+        self.prev: np.ndarray | None = None
+
+    def __call__(self, step: DriveStep) -> tuple[np.ndarray, np.ndarray | None]:
+        curr = np.clip(np.rint(to_gray(step.frame)), 0, 255).astype(np.uint8)
+        prev, self.prev = self.prev, curr
+        if step.action is None:
+            return np.zeros((2, *curr.shape), dtype=np.float32), None
+        flow = np.moveaxis(self.flow(prev, curr), 2, 0)
+        return flow, self.rotation(commanded_yaw_change(step.action, self.drive))
+
+
+class RotationOnlyRow:
+    """No flow estimation at all: the rotational flow of the measured yaw change, on the
+    pipeline's grid (what the "ego" warm start alone would report)."""
+
+    def __init__(self, fov_deg: float, factor: int):
+        height, width = robot.CAMERA_RESOLUTION
+        self.rotation = RotationalFlow((height // factor, width // factor), fov_deg=fov_deg,
+                                       factor=factor)
+
+    def __call__(self, step: DriveStep) -> tuple[np.ndarray, np.ndarray | None]:
+        if step.measured_yaw_change_rad is None:
+            return np.zeros((2, *self.rotation.shape), dtype=np.float32), None
+        rotation = self.rotation(step.measured_yaw_change_rad)
+        return rotation, rotation
+
+
+class TruthRow:
+    """The ground truth itself (zero off the valid textured pixels), with the rotational
+    flow of the measured yaw change."""
+
+    def __init__(self, fov_deg: float):
+        self.rotation = RotationalFlow(robot.CAMERA_RESOLUTION, fov_deg=fov_deg)
+
+    def __call__(self, step: DriveStep) -> tuple[np.ndarray, np.ndarray | None]:
+        if step.truth is None:
+            return np.zeros((2, *robot.CAMERA_RESOLUTION), dtype=np.float32), None
+        flow = np.where(step.truth.valid, step.truth.flow, 0.0)
+        return flow, np.where(step.truth.valid, self.rotation(step.measured_yaw_change_rad), 0.0)
+
+
+def methods(fov_deg: float) -> dict[str, Callable[[DriveStep], tuple]]:
+    """The rows of the bench, each a fresh stateful method: step → (flow, rotational flow)."""
+    import cv2
+
+    dis = cv2.DISOpticalFlow_create(cv2.DISOPTICAL_FLOW_PRESET_MEDIUM)
+
+    def farneback(p, c):
+        return cv2.calcOpticalFlowFarneback(p, c, None, 0.5, 3, 15, 3, 5, 1.2, 0)
+
+    def pipeline(**settings):
+        return PipelineRow(PerceptionSettings(**settings), fov_deg)
+
+    return {
+        "classic HS 256² (paper)": pipeline(flow_method="classic"),
+        PEER: pipeline(flow_method="pyramid"),
+        "ego, commanded": pipeline(flow_method="ego", ego_motion="commanded"),
+        "ego, measured": pipeline(flow_method="ego", ego_motion="measured"),
+        "measured rotation only": RotationOnlyRow(fov_deg, PerceptionSettings().downsample),
+        "cv2 DIS medium": OpenCVRow(lambda p, c: dis.calc(p, c, None), fov_deg),
+        "cv2 Farneback": OpenCVRow(farneback, fov_deg),
+        "truth": TruthRow(fov_deg),
+    }
+
+
+def run_scenario(scenario: str, steps: int, fov_deg: float,
+                 num_regions: int = 3) -> list[Result]:
+    """Drive ``scenario`` for ``steps`` frames and score every method on each step."""
+    rows = methods(fov_deg)
+    scores: dict[str, list[StepScores]] = {name: [] for name in rows}
+    seconds: dict[str, list[float]] = {name: [] for name in rows}
+    for step in drive_with_truth(scenario, steps, camera_fov_deg=fov_deg):
+        for name, method in rows.items():
+            start = time.perf_counter()
+            flow, rotation = method(step)
+            elapsed = time.perf_counter() - start
+            if step.truth is not None:
+                seconds[name].append(elapsed)
+                scores[name].append(score_step(flow, rotation, step.truth, num_regions))
+    return [Result(name, summarize(scores[name]), 1e3 * float(np.median(seconds[name])))
+            for name in rows]
+
+
+def meets_targets(result: Result) -> bool:
+    """Whether a row meets :data:`TARGETS`."""
+    s = result.summary
+    return (s.sign_agreement >= TARGETS["sign_agreement"]
+            and s.magnitude_correlation >= TARGETS["magnitude_correlation"]
+            and s.relative_epe <= TARGETS["relative_epe"] and result.ms <= TARGETS["ms"])
+
+
+def run(args) -> int:
+    """Entry point of ``evofql bench perception``."""
+    import cv2
+    from rich.console import Console
+    from rich.table import Table
+
+    if args.steps < 3:
+        raise ValueError(f"--steps must be at least 3, got {args.steps}")
+    cv2.setNumThreads(1)
+    console = Console(width=140)
+    for scenario in args.scenarios:
+        results = run_scenario(scenario, args.steps, args.fov)
+        peer_ms = next(r.ms for r in results if r.name == PEER)
+        table = Table(title=f"perception vs depth-buffer truth: {scenario}, {args.steps} steps "
+                            f"of the scripted drive, fov {args.fov:g}°, one core")
+        for column in ("method", "rel EPE", "sign u", "|flow| r", "L/R order",
+                       "near ρ total", "near ρ transl", "ms/frame", f"× {PEER}", "targets"):
+            table.add_column(column, justify="left" if column == "method" else "right")
+        for r in results:
+            s = r.summary
+            truth = r.name == "truth"
+            table.add_row(
+                r.name, *(["–"] * 4 if truth else [
+                    f"{s.relative_epe:.2f}", f"{100 * s.sign_agreement:.0f} %",
+                    f"{s.magnitude_correlation:.2f}", f"{100 * s.order_agreement:.0f} %"]),
+                f"{s.nearness_total:.2f}", f"{s.nearness_translational:.2f}",
+                "–" if truth else f"{r.ms:.2f}", "–" if truth else f"{r.ms / peer_ms:.2f}",
+                "–" if truth else ("meets" if meets_targets(r) else "misses"))
+        console.print(table)
+    console.print(f"targets (issue 10): sign u ≥ {100 * TARGETS['sign_agreement']:.0f} %, "
+                  f"|flow| r ≥ {TARGETS['magnitude_correlation']}, rel EPE ≤ "
+                  f"{TARGETS['relative_epe']}, ≤ {TARGETS['ms']} ms/frame")
+    return 0
+
+
+def register(subparsers) -> None:
+    """Add ``perception`` to ``evofql bench``."""
+    parser = subparsers.add_parser("perception",
+                                   help="flow methods scored against depth-buffer truth")
+    parser.add_argument("--scenarios", nargs="+", default=list(SCENARIOS),
+                        help="scenario names or files (default: curve s-curve maze)")
+    parser.add_argument("--steps", type=int, default=240, help="frames of the drive (default 240)")
+    parser.add_argument("--fov", type=float, default=robot.CAMERA_FOV_DEG,
+                        help="camera field of view in degrees (default 60)")
+    parser.set_defaults(run=run)
