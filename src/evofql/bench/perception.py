@@ -179,18 +179,26 @@ def run(args) -> int:
         for r in results:
             s = r.summary
             truth = r.name == "truth"
-            table.add_row(
-                r.name, *(["–"] * 4 if truth else [
-                    f"{s.relative_epe:.2f}", f"{100 * s.sign_agreement:.0f} %",
-                    f"{s.magnitude_correlation:.2f}", f"{100 * s.order_agreement:.0f} %"]),
-                f"{s.nearness_total:.2f}", f"{s.nearness_translational:.2f}",
-                "–" if truth else f"{r.ms:.2f}", "–" if truth else f"{r.ms / peer_ms:.2f}",
-                "–" if truth else ("meets" if meets_targets(r) else "misses"))
+            scores = [] if truth else [_fixed(s.relative_epe), _percent(s.sign_agreement),
+                                       _fixed(s.magnitude_correlation),
+                                       _percent(s.order_agreement)]
+            timing = [] if truth else [f"{r.ms:.2f}", f"{r.ms / peer_ms:.2f}",
+                                       "meets" if meets_targets(r) else "misses"]
+            table.add_row(r.name, *(scores or ["–"] * 4), _fixed(s.nearness_total),
+                          _fixed(s.nearness_translational), *(timing or ["–"] * 3))
         console.print(table)
     console.print(f"targets (issue 10): sign u ≥ {100 * TARGETS['sign_agreement']:.0f} %, "
                   f"|flow| r ≥ {TARGETS['magnitude_correlation']}, rel EPE ≤ "
                   f"{TARGETS['relative_epe']}, ≤ {TARGETS['ms']} ms/frame")
     return 0
+
+
+def _fixed(value: float) -> str:
+    return "–" if np.isnan(value) else f"{value:.2f}"
+
+
+def _percent(share: float) -> str:
+    return "–" if np.isnan(share) else f"{100 * share:.0f} %"
 
 
 def register(subparsers) -> None:
