@@ -8,8 +8,12 @@ the regions' mean u, correlation of region ‖flow‖, left/right order, and how
 translational densities rank the nearest wall). ms/frame is the median wall time of the
 method's whole perception of a frame (gray, flow, densities, strengths) on one core
 (``cv2.setNumThreads(1)``; the numba kernels are serial), and its ratio to the pyramid
-measured in the same run. The "truth" row is the ground truth itself, as a perception
-would see it: the reference for the nearness columns.
+measured in the same run. Translational densities subtract the rotational flow of the
+row's own yaw source: the pipeline rows' ``ego_motion`` (measured for all but "ego,
+commanded"), the measured yaw change for the OpenCV rows. Two reference rows: "measured
+rotation only" reports the predicted rotational flow and nothing else (what the "ego" warm
+start alone would give); "truth" is the ground truth itself, zero off the valid textured
+pixels, for the nearness columns.
 """
 
 from __future__ import annotations
@@ -23,10 +27,9 @@ import numpy as np
 from evofql import robot
 from evofql.bench.scripted_drive import DriveStep, drive_with_truth
 from evofql.perception.accuracy import AccuracySummary, StepScores, score_step, summarize
-from evofql.perception.egomotion import RotationalFlow, commanded_yaw_change
+from evofql.perception.egomotion import RotationalFlow
 from evofql.perception.horn_schunck import to_gray
 from evofql.perception.pipeline import FlowPerception, PerceptionSettings
-from evofql.robot import DriveSettings
 
 SCENARIOS = ("curve", "s-curve", "maze")
 TARGETS = {"sign_agreement": 0.97, "magnitude_correlation": 0.9, "relative_epe": 0.2,
@@ -60,13 +63,13 @@ class PipelineRow:
 
 
 class OpenCVRow:
-    """An OpenCV flow on the full gray frame (timed: gray and flow), with the commanded
-    rotational flow for the translational densities."""
+    """An OpenCV flow on the full gray frame (timed: gray and flow), with the rotational
+    flow of the measured yaw change for the translational densities (as the pipeline's
+    default ``ego_motion``)."""
 
     def __init__(self, flow: Callable[[np.ndarray, np.ndarray], np.ndarray], fov_deg: float):
         self.flow = flow
         self.rotation = RotationalFlow(robot.CAMERA_RESOLUTION, fov_deg=fov_deg)
-        self.drive = DriveSettings()
         self.prev: np.ndarray | None = None
 
     def __call__(self, step: DriveStep) -> tuple[np.ndarray, np.ndarray | None]:
@@ -75,7 +78,7 @@ class OpenCVRow:
         if step.action is None:
             return np.zeros((2, *curr.shape), dtype=np.float32), None
         flow = np.moveaxis(self.flow(prev, curr), 2, 0)
-        return flow, self.rotation(commanded_yaw_change(step.action, self.drive))
+        return flow, self.rotation(step.measured_yaw_change_rad)
 
 
 class RotationOnlyRow:

@@ -5,7 +5,49 @@ strengths φ of the Table I rules.
 Gray conversion: BT.601 weights (0.299, 0.587, 0.114) on the uint8 RGB frame, intensities
 kept on 0–255 (α of eq. (1) is in grey levels per pixel on that scale).
 
-Defaults and why: measured on 256 × 256 synthetic textured frames
+Flow methods (``PerceptionSettings.flow_method``): "classic", single-scale HS on the full
+256² frame, α = 1, 100 iterations (what the paper ran); "pyramid", HS coarse-to-fine on the
+frame downsampled by 2 (the parameters below); "ego" (default), the same pyramid started
+from the image motion of the robot's own turn (:mod:`evofql.perception.egomotion`), so HS
+only finds the residual. Densities (``densities``): "total", eq. (3) over the flow, or
+"translational", over the flow minus that rotational flow (dense = near: translational
+flow grows with speed / depth).
+
+Measured against the true image motion from MuJoCo's depth buffer and the camera poses
+(``evofql bench perception``: 240 steps of a scripted mix of a1, a2, a3; one core of the
+shared 2-core machine under load from other work, so ms are rough and the ratio to the
+pyramid in the same run is the figure to compare). rel EPE = median over steps of mean
+endpoint error / mean true flow on textured wall pixels; sign = share of region-steps
+whose mean u has the true sign; r = correlation of region ‖flow‖ with the truth's; near ρ
+= Spearman of a region's density with 1 / its nearest wall depth, total / translational
+densities. Scenarios curve, s-curve, maze:
+
+    method          | rel EPE        | sign u, %  | r              | near ρ, curve | ms   × pyr
+    classic 256²    | 0.95 0.99 1.03 |  81  84  77 | 0.70 0.70 0.59 | 0.46 / 0.30   |  9.1  8.0
+    pyramid         | 0.21 0.20 0.28 |  84  86  91 | 0.75 0.69 0.67 | 0.45 / 0.26   | 1.13  1
+    ego, commanded  | 0.24 0.20 0.34 | 100 100 100 | 0.84 0.72 0.82 | 0.20 / 0.48   | 1.11  0.99
+    ego, measured   | 0.12 0.06 0.11 | 100 100 100 | 1.00 1.00 1.00 | 0.25 / 0.43   | 1.10  0.98
+    cv2 DIS medium  | 0.09 0.08 0.07 |  92  90  99 | 0.79 0.74 0.94 | 0.25 / 0.30   |  6.1  5.4
+    cv2 Farnebäck   | 0.10 0.11 0.09 |  93  90  98 | 0.78 0.72 0.89 | 0.39 / 0.29   | 13.2 11.7
+    truth           |                |             |                | 0.43 / 0.46   |
+
+Classic single-scale HS sees the image motion of a turn (up to about 30 px per period) as a
+fraction of it, its rel EPE is about 1, and it gets the sign of a region's mean u wrong in
+16–23 % of the region-steps; the pyramid cuts the error to a fifth but still errs in the
+sign in 9–16 %. The warm start from the measured yaw change (``ego_motion="measured"``, the
+default; the agent passes the pose difference the environment reports) meets issue 10's
+targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2, ≤ 1.5 ms) on all three scenarios at the
+pyramid's cost. The commanded yaw change misses them: the simulated P3-DX yaws 0.10–0.145
+rad in the first period of a turn against the 0.044 rad the wheel kinematics give (and its
+wheel encoders show), and less in the next. r is dominated by the robot's rotation (the
+rotation alone scores 0.99–1.00), so it cannot tell apart methods that know the turn; sign
+and rel EPE can. Nearness: with "ego", translational densities rank nearness about twice as
+well as total ones (the total flow of a turn is mostly the depth-independent rotation).
+Total densities of the methods that find no flow on the untextured floor rank nearness
+partly because a near wall covers more of its region (the truth row, zero off the walls,
+shows it too). Which kind the presets use is for the navigator to measure.
+
+Pyramid parameters and why: measured on 256 × 256 synthetic textured frames
 (``evofql.bench.flow.synthetic_pair``: exact moved copies of a sum of plane waves), one core
 of this project's shared 2-core machine, ms per frame for the whole perception (gray + flow
 + densities + strengths). relEPE = mean endpoint error / mean true flow, 16 px from the
@@ -26,8 +68,9 @@ after 6 frames of a steady 6 px/frame pan (what warm start is for).
 
 Classic single-scale HS (first row) underestimates every motion of 3 px and more, by up to
 100 %; warm start fixes a steady pan but not a change of motion, and keeps stale flow where
-the frame has no texture; the 3-level pyramid fixes both. Default: downsample 2, 3 levels,
-10 iterations, α = 20, no warm start: relEPE ≤ 0.10 on every motion, 1.3 ms per frame.
+the frame has no texture; the 3-level pyramid fixes both. Default ("pyramid" and "ego"):
+downsample 2, 3 levels, 10 iterations, α = 20, no warm start from the previous flow:
+relEPE ≤ 0.10 on every motion, 1.3 ms per frame.
 """
 
 from __future__ import annotations
