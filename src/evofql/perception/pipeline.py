@@ -31,21 +31,22 @@ densities. Scenarios curve, s-curve, maze:
     cv2 Farnebäck   | 0.10 0.11 0.09 |  93  90  98 | 0.78 0.72 0.89 | 0.39 / 0.29   | 13.2 11.7
     truth           |                |             |                | 0.43 / 0.46   |
 
-Classic single-scale HS sees the image motion of a turn (up to about 30 px per period) as a
-fraction of it, its rel EPE is about 1, and it gets the sign of a region's mean u wrong in
-16–23 % of the region-steps; the pyramid cuts the error to a fifth but still errs in the
-sign in 9–16 %. The warm start from the measured yaw change (``ego_motion="measured"``, the
-default; the agent passes the pose difference the environment reports) meets issue 10's
-targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2, ≤ 1.5 ms) on all three scenarios at the
-pyramid's cost. The commanded yaw change misses them: the simulated P3-DX yaws 0.10–0.145
-rad in the first period of a turn against the 0.044 rad the wheel kinematics give (and its
-wheel encoders show), and less in the next. r is dominated by the robot's rotation (the
-rotation alone scores 0.99–1.00), so it cannot tell apart methods that know the turn; sign
-and rel EPE can. Nearness: with "ego", translational densities rank nearness about twice as
-well as total ones (the total flow of a turn is mostly the depth-independent rotation).
-Total densities of the methods that find no flow on the untextured floor rank nearness
-partly because a near wall covers more of its region (the truth row, zero off the walls,
-shows it too). Which kind the presets use is for the navigator to measure.
+Classic single-scale HS sees the image motion of a turn (region means of u reach 47 px per
+period here) as a fraction of it, its rel EPE is about 1, and it gets the sign of a region's
+mean u wrong in 16–23 % of the region-steps; the pyramid cuts the error to a fifth but still
+errs in the sign in 9–16 %. The warm start from the measured yaw change
+(``ego_motion="measured"``, the default; the agent passes the pose difference the
+environment reports) meets issue 10's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2, ≤ 1.5
+ms) on all three scenarios at the pyramid's cost. The commanded yaw change misses them: the
+simulated P3-DX yaws 0.10–0.145 rad in the first period of a turn against the 0.044 rad the
+wheel kinematics give (and its wheel encoders show), and less in the next. r is dominated by
+the robot's rotation (the rotation alone scores 0.99–1.00), so it cannot tell apart methods
+that know the turn; sign and rel EPE can. Nearness: with "ego", translational densities rank
+nearness about twice as well as total ones (the total flow of a turn is mostly the
+depth-independent rotation). Total densities of the methods that find no flow on the
+untextured floor rank nearness partly because a near wall covers more of its region (the
+truth row, zero off the walls, shows it too). Which kind the presets use is for the
+navigator to measure.
 
 Pyramid parameters and why: measured on 256 × 256 synthetic textured frames
 (``evofql.bench.flow.synthetic_pair``: exact moved copies of a sum of plane waves), one core
