@@ -18,8 +18,10 @@ from typing import Any
 import numpy as np
 
 from evofql import robot
+from evofql.agents.perceiving import AgentPerception
 from evofql.control.fql import FQLController, FQLSettings, select_action
-from evofql.perception.pipeline import FlowPerception, PerceptionOutput, PerceptionSettings
+from evofql.perception.pipeline import PerceptionOutput, PerceptionSettings
+from evofql.robot import DriveSettings
 from evofql.rollout import Transition
 
 SAFETY_ACTION = 3
@@ -42,20 +44,29 @@ class FQLAgent:
         Section V's hybrid extension (None: off, as in the paper).
     greedy : bool
         ε = 0 and no learning (evaluation of a frozen table).
+    drive : DriveSettings, optional
+        How the actions drive the wheels (the commanded ego-motion).
+    camera_fov_deg : float
+        The camera's field of view.
     """
 
     def __init__(self, *, perception: PerceptionSettings | None = None,
                  fql: FQLSettings | None = None, rng: np.random.Generator,
                  q: np.ndarray | None = None, safety_distance_m: float | None = None,
-                 greedy: bool = False):
-        self.perception = FlowPerception(perception)
+                 greedy: bool = False, drive: DriveSettings | None = None,
+                 camera_fov_deg: float = robot.CAMERA_FOV_DEG):
+        self.perception = AgentPerception(perception, drive=drive,
+                                          camera_fov_deg=camera_fov_deg)
         self.controller = FQLController(self.perception.num_rules, robot.NUM_ACTIONS,
                                         settings=fql or FQLSettings(), rng=rng, q=q)
         self.safety_distance_m = safety_distance_m
         self.greedy = greedy
-        self.seen: PerceptionOutput | None = None
-        """The perception of the latest observation."""
         self._details: dict[str, Any] = {}
+
+    @property
+    def seen(self) -> PerceptionOutput | None:
+        """The perception of the latest observation."""
+        return self.perception.seen
 
     @property
     def q(self) -> np.ndarray:
@@ -64,8 +75,7 @@ class FQLAgent:
 
     def reset(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> None:
         self.controller.end_attempt()
-        self.perception.reset()
-        self.seen = self.perception(observation["image"])
+        self.perception.start(observation, info)
 
     def _too_close(self, observation: dict[str, np.ndarray]) -> bool:
         if self.safety_distance_m is None:
@@ -86,7 +96,7 @@ class FQLAgent:
         return self.controller.act(phi)
 
     def observe(self, transition: Transition) -> None:
-        self.seen = self.perception(transition.observation["image"])
+        self.perception.update(transition)
         if self.controller.awaiting_reward:
             self.controller.learn(transition.reward, self.seen.strengths,
                                   terminal=transition.terminated)

@@ -12,7 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from evofql.perception.pipeline import FlowPerception, PerceptionOutput, PerceptionSettings
+from evofql.agents.perceiving import AgentPerception
+from evofql.perception.pipeline import PerceptionOutput, PerceptionSettings
 from evofql.rollout import Callback, Step, Transition, rollout
 
 
@@ -30,13 +31,16 @@ class ScriptedAgent:
         if not actions:
             raise ValueError("a scripted drive needs at least one action")
         self.actions = [int(a) for a in actions]
-        self.perception = FlowPerception(perception)
-        self.seen: PerceptionOutput | None = None
+        self.perception = AgentPerception(perception)
         self._next = 0
 
+    @property
+    def seen(self) -> PerceptionOutput | None:
+        """The perception of the latest observation."""
+        return self.perception.seen
+
     def reset(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> None:
-        self.perception.reset()
-        self.seen = self.perception(observation["image"])
+        self.perception.start(observation, info)
         self._next = 0
 
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
@@ -45,7 +49,7 @@ class ScriptedAgent:
         return action
 
     def observe(self, transition: Transition) -> None:
-        self.seen = self.perception(transition.observation["image"])
+        self.perception.update(transition)
 
     def step_details(self) -> dict[str, Any]:
         return {"densities": self.seen.densities}

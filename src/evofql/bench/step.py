@@ -106,8 +106,8 @@ def measure(scenario: str, steps: int, seed: int) -> dict[str, np.ndarray]:
     env = _TimedEnv(inner)
     agent = FQLAgent(rng=np.random.default_rng(seed))
     agent.reset(*inner.reset(seed=seed))  # compiles the flow kernels before timing
-    agent.perception = _TimedCall(agent.perception)
-    clock = _StepClock(steps, env, agent.perception)
+    agent.perception.flow = _TimedCall(agent.perception.flow)
+    clock = _StepClock(steps, env, agent.perception.flow)
     rollout(env, agent, num_attempts=10**6, seed=seed, callbacks=[clock])
     render = bare_render_seconds(inner, steps)
     env.close()

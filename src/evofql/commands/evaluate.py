@@ -62,7 +62,8 @@ def run(args) -> int:
     scenario = evaluation_scenario(training_scenario(config), jitter)
     agent = FQLAgent(perception=config.perception, fql=config.fql,
                      rng=np.random.default_rng(args.seed), q=q,
-                     safety_distance_m=config.safety_distance_m, greedy=True)
+                     safety_distance_m=config.safety_distance_m, greedy=True,
+                     drive=config.drive, camera_fov_deg=config.camera_fov_deg)
     backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
     env = make_env(config, backend, scenario=scenario)
     try:

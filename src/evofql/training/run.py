@@ -125,7 +125,8 @@ class TrainingRun(Callback):
         self._evolution_rng = np.random.default_rng(seeds[1])
         self.agent = FQLAgent(perception=config.perception, fql=config.fql,
                               rng=self._controller_rng,
-                              safety_distance_m=config.safety_distance_m)
+                              safety_distance_m=config.safety_distance_m,
+                              drive=config.drive, camera_fov_deg=config.camera_fov_deg)
         num_rules = self.agent.perception.num_rules
         if checkpoint is None:
             if config.init_qtable is not None:
