@@ -70,8 +70,6 @@ class RotationalFlow:
         self._f = focal_length_px(fov_deg, self.shape[0] * factor)
         self._x, self._y = x, y
         self._azimuth = np.arctan(x)
-        if np.abs(self._azimuth).max() + math.radians(1) >= math.pi / 2:
-            raise ValueError(f"a field of view of {fov_deg}° is too wide for the yaw model")
 
     def __call__(self, yaw_change_rad: float) -> np.ndarray:
         """The rotational flow of a yaw change.
