@@ -13,7 +13,7 @@ from evofql.perception.pipeline import PerceptionSettings
 from evofql.scenario import parse_scenario
 from evofql.sim.mujoco_backend import MujocoBackend
 from evofql.training.config import preset_config
-from evofql.training.files import load_qtable
+from evofql.training.files import load_qtable, save_qtable
 from evofql.training.run import TrainingRun
 
 
@@ -45,7 +45,10 @@ def test_the_safety_routine_takes_over_near_a_wall(tmp_path):
     scenario = tmp_path / "wall.yaml"
     scenario.write_text("start: {x: 0, y: 0}\ntarget: {x: 3, y: 3}\n"
                         "walls: [{from: [1.0, -2], to: [1.0, 2]}]\n")
-    config = preset_config("tuned", scenario=str(scenario), num_attempts=1, time_limit_s=8.0)
+    forward = tmp_path / "forward.json"  # every rule prefers a1: straight at the wall
+    save_qtable(forward, np.tile([1.0, 0.0, 0.0, 0.0], (8, 1)))
+    config = preset_config("tuned", scenario=str(scenario), num_attempts=1, time_limit_s=8.0,
+                           init_qtable=str(forward))
     config = dataclasses.replace(config, safety_distance_m=0.5)
     run = TrainingRun(config, tmp_path / "run")
     learned = []

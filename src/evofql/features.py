@@ -23,7 +23,9 @@ import numpy as np
 from gymnasium import spaces
 
 from evofql import robot
-from evofql.perception.pipeline import FlowPerception, PerceptionSettings
+from evofql.agents.perceiving import AgentPerception
+from evofql.perception.pipeline import PerceptionSettings
+from evofql.rollout import Transition
 
 
 class FlowFeatures(gym.Wrapper):
@@ -34,26 +36,29 @@ class FlowFeatures(gym.Wrapper):
     env : gymnasium.Env
         A navigation environment with ``{"image", "sonar"}`` observations.
     settings : PerceptionSettings, optional
-        The perception (flow, number of regions) used for the densities.
+        The perception (flow, number of regions) used for the densities; it is told each
+        step's action and yaw change, as the FQL agent's is.
     """
 
     def __init__(self, env: gym.Env, settings: PerceptionSettings | None = None):
         super().__init__(env)
-        self.perception = FlowPerception(settings)
+        self.perception = AgentPerception(settings)
         size = self.perception.settings.num_regions + len(robot.CENTRAL_SONARS)
         self.observation_space = spaces.Box(0.0, 1.0, (size,), np.float32)
 
     def _features(self, observation: dict[str, np.ndarray]) -> np.ndarray:
-        densities = self.perception(observation["image"]).densities
+        densities = self.perception.seen.densities
         sonar = observation["sonar"][list(robot.CENTRAL_SONARS)]
         near = np.minimum(sonar, robot.SONAR_RANGE_M) / robot.SONAR_RANGE_M
         return np.concatenate((densities, near)).astype(np.float32)
 
     def reset(self, **kwargs):
         observation, info = self.env.reset(**kwargs)
-        self.perception.reset()
+        self.perception.start(observation, info)
         return self._features(observation), info
 
     def step(self, action):
         observation, reward, terminated, truncated, info = self.env.step(action)
+        self.perception.update(Transition(int(action), float(reward), observation, info,
+                                          bool(terminated), bool(truncated)))
         return self._features(observation), reward, terminated, truncated, info
