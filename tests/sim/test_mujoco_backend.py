@@ -129,3 +129,27 @@ def test_reset_with_a_new_scenario_rebuilds(open_floor):
     assert backend.scenario is curve
     assert backend.sonar_ranges()[0] < 1.0  # the curve's left wall is 0.8 m away
     backend.close()
+
+
+def test_the_body_turns_as_its_wheels_say_when_a_turn_follows_a_straight(open_floor):
+    """No skid: after a1, each period of a2 yaws the body by what the wheel angles give
+    (differential-drive odometry), and by the kinematics of DriveSettings once settled."""
+    import mujoco
+
+    model, data = open_floor.model, open_floor.data
+    address = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT,
+                                                    f"{side}_wheel")] for side in ("left", "right")]
+    open_floor.reset()
+    drive = DriveSettings()
+    for _ in range(5):
+        apply_action(open_floor, 0, drive)
+    for period in range(4):
+        yaw, (left, right) = open_floor.pose().yaw, data.qpos[address]
+        apply_action(open_floor, 1, drive)
+        turned = open_floor.pose().yaw - yaw
+        wheels = robot.WHEEL_RADIUS_M * ((data.qpos[address[1]] - right)
+                                         - (data.qpos[address[0]] - left)) / robot.AXLE_LENGTH_M
+        assert turned == pytest.approx(wheels, abs=0.006)
+        if period >= 1:
+            kinematic = robot.WHEEL_RADIUS_M * 1.5 / robot.AXLE_LENGTH_M * 0.1
+            assert turned == pytest.approx(kinematic, rel=0.1)

@@ -23,6 +23,14 @@ WHEEL_MASS_KG = 0.5
 CASTER_RADIUS_M = 0.04
 WHEEL_VELOCITY_GAIN = 10.0
 """kv of the wheels' velocity servos (N·m per rad/s of error)."""
+WHEEL_TORQUE_LIMIT_NM = 2.0
+"""Largest torque a wheel's servo may apply. Without a limit the stiff servo stops the inner
+wheel of an arc almost at once when a2/a3 follows a1; the tyre cannot pass that on to the
+floor, the body skids, and in the first period of the turn it yawed 0.145 rad where the wheel
+kinematics give 0.044 (and the wheel angles 0.036), then 0.013 in the next. At 2 N·m the body
+yaws as the wheels say (0.034 then 0.043 rad, ±0.002 of the wheel angles) and a1 still covers
+0.191 m in its first second from rest (0.195 m at full speed). Measured with MuJoCo 3 at the
+0.005 s step; ``tests/sim/test_mujoco_backend.py`` checks it."""
 BODY_CLEARANCE_M = 0.05
 """Height of the body box's underside above the floor."""
 FLOOR_MARGIN_M = 10.0
@@ -158,8 +166,10 @@ def build_mjcf(scenario: Scenario, *, camera_fov_deg: float = robot.CAMERA_FOV_D
     </body>
   </worldbody>
   <actuator>
-    <velocity name="left_wheel" joint="left_wheel" kv="{WHEEL_VELOCITY_GAIN}"/>
-    <velocity name="right_wheel" joint="right_wheel" kv="{WHEEL_VELOCITY_GAIN}"/>
+    <velocity name="left_wheel" joint="left_wheel" kv="{WHEEL_VELOCITY_GAIN}"
+              forcerange="{_f(-WHEEL_TORQUE_LIMIT_NM, WHEEL_TORQUE_LIMIT_NM)}"/>
+    <velocity name="right_wheel" joint="right_wheel" kv="{WHEEL_VELOCITY_GAIN}"
+              forcerange="{_f(-WHEEL_TORQUE_LIMIT_NM, WHEEL_TORQUE_LIMIT_NM)}"/>
   </actuator>
   <sensor>
 {sensors}
