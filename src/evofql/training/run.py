@@ -6,7 +6,7 @@ this module adds the callbacks that make a run of them: the trajectory of each a
 evolutionary correction at its end (its Q-table and score, the smallest distance to the
 target reached, go into the archive, and the trigger may replace the live table by a child
 of the best ones, eq. 7), and the files of :class:`~evofql.training.run_dir.RunDir`,
-the checkpoint last.
+the checkpoint last; and, as each attempt starts, the agent's state then (for replays).
 
 Randomness: the root seed's :class:`numpy.random.SeedSequence` is spawned into one stream
 for the controller's exploration and one for the mutation of eq. (7); the env's resets are
@@ -200,6 +200,15 @@ class TrainingRun(Callback):
         if self.num_attempts_done >= self.config.num_attempts:
             self.run_dir.finish(asdict(summary))
         return summary
+
+    def agent_state(self) -> tuple[np.ndarray, dict[str, Any]]:
+        """The live Q-table and the controller RNG's state: between attempts, all that the
+        next attempt depends on (the evolution acts only between attempts)."""
+        return self.agent.controller.q, self._controller_rng.bit_generator.state
+
+    def on_attempt_start(self, attempt, observation, info) -> None:
+        """Record the agent's starting state, so that ``evofql replay`` can rerun the attempt."""
+        self.run_dir.write_start(attempt, *self.agent_state())
 
     def on_attempt_end(self, result: AttemptResult) -> None:
         """Archive and maybe breed (eq. 7), then write the attempt's files, checkpoint last."""

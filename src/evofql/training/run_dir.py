@@ -7,6 +7,8 @@ Layout (every file written atomically, :func:`evofql.training.files.write_atomic
     attempts.csv         one row per attempt (ATTEMPT_FIELDS)
     evolution.csv        one row per child bred (EVOLUTION_FIELDS)
     trajectories/attempt-NNNN.csv   every step of attempt NNNN (STEP_FIELDS)
+    starts/attempt-NNNN.json        the agent's state when attempt NNNN began (its Q-table
+                                    and exploration RNG): what ``evofql replay`` needs
     qtable.json          the Q-table after the last attempt
     checkpoint.json      the state to resume from, written after each attempt's other files
     summary.json         what the run achieved, when it is finished
@@ -65,6 +67,7 @@ class RunDir:
     ATTEMPTS = "attempts.csv"
     EVOLUTION = "evolution.csv"
     TRAJECTORIES = "trajectories"
+    STARTS = "starts"
     QTABLE = "qtable.json"
     CHECKPOINT = "checkpoint.json"
     SUMMARY = "summary.json"
@@ -123,6 +126,27 @@ class RunDir:
         """(steps, 2) positions of one attempt."""
         rows = self.read_trajectory(attempt)
         return np.array([[float(r["x"]), float(r["y"])] for r in rows]).reshape(-1, 2)
+
+    def start_file(self, attempt: int) -> Path:
+        return self.path / self.STARTS / f"attempt-{attempt:04d}.json"
+
+    def write_start(self, attempt: int, q: np.ndarray, rng_state: dict[str, Any]) -> None:
+        """Record the agent's state as ``attempt`` begins: the live Q-table and the
+        ``bit_generator.state`` of the controller's RNG (exact: floats and ints in JSON)."""
+        document = {"attempt": attempt, "q": np.asarray(q, dtype=float).tolist(),
+                    "rng": rng_state}
+        files.write_atomic(self.start_file(attempt), json.dumps(document) + "\n")
+
+    def read_start(self, attempt: int) -> dict[str, Any] | None:
+        """The state recorded by :meth:`write_start` (``"q"``, ``"rng"``), None if the run
+        has no record for ``attempt`` (a run from before the records existed)."""
+        path = self.start_file(attempt)
+        if not path.exists():
+            return None
+        document = files.read_json(path, "attempt start")
+        if document.get("attempt") != attempt or not {"q", "rng"} <= set(document):
+            raise files.CheckpointError(f"{path}: damaged attempt start record")
+        return document
 
     def write_attempts(self, rows: Sequence[dict[str, Any]]) -> None:
         files.write_atomic(self.file(self.ATTEMPTS), files.csv_text(ATTEMPT_FIELDS, rows))
