@@ -26,9 +26,10 @@ import numpy as np
 
 from evofql.agents.fql import FQLAgent
 from evofql.rollout import AttemptResult, Callback, Step, rollout
+from evofql.scenario import Scenario
 from evofql.training import files
 from evofql.training.config import TrainConfig
-from evofql.training.run import TrainingRun, make_env
+from evofql.training.run import TrainingRun, make_env, training_scenario
 from evofql.training.run_dir import STEP_FIELDS, RunDir
 
 
@@ -115,9 +116,8 @@ class TrajectoryCheck(Callback):
                                  f"steps, the recording after {len(self.recorded)}")
 
 
-def replay_attempt(run_path: Path, attempt: int,
-                   callbacks: Sequence[Callback] = ()) -> tuple[AttemptResult, FQLAgent]:
-    """Rerun ``attempt`` of the run in ``run_path``, checked step by step against its record.
+class AttemptReplay:
+    """One recorded attempt of a training run, ready to be rerun.
 
     Parameters
     ----------
@@ -125,37 +125,55 @@ def replay_attempt(run_path: Path, attempt: int,
         A training run directory (:class:`~evofql.training.run_dir.RunDir`).
     attempt : int
         1-based attempt number; it must have a trajectory file.
-    callbacks : sequence of Callback
-        Watch the replay (e.g. draw its frames); they see each step after it was checked.
 
-    Returns
-    -------
-    result : AttemptResult
+    Attributes
+    ----------
+    config : TrainConfig
+        The run's settings.
     agent : FQLAgent
-        The agent that drove the replay (its perception settings, for drawing).
-
-    Raises
-    ------
-    ReplayMismatch
-        At the first step that differs from the recording.
+        The agent in its state at the attempt's start; callbacks may read its ``seen``.
+    recorded : list of dict
+        The attempt's rows of ``trajectories/attempt-NNNN.csv``.
     """
-    run_dir = RunDir(run_path)
-    config = run_config(run_dir)
-    trajectory = run_dir.trajectory_file(attempt)
-    if attempt < 1 or not trajectory.exists():
-        done = len(run_dir.read_attempts())
-        raise ValueError(f"{run_dir.path}: no recorded attempt {attempt} (the run has "
-                         f"attempts 1-{done})")
-    start = attempt_start(run_dir, config, attempt)
-    rng = np.random.default_rng()
-    rng.bit_generator.state = start.rng_state
-    agent = FQLAgent(perception=config.perception, fql=config.fql, rng=rng, q=start.q,
-                     safety_distance_m=config.safety_distance_m)
-    check = TrajectoryCheck(run_dir.read_trajectory(attempt), trajectory)
-    env = make_env(config)
-    try:
-        results = rollout(env, agent, num_attempts=1, first_attempt=attempt, seed=config.seed,
-                          callbacks=[check, *callbacks])
-    finally:
-        env.close()
-    return results[0], agent
+
+    def __init__(self, run_path: Path, attempt: int):
+        self.run_dir = RunDir(run_path)
+        self.attempt = attempt
+        self.config = run_config(self.run_dir)
+        self.trajectory_file = self.run_dir.trajectory_file(attempt)
+        if attempt < 1 or not self.trajectory_file.exists():
+            done = len(self.run_dir.read_attempts())
+            raise ValueError(f"{self.run_dir.path}: no recorded attempt {attempt} (the run "
+                             f"has attempts 1-{done})")
+        self.recorded = self.run_dir.read_trajectory(attempt)
+        start = attempt_start(self.run_dir, self.config, attempt)
+        rng = np.random.default_rng()
+        rng.bit_generator.state = start.rng_state
+        self.agent = FQLAgent(perception=self.config.perception, fql=self.config.fql, rng=rng,
+                              q=start.q, safety_distance_m=self.config.safety_distance_m)
+
+    @property
+    def scenario(self) -> Scenario:
+        return training_scenario(self.config)
+
+    def run(self, callbacks: Sequence[Callback] = ()) -> AttemptResult:
+        """Rerun the attempt once, checked step by step against its record.
+
+        Parameters
+        ----------
+        callbacks : sequence of Callback
+            Watch the replay (e.g. draw its frames); they see each step after it was checked.
+
+        Raises
+        ------
+        ReplayMismatch
+            At the first step that differs from the recording.
+        """
+        check = TrajectoryCheck(self.recorded, self.trajectory_file)
+        env = make_env(self.config)
+        try:
+            results = rollout(env, self.agent, num_attempts=1, first_attempt=self.attempt,
+                              seed=self.config.seed, callbacks=[check, *callbacks])
+        finally:
+            env.close()
+        return results[0]
