@@ -1,0 +1,108 @@
+"""Replays: an attempt rerun from its recorded start is the recorded attempt, step for step,
+and its video has a frame per observation."""
+
+import dataclasses
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from evofql.cli import main
+from evofql.replay import AttemptReplay, ReplayMismatch, attempt_start, run_config
+from evofql.training.config import preset_config
+from evofql.training.run import TrainingRun, TrajectoryRecorder
+from evofql.training.run_dir import RunDir
+
+imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
+
+
+@pytest.fixture(scope="module")
+def run_path(tmp_path_factory):
+    """Three 2.5 s attempts; evolution breeds after one attempt without progress, so a
+    later attempt starts from a bred child."""
+    config = preset_config("tuned", scenario="curve", num_attempts=3, seed=5, time_limit_s=2.5)
+    config = dataclasses.replace(config, evolution=dataclasses.replace(config.evolution,
+                                                                       patience=1))
+    path = tmp_path_factory.mktemp("run")
+    TrainingRun(config, path).run()
+    return path
+
+
+def video_frames(path):
+    """(width, height) and the number of frames of a video file, decoded by ffmpeg."""
+    reader = imageio_ffmpeg.read_frames(str(path))
+    meta = next(reader)
+    return tuple(meta["size"]), sum(1 for _ in reader)
+
+
+def test_each_attempt_records_its_start(run_path):
+    run_dir = RunDir(run_path)
+    first = run_dir.read_start(1)
+    assert np.all(np.array(first["q"]) == 0.0)  # the preset's initial q
+    later = [np.array(run_dir.read_start(a)["q"]) for a in (2, 3)]
+    assert np.any(later[0] != 0.0) and not np.array_equal(later[0], later[1])
+    assert first["rng"] != run_dir.read_start(2)["rng"]
+
+
+@pytest.mark.parametrize("attempt", [1, 3])
+def test_a_replay_reproduces_the_recorded_trajectory_exactly(run_path, attempt):
+    replay = AttemptReplay(run_path, attempt)
+    recorder = TrajectoryRecorder()
+    result = replay.run([recorder])
+    recorded = RunDir(run_path).read_trajectory(attempt)
+    assert result.num_steps == len(recorded) == len(recorder.rows)
+    assert [float(r["x"]) for r in recorded] == [row["x"] for row in recorder.rows]
+    assert [float(r["yaw"]) for r in recorded] == [row["yaw"] for row in recorder.rows]
+    assert [int(r["action"]) for r in recorded] == [row["action"] for row in recorder.rows]
+
+
+def test_a_run_without_start_records_is_retrained_to_the_same_start(run_path, tmp_path):
+    shutil.copytree(run_path, tmp_path, dirs_exist_ok=True)
+    shutil.rmtree(tmp_path / RunDir.STARTS)
+    run_dir = RunDir(tmp_path)
+    start = attempt_start(run_dir, run_config(run_dir), 3)
+    record = RunDir(run_path).read_start(3)
+    assert not start.recorded
+    assert np.array_equal(start.q, np.array(record["q"]))
+    assert json.loads(json.dumps(start.rng_state)) == record["rng"]
+
+
+def test_a_replay_that_differs_from_the_record_fails(run_path, tmp_path):
+    shutil.copytree(run_path, tmp_path, dirs_exist_ok=True)
+    trajectory = RunDir(tmp_path).trajectory_file(2)
+    lines = trajectory.read_text().splitlines()
+    fields = lines[5].split(",")
+    fields[2] = str(float(fields[2]) + 1e-9)  # x of step 5, off by a nanometre
+    lines[5] = ",".join(fields)
+    trajectory.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ReplayMismatch, match=r"step 5 \(x "):
+        AttemptReplay(tmp_path, 2).run()
+
+
+def test_replay_command_writes_a_frame_per_observation(run_path, tmp_path, capsys):
+    num_steps = len(RunDir(run_path).read_trajectory(2))
+    mp4, gif = tmp_path / "attempt-2.mp4", tmp_path / "attempt-2.gif"
+    assert main(["replay", str(run_path), "--attempt", "2", "--out", str(mp4)]) == 0
+    assert "matches trajectories/attempt-0002.csv" in capsys.readouterr().out
+    assert video_frames(mp4) == ((960, 540), num_steps + 1)
+    assert main(["replay", str(run_path), "--attempt", "2", "--out", str(gif)]) == 0
+    assert video_frames(gif) == ((480, 270), num_steps + 1)
+    assert 10_000 < mp4.stat().st_size < 2_000_000
+
+
+def test_replay_command_refuses_bad_input_in_one_line(run_path, tmp_path, capsys):
+    assert main(["replay", str(run_path), "--attempt", "9", "--out",
+                 str(tmp_path / "a.mp4")]) == 2
+    assert "no recorded attempt 9" in capsys.readouterr().err
+    assert main(["replay", str(run_path), "--attempt", "1", "--out",
+                 str(tmp_path / "a.avi")]) == 2
+    assert "must end in .mp4 or .gif" in capsys.readouterr().err
+    shutil.copytree(run_path, tmp_path / "run")
+    trajectory = RunDir(tmp_path / "run").trajectory_file(1)
+    trajectory.write_text(trajectory.read_text().replace(",1,", ",2,", 1))
+    out = tmp_path / "bad.mp4"
+    assert main(["replay", str(tmp_path / "run"), "--attempt", "1", "--out", str(out)]) == 2
+    error = capsys.readouterr().err
+    assert "the replay differs at step" in error and error.count("\n") == 1
+    assert not out.exists() and not list(tmp_path.glob(".bad*"))
