@@ -23,6 +23,10 @@ def register(subparsers) -> None:
     parser.add_argument("--resume", action="store_true",
                         help="continue the run in --out from its checkpoint")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--live", type=Path, default=None, metavar="DIR",
+                        help="keep DIR/live.png a picture of the current attempt")
+    parser.add_argument("--live-every", type=float, default=5.0, metavar="SECONDS",
+                        help="refresh --live's picture at most this often (default: 5)")
     add_backend_arguments(parser)
     parser.set_defaults(run=run)
 
@@ -112,14 +116,23 @@ def run(args) -> int:
                                                      camera_fov_deg=config.camera_fov_deg))
     label = f"{scenario.name} {config.reward} {'evo' if args.evo else 'non-evo'} " \
             f"{config.preset} seed {config.seed}"
+    watchers = []
+    if args.live is not None:
+        from evofql.training.live import LiveView
+
+        watchers.append(LiveView(training.agent, config, args.live,
+                                 interval_s=args.live_every, caption=label))
     try:
         with attempt_progress(label, config.num_attempts, training.rows,
                               disable=args.quiet) as progress:
-            summary = training.run([progress])
+            summary = training.run([progress, *watchers])
     except KeyboardInterrupt:
         print(f"\nstopped after attempt {training.num_attempts_done}; the checkpoint is in "
               f"{args.out}; continue with the same command and --resume")
         return 130
+    finally:
+        for watcher in watchers:
+            watcher.close()
     figures = [
         plot_trajectories(scenario, args.out, args.out / "trajectories.png"),
         plot_learning_curve(args.out, args.out / "learning-curve.png"),
