@@ -106,3 +106,16 @@ def test_replay_command_refuses_bad_input_in_one_line(run_path, tmp_path, capsys
     error = capsys.readouterr().err
     assert "the replay differs at step" in error and error.count("\n") == 1
     assert not out.exists() and not list(tmp_path.glob(".bad*"))
+
+
+def test_every_kth_frame_makes_a_shorter_video(run_path, tmp_path):
+    from evofql.plots.attempt_video import write_attempt_video
+
+    num_steps = len(RunDir(run_path).read_trajectory(3))
+    video = write_attempt_video(run_path, 3, tmp_path / "a.mp4", every=4)
+    # Frames 0, 4, 8, … of the n + 1, and always the last.
+    expected = len(range(0, num_steps, 4)) + 1
+    assert video.num_frames == expected == video_frames(video.path)[1]
+    assert video.size_bytes == video.path.stat().st_size
+    with pytest.raises(ValueError, match="--every"):
+        write_attempt_video(run_path, 3, tmp_path / "b.mp4", every=0)

@@ -10,7 +10,6 @@ real time by default.
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 
@@ -23,45 +22,31 @@ def register(subparsers) -> None:
                         help="the video, .mp4 or .gif (default: RUN_DIR/replays/"
                              "attempt-NNNN.mp4)")
     parser.add_argument("--fps", type=float, default=None,
-                        help="frames (control steps) per second (default: real time)")
+                        help="frames per second (default: one a control period, real time "
+                             "when every step is drawn)")
+    parser.add_argument("--every", type=int, default=1, metavar="K",
+                        help="draw every K-th step only (and the last): a shorter video, "
+                             "played K times faster (default: 1)")
     parser.set_defaults(run=run)
 
 
 def run(args) -> int:
-    from evofql.frames import AttemptFrames
-    from evofql.plots.replay import FrameView
-    from evofql.plots.video import VideoWriter
-    from evofql.replay import AttemptReplay
+    from evofql.plots.attempt_video import write_attempt_video
     from evofql.training.run_dir import RunDir
 
+    run_dir = RunDir(args.run_dir)
     attempt = args.attempt
     if attempt is None:
-        rows = RunDir(args.run_dir).read_attempts()
+        rows = run_dir.read_attempts()
         if not rows:
-            raise ValueError(f"{args.run_dir}: no attempt recorded yet")
+            raise ValueError(f"{run_dir.path}: no attempt recorded yet")
         attempt = int(rows[-1]["attempt"])
-    replay = AttemptReplay(args.run_dir, attempt)
-    out = args.out or RunDir(args.run_dir).path / "replays" / f"attempt-{attempt:04d}.mp4"
-    config = replay.config
-    fps = args.fps if args.fps is not None else 1.0 / config.drive.control_period_s
-    view = FrameView(replay.scenario, config.perception, config.collision_distance_m)
-    caption = f"{replay.scenario.name}, {config.reward}, seed {config.seed}"
-    drawing = [0.0]
-
-    try:
-        with VideoWriter(out, fps=fps) as video:
-            def add(state):
-                started = time.perf_counter()
-                frame = view.draw(state)
-                drawing[0] += time.perf_counter() - started
-                video.add(frame)
-
-            result = replay.run([AttemptFrames(replay.agent, add, caption=caption)])
-    finally:
-        view.close()
-    size_kb = out.stat().st_size / 1024
+    out = args.out or run_dir.path / "replays" / f"attempt-{attempt:04d}.mp4"
+    video = write_attempt_video(run_dir.path, attempt, out, fps=args.fps, every=args.every)
+    result = video.result
     print(f"attempt {attempt}: {result.outcome} after {result.num_steps} steps; the replay "
           f"matches trajectories/attempt-{attempt:04d}.csv step for step")
-    print(f"wrote {out}: {video.num_frames} frames at {fps:g} fps, {size_kb:.0f} KB "
-          f"(drawing {1000 * drawing[0] / video.num_frames:.0f} ms a frame)")
+    print(f"wrote {out}: {video.num_frames} frames at {video.fps:g} fps, "
+          f"{video.size_bytes / 1024:.0f} KB (drawing {1000 * video.drawing_s_per_frame:.0f} "
+          "ms a frame)")
     return 0
