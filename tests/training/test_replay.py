@@ -1,9 +1,13 @@
 """Replays: an attempt rerun from its recorded start is the recorded attempt, step for step,
 and its video has a frame per observation."""
 
+import base64
 import dataclasses
 import json
+import os
 import shutil
+import subprocess
+import tempfile
 
 import numpy as np
 import pytest
@@ -97,7 +101,7 @@ def test_replay_command_refuses_bad_input_in_one_line(run_path, tmp_path, capsys
     assert "no recorded attempt 9" in capsys.readouterr().err
     assert main(["replay", str(run_path), "--attempt", "1", "--out",
                  str(tmp_path / "a.avi")]) == 2
-    assert "must end in .mp4 or .gif" in capsys.readouterr().err
+    assert "must end in .mp4, .webm or .gif" in capsys.readouterr().err
     shutil.copytree(run_path, tmp_path / "run")
     trajectory = RunDir(tmp_path / "run").trajectory_file(1)
     trajectory.write_text(trajectory.read_text().replace(",1,", ",2,", 1))
@@ -119,3 +123,32 @@ def test_every_kth_frame_makes_a_shorter_video(run_path, tmp_path):
     assert video.size_bytes == video.path.stat().st_size
     with pytest.raises(ValueError, match="--every"):
         write_attempt_video(run_path, 3, tmp_path / "b.mp4", every=0)
+
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.mark.skipif(CHROMIUM is None and os.environ.get("CI") != "true",
+                    reason="chromium is not installed (scripts/setup.sh installs it)")
+def test_the_video_plays_in_headless_chromium(run_path, tmp_path):
+    """WebM (VP9), which every Chromium decodes; H.264 needs a build with its codecs."""
+    from evofql.plots.attempt_video import write_attempt_video
+
+    if CHROMIUM is None:
+        pytest.fail("CI=true but chromium is missing: run scripts/setup.sh as root")
+    video = write_attempt_video(run_path, 2, tmp_path / "a.webm", every=2, width_px=480)
+    data = base64.b64encode(video.path.read_bytes()).decode()
+    page = tmp_path / "page.html"
+    page.write_text(
+        f'<video id="v" muted src="data:video/webm;base64,{data}"></video>'
+        '<p id="out">pending</p><script>const v = document.getElementById("v");'
+        'const out = document.getElementById("out");'
+        'v.onloadeddata = () => { out.textContent = `loaded ${v.videoWidth}x${v.videoHeight}`; };'
+        'v.onerror = () => { out.textContent = `error ${v.error.code}`; };</script>')
+    with tempfile.TemporaryDirectory() as profile:
+        dom = subprocess.run(
+            [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+             f"--user-data-dir={profile}", "--virtual-time-budget=10000", "--dump-dom",
+             page.resolve().as_uri()],
+            capture_output=True, text=True, timeout=120, check=True).stdout
+    assert '<p id="out">loaded 480x270</p>' in dom

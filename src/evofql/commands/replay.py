@@ -19,7 +19,7 @@ def register(subparsers) -> None:
     parser.add_argument("--attempt", type=int, default=None,
                         help="1-based attempt to replay (default: the last one recorded)")
     parser.add_argument("--out", type=Path, default=None,
-                        help="the video, .mp4 or .gif (default: RUN_DIR/replays/"
+                        help="the video, .mp4, .webm or .gif (default: RUN_DIR/replays/"
                              "attempt-NNNN.mp4)")
     parser.add_argument("--fps", type=float, default=None,
                         help="frames per second (default: one a control period, real time "
@@ -27,6 +27,9 @@ def register(subparsers) -> None:
     parser.add_argument("--every", type=int, default=1, metavar="K",
                         help="draw every K-th step only (and the last): a shorter video, "
                              "played K times faster (default: 1)")
+    parser.add_argument("--width", type=int, default=None, metavar="PIXELS",
+                        help="scale the video to this even width (default: 960 for .mp4 "
+                             "and .webm, 480 for .gif)")
     parser.set_defaults(run=run)
 
 
@@ -42,7 +45,8 @@ def run(args) -> int:
             raise ValueError(f"{run_dir.path}: no attempt recorded yet")
         attempt = int(rows[-1]["attempt"])
     out = args.out or run_dir.path / "replays" / f"attempt-{attempt:04d}.mp4"
-    video = write_attempt_video(run_dir.path, attempt, out, fps=args.fps, every=args.every)
+    video = write_attempt_video(run_dir.path, attempt, out, fps=args.fps, every=args.every,
+                                width_px=args.width)
     result = video.result
     print(f"attempt {attempt}: {result.outcome} after {result.num_steps} steps; the replay "
           f"matches trajectories/attempt-{attempt:04d}.csv step for step")

@@ -30,8 +30,8 @@ class AttemptVideo:
 
 
 def write_attempt_video(run_path: Path, attempt: int, out: Path, *, fps: float | None = None,
-                        every: int = 1) -> AttemptVideo:
-    """Replay ``attempt`` of the run in ``run_path`` and write it to ``out`` (.mp4 or .gif).
+                        every: int = 1, width_px: int | None = None) -> AttemptVideo:
+    """Replay ``attempt`` of the run in ``run_path`` and write it to ``out`` (.mp4, .webm or .gif).
 
     Parameters
     ----------
@@ -63,7 +63,7 @@ def write_attempt_video(run_path: Path, attempt: int, out: Path, *, fps: float |
     frame_numbers = itertools.count()
     drawing_s = 0.0
     try:
-        with VideoWriter(out, fps=fps) as video:
+        with VideoWriter(out, fps=fps, width_px=width_px) as video:
             def add(state: FrameState) -> None:
                 nonlocal drawing_s
                 started = time.perf_counter()

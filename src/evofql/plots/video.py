@@ -1,4 +1,5 @@
-"""Write frames to an MP4 (H.264) or animated GIF, streamed through the ffmpeg that the
+"""Write frames to an MP4 (H.264), a WebM (VP9: what any Chromium plays, H.264 needing
+proprietary codecs) or an animated GIF, streamed through the ffmpeg that the
 ``imageio-ffmpeg`` wheel ships, so no frame is kept in memory.
 
 The file appears only when the writer is closed without an error: frames go to a temporary
@@ -13,9 +14,10 @@ from types import TracebackType
 
 import numpy as np
 
-VIDEO_SUFFIXES = (".mp4", ".gif")
+VIDEO_SUFFIXES = (".mp4", ".webm", ".gif")
 GIF_WIDTH_PX = 480
-"""GIFs are scaled down to this width (a GIF frame costs far more bytes than an H.264 one)."""
+"""GIFs are scaled down to this width by default (a GIF frame costs far more bytes than an
+H.264 one)."""
 
 
 class VideoWriter:
@@ -24,18 +26,25 @@ class VideoWriter:
     Parameters
     ----------
     path : Path
-        ``.mp4`` or ``.gif``.
+        ``.mp4``, ``.webm`` or ``.gif``.
     fps : float
         Frames per second of the video.
+    width_px : int, optional
+        Scale the frames to this width (height in proportion, rounded to even); default:
+        the frames' own for MP4 and WebM, :data:`GIF_WIDTH_PX` for GIF.
     """
 
-    def __init__(self, path: Path, *, fps: float):
+    def __init__(self, path: Path, *, fps: float, width_px: int | None = None):
         self.path = Path(path)
         if self.path.suffix.lower() not in VIDEO_SUFFIXES:
-            raise ValueError(f"{self.path}: the video must end in .mp4 or .gif")
+            raise ValueError(f"{self.path}: the video must end in .mp4, .webm or .gif")
         if not fps > 0:
             raise ValueError(f"fps must be > 0, got {fps}")
+        if width_px is not None and (width_px < 2 or width_px % 2):
+            raise ValueError(f"the video's width must be even and >= 2, got {width_px}")
         self.fps = fps
+        gif = self.path.suffix.lower() == ".gif"
+        self.width_px = width_px or (GIF_WIDTH_PX if gif else None)
         self.num_frames = 0
         self._partial = self.path.with_name(f".{self.path.stem}.partial{self.path.suffix}")
         self._encoder = None
@@ -50,12 +59,17 @@ class VideoWriter:
             raise ImportError("writing videos needs imageio-ffmpeg: pip install "
                               "'evofql[video]'") from None
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        scale = "" if self.width_px in (None, size[0]) else \
+            f"scale={self.width_px}:-2:flags=lanczos,"
         if self.path.suffix.lower() == ".gif":
-            palette = (f"scale={GIF_WIDTH_PX}:-2:flags=lanczos,split[a][b];"
+            palette = (f"{scale}split[a][b];"
                        "[a]palettegen=stats_mode=single[p];[b][p]paletteuse=new=1")
             options = {"codec": "gif", "pix_fmt_out": "pal8", "output_params": ["-vf", palette]}
         else:
-            options = {"codec": "libx264", "pix_fmt_out": "yuv420p"}
+            codec = "libvpx-vp9" if self.path.suffix.lower() == ".webm" else "libx264"
+            rate = ["-crf", "36", "-b:v", "0"] if codec == "libvpx-vp9" else []
+            options = {"codec": codec, "pix_fmt_out": "yuv420p",
+                       "output_params": rate + (["-vf", scale.rstrip(",")] if scale else [])}
         encoder = imageio_ffmpeg.write_frames(str(self._partial), size, fps=self.fps,
                                               macro_block_size=1, ffmpeg_log_level="error",
                                               **options)
