@@ -67,8 +67,9 @@ def attempt_start(run_dir: RunDir, config: TrainConfig, attempt: int) -> Attempt
     record = run_dir.read_start(attempt)
     if record is not None:
         return AttemptStart(np.array(record["q"], dtype=float), record["rng"], True)
-    print(f"{run_dir.path}: no start record for attempt {attempt}; retraining attempts "
-          f"1-{attempt - 1} to reach it", file=sys.stderr)
+    if attempt > 1:
+        print(f"{run_dir.path}: no start record for attempt {attempt}; retraining attempts "
+              f"1-{attempt - 1} to reach it", file=sys.stderr)
     with tempfile.TemporaryDirectory(prefix="evofql-replay-") as scratch:
         budget = dataclasses.replace(config, num_attempts=max(attempt - 1, 1))
         training = TrainingRun(budget, Path(scratch))
