@@ -1,0 +1,56 @@
+"""``evofql replay RUN_DIR --attempt N --out attempt-N.mp4``: watch one attempt of a run.
+
+The attempt is rerun from the run's settings and the agent's state at its start (nothing
+but that is stored), checked step by step against its recorded trajectory (a difference
+fails with exit status 2), and drawn frame by frame (:mod:`evofql.plots.replay`): the camera
+with the flow, the region densities and memberships, the dominant rule and the action, the
+central sonars, and the map with the path so far. One frame per control step, played in
+real time by default.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("replay", help="replay an attempt of a run as a video")
+    parser.add_argument("run_dir", type=Path, help="a training run directory")
+    parser.add_argument("--attempt", type=int, default=None,
+                        help="1-based attempt to replay (default: the last one recorded)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="the video, .mp4, .webm or .gif (default: RUN_DIR/replays/"
+                             "attempt-NNNN.mp4)")
+    parser.add_argument("--fps", type=float, default=None,
+                        help="frames per second (default: one a control period, real time "
+                             "when every step is drawn)")
+    parser.add_argument("--every", type=int, default=1, metavar="K",
+                        help="draw every K-th step only (and the last): a shorter video, "
+                             "played K times faster (default: 1)")
+    parser.add_argument("--width", type=int, default=None, metavar="PIXELS",
+                        help="scale the video to this even width (default: 960 for .mp4 "
+                             "and .webm, 480 for .gif)")
+    parser.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from evofql.plots.attempt_video import write_attempt_video
+    from evofql.training.run_dir import RunDir
+
+    run_dir = RunDir(args.run_dir)
+    attempt = args.attempt
+    if attempt is None:
+        rows = run_dir.read_attempts()
+        if not rows:
+            raise ValueError(f"{run_dir.path}: no attempt recorded yet")
+        attempt = int(rows[-1]["attempt"])
+    out = args.out or run_dir.path / "replays" / f"attempt-{attempt:04d}.mp4"
+    video = write_attempt_video(run_dir.path, attempt, out, fps=args.fps, every=args.every,
+                                width_px=args.width)
+    result = video.result
+    print(f"attempt {attempt}: {result.outcome} after {result.num_steps} steps; the replay "
+          f"matches trajectories/attempt-{attempt:04d}.csv step for step")
+    print(f"wrote {out}: {video.num_frames} frames at {video.fps:g} fps, "
+          f"{video.size_bytes / 1024:.0f} KB (drawing {1000 * video.drawing_s_per_frame:.0f} "
+          "ms a frame)")
+    return 0
