@@ -7,6 +7,7 @@ reach a target from Horn–Schunck optical flow (Section II.B), a fuzzy Q-learni
 """
 
 __version__ = "0.1.0"
+"""The package version; ``pyproject.toml`` reads it from here."""
 
 
 def _register() -> None:

@@ -19,11 +19,10 @@ LIBRARIES = ("mujoco", "numpy", "numba", "gymnasium")
 
 
 def package_version() -> str:
-    """The installed evofql's version (one source: ``pyproject.toml``)."""
-    try:
-        return importlib.metadata.version("evofql")
-    except importlib.metadata.PackageNotFoundError:
-        return "unknown"
+    """evofql's version (:data:`evofql.__version__`, the one place it is written)."""
+    from evofql import __version__
+
+    return __version__
 
 
 def git_commit() -> str | None:

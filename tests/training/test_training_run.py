@@ -215,3 +215,17 @@ def test_config_records_provenance_and_resume_ignores_it(finished_run):
     provenance = document["provenance"]
     assert provenance["evofql"] and provenance["mujoco"] and provenance["numpy"]
     assert RunDir(directory).read_settings() == json.loads(json.dumps(tiny_config().to_dict()))
+
+
+def test_perception_flags_reach_the_config():
+    from evofql.cli import build_parser
+    from evofql.commands.train import config_from_args
+
+    args = build_parser().parse_args(["train", "--out", "x", "--flow", "classic",
+                                      "--densities", "translational", "--ego-motion",
+                                      "commanded", "--regions", "5"])
+    perception = config_from_args(args).perception
+    assert (perception.flow_method, perception.densities, perception.ego_motion,
+            perception.num_regions) == ("classic", "translational", "commanded", 5)
+    default = config_from_args(build_parser().parse_args(["train", "--out", "x"])).perception
+    assert default.flow_method == "ego" and default.densities == "total"

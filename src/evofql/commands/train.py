@@ -62,6 +62,17 @@ def add_train_arguments(parser) -> None:
                         help="gain on R1's progress term (paper: 1; tuned: 500)")
     tuning.add_argument("--patience", type=int,
                         help="attempts without a better score before evolution breeds (3)")
+    seeing = parser.add_argument_group("perception (evofql.perception.pipeline)")
+    seeing.add_argument("--flow", choices=("ego", "pyramid", "classic"),
+                        help="optical flow: 'ego' (default) HS started from the robot's own "
+                             "turn; 'pyramid' HS coarse-to-fine; 'classic' single-scale HS "
+                             "at 256x256, as the paper ran")
+    seeing.add_argument("--densities", choices=("total", "translational"),
+                        help="eq. (3) over the whole flow (default) or over the flow minus "
+                             "the robot's own rotation (dense = near)")
+    seeing.add_argument("--ego-motion", choices=("measured", "commanded"),
+                        help="the turn the ego flow starts from: the measured yaw change "
+                             "(default) or the one the action commands")
     extensions = parser.add_argument_group("the paper's proposed extensions (Section V)")
     extensions.add_argument("--regions", type=int,
                             help="image regions n (3 in the paper; 5 proposed)")
@@ -95,7 +106,10 @@ def config_from_args(args):
     evolution = {"enabled": args.evo}
     if args.patience is not None:
         evolution["patience"] = args.patience
-    perception = {"num_regions": args.regions} if args.regions is not None else {}
+    perception = {k: v for k, v in (("num_regions", args.regions),
+                                    ("flow_method", args.flow),
+                                    ("densities", args.densities),
+                                    ("ego_motion", args.ego_motion)) if v is not None}
     return replace(
         config, fql=replace(config.fql, **fql), r1=replace(config.r1, **r1),
         evolution=replace(config.evolution, **evolution),
