@@ -9,12 +9,19 @@ and a Table V job is submitted only once its source run has finished.
 Finished runs (:func:`~evofql.experiments.jobs.is_finished`) are skipped; a job that fails
 (its worker returns "failed", or the worker process dies) is reported with its error, its
 dependants are not started, and every other job goes on.
+
+On Dask, every job runs in a fresh process of its own (:class:`ProcessPerJob`), so a worker
+started the usual way (``dask worker tcp://HOST:PORT``, one thread per core) runs one
+single-threaded job process per thread. A worker killed mid-run has its jobs rerun by the
+scheduler on another worker, where they resume from their checkpoints; a scheduler that goes
+away stops the command with :class:`SchedulerLost`, and the same command resumes.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
+import logging
 import multiprocessing
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -23,6 +30,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from evofql.experiments.jobs import Job, is_finished
+from evofql.experiments.own_process import call_in_own_process
 from evofql.experiments.worker import run_training_job, single_threaded
 
 
@@ -94,6 +102,38 @@ class RespawningPool(cf.Executor):
         self._pool.shutdown(wait=wait, cancel_futures=cancel_futures)
 
 
+class ProcessPerJob(cf.Executor):
+    """Every call submitted to the wrapped executor runs in a fresh process of its own.
+
+    Why not refuse multi-threaded Dask workers instead: ``dask worker`` gives a worker one
+    thread per core by default, and that is the right number of jobs for it; what must not
+    happen is that those jobs share one process (the numba kernels hold the GIL, and their
+    MuJoCo GL contexts would share it too). A process per job keeps the usual command
+    working, confines a crash in native code to its job, and frees each job's memory; its
+    cost, the start of an interpreter and the imports, is paid once per training run.
+
+    Parameters
+    ----------
+    executor : concurrent.futures.Executor
+        Where the calls are sent, e.g. ``distributed.Client.get_executor()``.
+    """
+
+    def __init__(self, executor: cf.Executor):
+        self._executor = executor
+
+    def submit(self, fn, /, *args) -> cf.Future:
+        """Submit :func:`~evofql.experiments.own_process.call_in_own_process` of ``fn``;
+        ``fn`` is a module-level function, ``args`` and its result are plain JSON."""
+        return self._executor.submit(call_in_own_process, fn, *args)
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        self._executor.shutdown(wait=wait)
+
+
+class SchedulerLost(ConnectionError):
+    """The Dask scheduler went away while jobs were running."""
+
+
 @contextlib.contextmanager
 def make_executor(workers: int, scheduler: str | None = None
                   ) -> Iterator[tuple[cf.Executor, int]]:
@@ -118,11 +158,36 @@ def make_executor(workers: int, scheduler: str | None = None
         client = Client(scheduler, timeout="20s")
     except OSError as error:
         raise OSError(f"cannot reach the Dask scheduler at {scheduler}: {error}") from error
-    with client:
+    lost = False
+    try:
         slots = sum(client.nthreads().values())
         if slots < 1:
             raise RuntimeError(f"the Dask cluster at {scheduler} has no workers")
-        yield client.get_executor(pure=False), slots
+        try:
+            yield ProcessPerJob(client.get_executor(pure=False)), slots
+        except cf.CancelledError:  # the client cancels every future when it loses the scheduler
+            lost = True
+            raise SchedulerLost(
+                f"lost the Dask scheduler at {scheduler}; start it and its workers again and "
+                "rerun the same command: finished runs are kept, interrupted ones resume"
+            ) from None
+    finally:
+        with _quiet_client_log(lost):
+            client.close()
+
+
+@contextlib.contextmanager
+def _quiet_client_log(quiet: bool) -> Iterator[None]:
+    """Silence the client's log while it gives up on a lost scheduler (a traceback of its
+    reconnection, after the one-line :class:`SchedulerLost`)."""
+    logger = logging.getLogger("distributed.client")
+    level = logger.level
+    if quiet:
+        logger.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        logger.setLevel(level)
 
 
 def run_jobs(jobs: Sequence[Job], executor: cf.Executor, slots: int, *,
@@ -188,6 +253,8 @@ def run_jobs(jobs: Sequence[Job], executor: cf.Executor, slots: int, *,
             seconds = time.perf_counter() - started
             try:
                 report: dict[str, Any] = future.result()
+            except cf.CancelledError:  # the executor itself went away: stop, do not go on
+                raise
             except Exception as error:  # e.g. a worker process that died
                 report = {"status": "failed", "error": f"{type(error).__name__}: {error}"}
             if report["status"] == "done":
