@@ -9,11 +9,15 @@ distributed = pytest.importorskip("distributed")
 
 
 def test_dask_cluster_gives_the_same_numbers_as_the_process_pool(tiny_reproduction,
-                                                                tiny_settings, tmp_path):
+                                                                tiny_settings, tmp_path,
+                                                                dask_command_line):
+    """On a worker started the usual way, one thread per job (here two), each job in a
+    process of its own."""
     pool_dir, pool = tiny_reproduction
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
-        dask = reproduce(tiny_settings, tmp_path, scheduler=cluster.scheduler_address)
+    address = dask_command_line.scheduler()
+    dask_command_line.worker(nthreads=2)
+    dask_command_line.wait_for_workers(1)
+    dask = reproduce(tiny_settings, tmp_path / "out", scheduler=address)
     assert [r.status for r in dask.results] == ["done"] * len(pool.results)
     assert tables_csv(dask.tables) == tables_csv(pool.tables)
     for mine, theirs in zip(dask.results, pool.results, strict=True):
@@ -21,4 +25,4 @@ def test_dask_cluster_gives_the_same_numbers_as_the_process_pool(tiny_reproducti
         for name in ("attempts.csv", "qtable.json"):
             assert (Path(mine.job.run_dir) / name).read_text() == \
                 (Path(theirs.job.run_dir) / name).read_text()
-    assert pool_dir != tmp_path
+    assert pool_dir != tmp_path / "out"

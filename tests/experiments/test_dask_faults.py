@@ -1,0 +1,123 @@
+"""Faults of a real Dask cluster (``dask scheduler``, ``dask worker`` on loopback): a job
+process per job whatever the worker's threads, a worker killed mid-run, a scheduler lost."""
+
+import os
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import psutil
+import pytest
+
+from evofql.experiments.executor import make_executor
+from evofql.experiments.jobs import PlanSettings, jobs_by_key, plan_jobs
+from evofql.experiments.reproduction import reproduce
+from evofql.experiments.worker import LOCK_FILE
+
+distributed = pytest.importorskip("distributed")
+
+FOUR_RUNS = PlanSettings(tables=(3,), presets=("tuned",), scenarios=("curve",), seeds=1,
+                         budget=3, time_limit_s=3.0)
+"""Table III on scenario 1 only: four runs of three attempts of at most 3 s."""
+DEADLINE_S = 120.0
+
+
+def same_run_files(mine: Path, theirs: Path) -> None:
+    for name in ("attempts.csv", "qtable.json", "checkpoint.json"):
+        assert (mine / name).read_text() == (theirs / name).read_text(), mine / name
+
+
+def test_every_job_has_a_process_of_its_own_on_a_worker_of_two_threads(dask_command_line):
+    address = dask_command_line.scheduler()
+    dask_command_line.worker(nthreads=2)
+    dask_command_line.wait_for_workers(1)
+    with distributed.Client(address) as client:
+        [worker_pid] = client.run(os.getpid).values()
+    with make_executor(1, address) as (executor, slots):
+        pids = [future.result(timeout=DEADLINE_S)
+                for future in [executor.submit(os.getpid) for _ in range(4)]]
+    assert slots == 2
+    assert len(set(pids)) == 4 and worker_pid not in pids
+
+
+def training_in(process: psutil.Process) -> str | None:
+    """The run directory whose lock ``process`` or one of its children holds, if any."""
+    try:
+        for each in [process, *process.children(recursive=True)]:
+            for held in each.open_files():
+                if held.path.endswith("/" + LOCK_FILE):
+                    return str(Path(held.path).parent)
+    except psutil.Error:
+        pass
+    return None
+
+
+def test_a_worker_killed_mid_run_has_its_jobs_rerun_elsewhere(dask_command_line, tmp_path):
+    never_stopped = reproduce(FOUR_RUNS, tmp_path / "pool", workers=2)
+    address = dask_command_line.scheduler()
+    doomed = dask_command_line.worker(nthreads=1)
+    dask_command_line.worker(nthreads=1)
+    dask_command_line.wait_for_workers(2)
+    killed: dict[str, str] = {}
+
+    def kill_mid_run() -> None:
+        deadline = time.monotonic() + DEADLINE_S
+        while time.monotonic() < deadline:
+            run_dir = training_in(psutil.Process(doomed.pid))
+            if run_dir is not None:
+                dask_command_line.kill(doomed)  # nanny, worker and job process
+                killed["run_dir"] = run_dir
+                return
+            time.sleep(0.02)
+
+    killer = threading.Thread(target=kill_mid_run, daemon=True)
+    killer.start()
+    outcome = reproduce(FOUR_RUNS, tmp_path / "dask", scheduler=address)
+    killer.join(timeout=DEADLINE_S)
+    assert "run_dir" in killed, "no job was caught running on the worker to kill"
+    assert [r.status for r in outcome.results] == ["done"] * 4
+    pool = jobs_by_key(plan_jobs(FOUR_RUNS, tmp_path / "pool"))
+    for result in outcome.results:
+        same_run_files(Path(result.job.run_dir), Path(pool[result.job.key].run_dir))
+    assert (tmp_path / "dask/tables/tables.csv").read_text() == \
+        (tmp_path / "pool/tables/tables.csv").read_text()
+    assert len(never_stopped.results) == 4
+
+
+def test_a_lost_scheduler_stops_reproduce_in_one_line_and_the_same_command_resumes(
+        dask_command_line, tmp_path):
+    reproduce(FOUR_RUNS, tmp_path / "pool", workers=2)
+    out = tmp_path / "dask"
+    command = [sys.executable, "-m", "evofql.cli", "reproduce", "--out", str(out), "--table",
+               "3", "--presets", "tuned", "--scenarios", "curve", "--seeds", "1", "--budget",
+               "3", "--time-limit", "3", "--quiet", "--scheduler"]
+    first = dask_command_line.scheduler()
+    dask_command_line.worker(nthreads=2)
+    dask_command_line.wait_for_workers(1)
+    stopped = subprocess.Popen([*command, first], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + DEADLINE_S
+        while not list(out.glob("runs/**/checkpoint.json")) and time.monotonic() < deadline:
+            time.sleep(0.02)
+        dask_command_line.kill(dask_command_line.scheduler_process)
+        _, stderr = stopped.communicate(timeout=DEADLINE_S)
+    finally:
+        stopped.kill()
+    assert stopped.returncode == 2
+    assert stderr.splitlines() == [f"evofql: error: lost the Dask scheduler at {first}; start "
+                                   "it and its workers again and rerun the same command: "
+                                   "finished runs are kept, interrupted ones resume"]
+    second = dask_command_line.scheduler()
+    dask_command_line.worker(nthreads=2)
+    dask_command_line.wait_for_workers(1)
+    resumed = subprocess.run([*command, second], capture_output=True, text=True,
+                             timeout=DEADLINE_S)
+    assert resumed.returncode == 0, resumed.stderr
+    assert (out / "tables/tables.csv").read_text() == \
+        (tmp_path / "pool/tables/tables.csv").read_text()
+    pool = jobs_by_key(plan_jobs(FOUR_RUNS, tmp_path / "pool"))
+    for job in plan_jobs(FOUR_RUNS, out):
+        same_run_files(Path(job.run_dir), Path(pool[job.key].run_dir))
