@@ -14,9 +14,13 @@ the previous scenario, and are scheduled once that run has finished.
 
 Runs are independent jobs, one single-threaded job per core on a local process pool, or on
 a Dask cluster with ``--scheduler tcp://HOST:PORT`` (the same code path; the workers must
-see DIR at the same path). Restarting the same command skips the finished runs and resumes
-interrupted ones; a failed run is reported (its traceback in ``error.txt`` of its directory)
-and the others go on.
+see DIR at the same path). On Dask, start the workers the usual way, ``dask worker
+tcp://HOST:PORT`` (one thread per core): each thread runs one job at a time, in a fresh
+process of its own. A worker killed mid-run has its jobs rerun on another worker, resumed
+from their checkpoints; if the scheduler goes away, the command stops with a one-line error,
+and once a scheduler and workers are up again the same command goes on. Restarting the same
+command skips the finished runs and resumes interrupted ones; a failed run is reported (its
+traceback in ``error.txt`` of its directory) and the others go on.
 
 Size of the default (measured on the 2-core development machine, MuJoCo, software GL):
 one control step takes 4.4–6.2 ms on one core with the runs sharing the machine; attempts

@@ -144,7 +144,16 @@ def make_executor(workers: int, scheduler: str | None = None
     workers : int
         Local pool size (ignored with a scheduler).
     scheduler : str, optional
-        Address of a Dask scheduler, ``tcp://HOST:PORT``; its workers' threads are the slots.
+        Address of a Dask scheduler, ``tcp://HOST:PORT``; its workers' threads are the slots,
+        each running one job at a time in a process of its own (:class:`ProcessPerJob`).
+
+    Raises
+    ------
+    OSError
+        The scheduler cannot be reached, or (:class:`SchedulerLost`) it went away while the
+        jobs ran.
+    RuntimeError
+        The cluster has no workers.
     """
     if scheduler is None:
         if workers < 1:
