@@ -64,7 +64,7 @@ def register(subparsers) -> None:
     parser.add_argument("--scenarios", nargs="+", choices=SCENARIOS, default=None,
                         help="scenarios (default: all three)")
     parser.add_argument("--quick", action="store_true",
-                        help="1 seed, 2 attempts of at most 8 s: every cell in a few minutes "
+                        help="2 seeds, 5 attempts of at most 60 s: every cell in a few minutes "
                              "(other flags override)")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="local worker processes (default: one per core)")
