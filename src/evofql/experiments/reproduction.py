@@ -22,6 +22,7 @@ from evofql.experiments.tables import (
     tables_csv,
     tables_markdown,
 )
+from evofql.training.files import write_atomic
 
 PLAN_FILE = "plan.json"
 QUICK = PlanSettings(seeds=2, budget=5, transfer_budget=5, time_limit_s=60.0)
@@ -38,18 +39,65 @@ class Reproduction:
     claims: list[Claim]
 
 
+_PLAN_TYPES = {"tables": list, "presets": list, "scenarios": list, "seeds": int,
+               "budget": int, "transfer_budget": int, "time_limit_s": (int, float, type(None))}
+"""The JSON type of each field of ``plan.json``."""
+_PLAN_ITEM_TYPES = {"tables": int, "presets": str, "scenarios": str}
+
+
+def read_plan(path: Path) -> PlanSettings:
+    """The :class:`PlanSettings` saved in ``path`` (a ``plan.json``).
+
+    Raises
+    ------
+    ValueError
+        One line naming ``path`` and the reason: not a readable file, not UTF-8 JSON, not an
+        object, an unknown or missing key, a value of the wrong type, or settings that
+        :class:`PlanSettings` refuses.
+    """
+    def fail(reason: str) -> ValueError:
+        return ValueError(f"{path}: not a plan of evofql reproduce: {reason}")
+
+    try:
+        data = json.loads(Path(path).read_bytes().decode("utf-8"))
+    except OSError as error:
+        raise fail(error.strerror or type(error).__name__) from None
+    except UnicodeDecodeError:
+        raise fail("not UTF-8 text") from None
+    except json.JSONDecodeError as error:
+        raise fail(f"not valid JSON ({error})") from None
+    if not isinstance(data, dict):
+        raise fail(f"expected a JSON object, got {type(data).__name__}")
+    if set(data) != set(_PLAN_TYPES):
+        unknown = sorted(set(data) - set(_PLAN_TYPES))
+        missing = sorted(set(_PLAN_TYPES) - set(data))
+        raise fail(f"unknown keys {unknown}" if unknown else f"missing keys {missing}")
+    for key, kind in _PLAN_TYPES.items():
+        value = data[key]
+        if isinstance(value, bool) or not isinstance(value, kind):
+            raise fail(f"{key}: wrong type {type(value).__name__}")
+        items = _PLAN_ITEM_TYPES.get(key)
+        if items and any(isinstance(v, bool) or not isinstance(v, items) for v in value):
+            raise fail(f"{key}: expected a list of {items.__name__}")
+    if data["time_limit_s"] is not None and not 0 < data["time_limit_s"] < float("inf"):
+        raise fail(f"time_limit_s: expected a positive finite number, got {data['time_limit_s']}")
+    try:
+        return PlanSettings.from_dict(data)
+    except ValueError as error:
+        raise fail(str(error)) from None
+
+
 def save_plan(settings: PlanSettings, out_dir: Path) -> PlanSettings:
     """Write ``plan.json``; refuse a directory planned with other settings (the tables asked
     for may differ: the plan then covers the union)."""
     path = Path(out_dir) / PLAN_FILE
     if path.exists():
-        saved = PlanSettings.from_dict(json.loads(path.read_text()))
+        saved = read_plan(path)
         if replace(saved, tables=settings.tables) != settings:
             raise ValueError(f"{out_dir} holds a reproduction with other settings ({path}); "
                              "use the same flags or another --out")
         settings = replace(settings, tables=tuple(sorted(set(saved.tables) | set(settings.tables))))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(settings.to_dict(), indent=2) + "\n")
+    write_atomic(path, json.dumps(settings.to_dict(), indent=2) + "\n")  # a kill: old or new
     return settings
 
 
