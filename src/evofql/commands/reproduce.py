@@ -20,7 +20,10 @@ process of its own. A worker killed mid-run has its jobs rerun on another worker
 from their checkpoints; if the scheduler goes away, the command stops with a one-line error,
 and once a scheduler and workers are up again the same command goes on. Restarting the same
 command skips the finished runs and resumes interrupted ones; a failed run is reported (its
-traceback in ``error.txt`` of its directory) and the others go on.
+traceback in ``error.txt`` of its directory) and the others go on. Dask sends pickled code and
+data between client, scheduler and workers, unauthenticated unless TLS is configured: whoever
+reaches the scheduler's port can run code on the workers and answer this command. Keep the
+cluster on loopback (``dask scheduler --host 127.0.0.1``) or a private network.
 
 Size of the default (measured on the 2-core development machine, MuJoCo, software GL):
 one control step takes 4.4–6.2 ms on one core with the runs sharing the machine; attempts

@@ -50,7 +50,8 @@ def run_dir_lock(run_dir: Path, wait_s: float = LOCK_WAIT_S) -> Iterator[None]:
         Another process still holds the lock after ``wait_s`` seconds.
     """
     run_dir.mkdir(parents=True, exist_ok=True)
-    with open(run_dir / LOCK_FILE, "a") as lock:
+    lock_fd = os.open(run_dir / LOCK_FILE, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o666)
+    with os.fdopen(lock_fd, "r+") as lock:
         deadline = time.monotonic() + wait_s
         while True:
             try:
