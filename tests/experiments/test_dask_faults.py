@@ -121,3 +121,10 @@ def test_a_lost_scheduler_stops_reproduce_in_one_line_and_the_same_command_resum
     pool = jobs_by_key(plan_jobs(FOUR_RUNS, tmp_path / "pool"))
     for job in plan_jobs(FOUR_RUNS, out):
         same_run_files(Path(job.run_dir), Path(pool[job.key].run_dir))
+
+
+def test_a_malformed_scheduler_address_is_refused_in_one_line():
+    with pytest.raises(ValueError, match=r"^not a Dask scheduler address: foo: ") as refused, \
+            make_executor(1, "foo"):
+        pass
+    assert "\n" not in str(refused.value)

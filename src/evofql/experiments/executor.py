@@ -167,6 +167,8 @@ def make_executor(workers: int, scheduler: str | None = None
         client = Client(scheduler, timeout="20s")
     except OSError as error:
         raise OSError(f"cannot reach the Dask scheduler at {scheduler}: {error}") from error
+    except ValueError as error:  # a malformed address
+        raise ValueError(f"not a Dask scheduler address: {scheduler}: {error}") from None
     lost = False
     try:
         slots = sum(client.nthreads().values())
