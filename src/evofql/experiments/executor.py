@@ -105,12 +105,14 @@ class RespawningPool(cf.Executor):
 class ProcessPerJob(cf.Executor):
     """Every call submitted to the wrapped executor runs in a fresh process of its own.
 
-    Why not refuse multi-threaded Dask workers instead: ``dask worker`` gives a worker one
-    thread per core by default, and that is the right number of jobs for it; what must not
+    This rather than refusing multi-threaded Dask workers: ``dask worker`` gives a worker
+    one thread per core by default, which is the right number of jobs for it; what must not
     happen is that those jobs share one process (the numba kernels hold the GIL, and their
     MuJoCo GL contexts would share it too). A process per job keeps the usual command
-    working, confines a crash in native code to its job, and frees each job's memory; its
-    cost, the start of an interpreter and the imports, is paid once per training run.
+    working, confines a crash in native code to its job, and frees each job's memory. Its
+    cost, an interpreter's start, imports and a first scene, is paid once per training run
+    (about 1.6 s on the 2-core development machine, against 0.7 s for a first job and 0.2 s
+    for a later one in a warm process).
 
     Parameters
     ----------
