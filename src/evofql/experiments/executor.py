@@ -111,8 +111,7 @@ class ProcessPerJob(cf.Executor):
     MuJoCo GL contexts would share it too). A process per job keeps the usual command
     working, confines a crash in native code to its job, and frees each job's memory. Its
     cost, an interpreter's start, imports and a first scene, is paid once per training run
-    (about 1.6 s on the 2-core development machine, against 0.7 s for a first job and 0.2 s
-    for a later one in a warm process).
+    (``evofql bench sweep --process-per-job`` measures it against a pool of warm processes).
 
     Parameters
     ----------
