@@ -55,13 +55,15 @@ def test_any_value_in_any_field_is_a_valid_plan_or_refused_in_one_line(tmp_path,
         assert read.time_limit_s is None or math.isfinite(read.time_limit_s)
 
 
-def test_truncated_directory_and_missing_keys_are_refused(tmp_path):
+def test_truncated_files_missing_keys_escaping_presets_and_directories_are_refused(tmp_path):
     path = tmp_path / PLAN_FILE
     text = json.dumps(PLAN.to_dict())
     path.write_text(text[: len(text) // 2])
     assert "not valid JSON" in read_or_refuse(path)
     path.write_text(json.dumps({k: v for k, v in PLAN.to_dict().items() if k != "seeds"}))
     assert "missing keys ['seeds']" in read_or_refuse(path)
+    path.write_text(json.dumps(PLAN.to_dict() | {"presets": ["../../elsewhere"]}))
+    assert "presets: unknown ['../../elsewhere']" in read_or_refuse(path)
     path.write_text(json.dumps(PLAN.to_dict() | {"time_limit_s": float("nan")}))
     assert "positive finite" in read_or_refuse(path)
     path.unlink()

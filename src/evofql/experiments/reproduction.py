@@ -52,8 +52,8 @@ def read_plan(path: Path) -> PlanSettings:
     ------
     ValueError
         One line naming ``path`` and the reason: not a readable file, not UTF-8 JSON, not an
-        object, an unknown or missing key, a value of the wrong type, or settings that
-        :class:`PlanSettings` refuses.
+        object, an unknown or missing key, a value of the wrong type, an unknown preset (they
+        name directories and files), or settings that :class:`PlanSettings` refuses.
     """
     def fail(reason: str) -> ValueError:
         return ValueError(f"{path}: not a plan of evofql reproduce: {reason}")
@@ -79,6 +79,11 @@ def read_plan(path: Path) -> PlanSettings:
         items = _PLAN_ITEM_TYPES.get(key)
         if items and any(isinstance(v, bool) or not isinstance(v, items) for v in value):
             raise fail(f"{key}: expected a list of {items.__name__}")
+    from evofql.training.config import PRESETS
+
+    unknown = sorted(set(data["presets"]) - set(PRESETS))
+    if unknown:  # the presets name directories and files: only the known ones
+        raise fail(f"presets: unknown {unknown}, expected some of {', '.join(PRESETS)}")
     if data["time_limit_s"] is not None and not 0 < data["time_limit_s"] < float("inf"):
         raise fail(f"time_limit_s: expected a positive finite number, got {data['time_limit_s']}")
     try:
