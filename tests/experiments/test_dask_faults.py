@@ -24,6 +24,23 @@ FOUR_RUNS = PlanSettings(tables=(3,), presets=("tuned",), scenarios=("curve",), 
 DEADLINE_S = 120.0
 
 
+@pytest.fixture(scope="module")
+def never_stopped(tmp_path_factory) -> Path:
+    """:data:`FOUR_RUNS` done on the local pool, never stopped: the reference."""
+    out = tmp_path_factory.mktemp("never-stopped")
+    assert [r.status for r in reproduce(FOUR_RUNS, out, workers=2).results] == ["done"] * 4
+    return out
+
+
+def same_as_never_stopped(out: Path, reference: Path) -> None:
+    """Every run file and the tables of ``out`` are those of ``reference``."""
+    assert (out / "tables/tables.csv").read_text() == \
+        (reference / "tables/tables.csv").read_text()
+    theirs = jobs_by_key(plan_jobs(FOUR_RUNS, reference))
+    for job in plan_jobs(FOUR_RUNS, out):
+        same_run_files(Path(job.run_dir), Path(theirs[job.key].run_dir))
+
+
 def same_run_files(mine: Path, theirs: Path) -> None:
     for name in ("attempts.csv", "qtable.json", "checkpoint.json"):
         assert (mine / name).read_text() == (theirs / name).read_text(), mine / name
@@ -54,8 +71,8 @@ def training_in(process: psutil.Process) -> str | None:
     return None
 
 
-def test_a_worker_killed_mid_run_has_its_jobs_rerun_elsewhere(dask_command_line, tmp_path):
-    never_stopped = reproduce(FOUR_RUNS, tmp_path / "pool", workers=2)
+def test_a_worker_killed_mid_run_has_its_jobs_rerun_elsewhere(dask_command_line, tmp_path,
+                                                              never_stopped):
     address = dask_command_line.scheduler()
     doomed = dask_command_line.worker(nthreads=1)
     dask_command_line.worker(nthreads=1)
@@ -78,17 +95,11 @@ def test_a_worker_killed_mid_run_has_its_jobs_rerun_elsewhere(dask_command_line,
     killer.join(timeout=DEADLINE_S)
     assert "run_dir" in killed, "no job was caught running on the worker to kill"
     assert [r.status for r in outcome.results] == ["done"] * 4
-    pool = jobs_by_key(plan_jobs(FOUR_RUNS, tmp_path / "pool"))
-    for result in outcome.results:
-        same_run_files(Path(result.job.run_dir), Path(pool[result.job.key].run_dir))
-    assert (tmp_path / "dask/tables/tables.csv").read_text() == \
-        (tmp_path / "pool/tables/tables.csv").read_text()
-    assert len(never_stopped.results) == 4
+    same_as_never_stopped(tmp_path / "dask", never_stopped)
 
 
 def test_a_lost_scheduler_stops_reproduce_in_one_line_and_the_same_command_resumes(
-        dask_command_line, tmp_path):
-    reproduce(FOUR_RUNS, tmp_path / "pool", workers=2)
+        dask_command_line, tmp_path, never_stopped):
     out = tmp_path / "dask"
     command = [sys.executable, "-m", "evofql.cli", "reproduce", "--out", str(out), "--table",
                "3", "--presets", "tuned", "--scenarios", "curve", "--seeds", "1", "--budget",
@@ -116,11 +127,7 @@ def test_a_lost_scheduler_stops_reproduce_in_one_line_and_the_same_command_resum
     resumed = subprocess.run([*command, second], capture_output=True, text=True,
                              timeout=DEADLINE_S)
     assert resumed.returncode == 0, resumed.stderr
-    assert (out / "tables/tables.csv").read_text() == \
-        (tmp_path / "pool/tables/tables.csv").read_text()
-    pool = jobs_by_key(plan_jobs(FOUR_RUNS, tmp_path / "pool"))
-    for job in plan_jobs(FOUR_RUNS, out):
-        same_run_files(Path(job.run_dir), Path(pool[job.key].run_dir))
+    same_as_never_stopped(out, never_stopped)
 
 
 def test_a_malformed_scheduler_address_is_refused_in_one_line():
