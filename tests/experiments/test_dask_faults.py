@@ -1,6 +1,7 @@
 """Faults of a real Dask cluster (``dask scheduler``, ``dask worker`` on loopback): a job
 process per job whatever the worker's threads, a worker killed mid-run, a scheduler lost."""
 
+import json
 import os
 import subprocess
 import sys
@@ -20,7 +21,8 @@ distributed = pytest.importorskip("distributed")
 
 FOUR_RUNS = PlanSettings(tables=(3,), presets=("tuned",), scenarios=("curve",), seeds=1,
                          budget=3, time_limit_s=3.0)
-"""Table III on scenario 1 only: four runs of three attempts of at most 3 s."""
+"""Table III on scenario 1 only: four runs of three attempts of at most 3 s (a worker is
+killed after the first or second attempt of a run)."""
 DEADLINE_S = 120.0
 
 
@@ -71,6 +73,13 @@ def training_in(process: psutil.Process) -> str | None:
     return None
 
 
+def attempts_checkpointed(run_dir: Path) -> int:
+    try:
+        return json.loads((run_dir / "checkpoint.json").read_text())["next_attempt"]
+    except FileNotFoundError:
+        return 0
+
+
 def test_a_worker_killed_mid_run_has_its_jobs_rerun_elsewhere(dask_command_line, tmp_path,
                                                               never_stopped):
     address = dask_command_line.scheduler()
@@ -83,8 +92,8 @@ def test_a_worker_killed_mid_run_has_its_jobs_rerun_elsewhere(dask_command_line,
         deadline = time.monotonic() + DEADLINE_S
         while time.monotonic() < deadline:
             run_dir = training_in(psutil.Process(doomed.pid))
-            if run_dir is not None:
-                dask_command_line.kill(doomed)  # nanny, worker and job process
+            if run_dir and 0 < attempts_checkpointed(Path(run_dir)) < FOUR_RUNS.budget:
+                dask_command_line.kill(doomed)  # nanny, worker and job process, mid-run
                 killed["run_dir"] = run_dir
                 return
             time.sleep(0.02)
@@ -93,7 +102,7 @@ def test_a_worker_killed_mid_run_has_its_jobs_rerun_elsewhere(dask_command_line,
     killer.start()
     outcome = reproduce(FOUR_RUNS, tmp_path / "dask", scheduler=address)
     killer.join(timeout=DEADLINE_S)
-    assert "run_dir" in killed, "no job was caught running on the worker to kill"
+    assert "run_dir" in killed, "no job was caught between two attempts on the worker to kill"
     assert [r.status for r in outcome.results] == ["done"] * 4
     same_as_never_stopped(tmp_path / "dask", never_stopped)
 
