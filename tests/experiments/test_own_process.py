@@ -65,3 +65,8 @@ def test_a_run_directory_is_trained_in_by_one_process_at_a_time(tmp_path):
         pass
     with run_dir_lock(tmp_path / "run", wait_s=0.3):
         pass
+
+
+def test_the_child_is_single_threaded_from_its_start():
+    assert call_in_own_process(os.getenv, "OPENBLAS_NUM_THREADS") == "1"
+    assert call_in_own_process(os.getenv, "NUMBA_NUM_THREADS") == "1"

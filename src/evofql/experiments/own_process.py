@@ -29,6 +29,8 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
+from evofql.experiments.worker import SINGLE_THREAD_ENV
+
 ORPHANED_EXIT = 70
 """Exit status of a child whose caller went away."""
 
@@ -49,6 +51,9 @@ def function_name(function: Callable[..., Any]) -> str:
 def call_in_own_process(function: Callable[..., Any], *args: Any) -> Any:
     """``function(*args)`` in a fresh ``python`` process; its JSON result, or raise.
 
+    The child's libraries are held to one thread each: its environment has
+    :data:`~evofql.experiments.worker.SINGLE_THREAD_ENV` before it imports anything.
+
     Parameters
     ----------
     function : callable
@@ -64,7 +69,7 @@ def call_in_own_process(function: Callable[..., Any], *args: Any) -> Any:
     """
     request = json.dumps({"function": function_name(function), "args": list(args)})
     child = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
-                             stdout=subprocess.PIPE)
+                             stdout=subprocess.PIPE, env=os.environ | SINGLE_THREAD_ENV)
     try:
         try:
             child.stdin.write(request.encode() + b"\n")
