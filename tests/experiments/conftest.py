@@ -9,6 +9,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
@@ -34,13 +35,17 @@ def tiny_reproduction(tmp_path_factory):
 class DaskCommandLine:
     """A Dask cluster on loopback, started with Dask's own CLI (``dask scheduler``, ``dask
     worker``) as subprocesses, each in a session of its own so that :meth:`stop` ends it
-    with everything it started."""
+    with everything it started. It is stopped after ``limit_s`` whatever happens, so that a
+    test waiting on it fails (the scheduler is lost) instead of hanging."""
 
-    def __init__(self, workdir):
+    def __init__(self, workdir, limit_s: float = 300.0):
         self.workdir = workdir
         self.processes: list[subprocess.Popen] = []
         self.address: str | None = None
         self.scheduler_process: subprocess.Popen | None = None
+        self.limit = threading.Timer(limit_s, self.stop)
+        self.limit.daemon = True
+        self.limit.start()
 
     def _start(self, name: str, *args: str) -> subprocess.Popen:
         log = open(self.workdir / f"{name}-{len(self.processes)}.log", "w")  # noqa: SIM115
@@ -83,6 +88,7 @@ class DaskCommandLine:
         process.wait(timeout=30)
 
     def stop(self) -> None:
+        self.limit.cancel()
         for process in self.processes:
             self.kill(process)
 
