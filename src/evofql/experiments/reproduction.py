@@ -19,6 +19,7 @@ from evofql.experiments.jobs import PlanSettings, plan_jobs
 from evofql.experiments.markdown_tables import tables_markdown
 from evofql.experiments.tables import Table, build_tables
 from evofql.provenance import provenance
+from evofql.training.files import write_atomic
 
 PLAN_FILE = "plan.json"
 
@@ -32,20 +33,87 @@ class Reproduction:
     claims: list[Claim]
 
 
+_PLAN_TYPES = {"tables": list, "presets": list, "scenarios": list, "num_seeds": int,
+               "num_attempts": int, "num_transfer_attempts": int,
+               "time_limit_s": (int, float, type(None))}
+"""The JSON type of each field of ``plan.json`` (beside them, ``provenance``: the versions
+the reproduction was started with, :mod:`evofql.provenance`)."""
+PROVENANCE_KEY = "provenance"
+_PLAN_ITEM_TYPES = {"tables": int, "presets": str, "scenarios": str}
+
+
+def read_plan(path: Path) -> PlanSettings:
+    """The :class:`PlanSettings` saved in ``path`` (a ``plan.json``).
+
+    Raises
+    ------
+    ValueError
+        One line naming ``path`` and the reason: not a readable file, not UTF-8 JSON, not an
+        object, an unknown or missing key, a value of the wrong type, an unknown preset (they
+        name directories and files), or settings that :class:`PlanSettings` refuses.
+    """
+    def fail(reason: str) -> ValueError:
+        return ValueError(f"{path}: not a plan of evofql reproduce: {reason}")
+
+    try:
+        data = json.loads(Path(path).read_bytes().decode("utf-8"))
+    except OSError as error:
+        raise fail(error.strerror or type(error).__name__) from None
+    except UnicodeDecodeError:
+        raise fail("not UTF-8 text") from None
+    except json.JSONDecodeError as error:
+        raise fail(f"not valid JSON ({error})") from None
+    if not isinstance(data, dict):
+        raise fail(f"expected a JSON object, got {type(data).__name__}")
+    if not isinstance(data.pop(PROVENANCE_KEY, {}), dict):
+        raise fail(f"{PROVENANCE_KEY}: expected a JSON object")
+    if set(data) != set(_PLAN_TYPES):
+        unknown = sorted(set(data) - set(_PLAN_TYPES))
+        missing = sorted(set(_PLAN_TYPES) - set(data))
+        raise fail(f"unknown keys {unknown}" if unknown else f"missing keys {missing}")
+    for key, kind in _PLAN_TYPES.items():
+        value = data[key]
+        if isinstance(value, bool) or not isinstance(value, kind):
+            raise fail(f"{key}: wrong type {type(value).__name__}")
+        items = _PLAN_ITEM_TYPES.get(key)
+        if items and any(isinstance(v, bool) or not isinstance(v, items) for v in value):
+            raise fail(f"{key}: expected a list of {items.__name__}")
+    from evofql.training.config import PRESETS
+
+    unknown = sorted(set(data["presets"]) - set(PRESETS))
+    if unknown:  # the presets name directories and files: only the known ones
+        raise fail(f"presets: unknown {unknown}, expected some of {', '.join(PRESETS)}")
+    if data["time_limit_s"] is not None and not 0 < data["time_limit_s"] < float("inf"):
+        raise fail(f"time_limit_s: expected a positive finite number, got {data['time_limit_s']}")
+    try:
+        return PlanSettings.from_dict(data)
+    except ValueError as error:
+        raise fail(str(error)) from None
+
+
 def save_plan(settings: PlanSettings, out_dir: Path) -> PlanSettings:
     """Write ``plan.json``; refuse a directory planned with other settings (the tables asked
     for may differ: the plan then covers the union)."""
     path = Path(out_dir) / PLAN_FILE
     if path.exists():
-        saved = PlanSettings.from_dict(json.loads(path.read_text()))
+        saved = read_plan(path)
         if replace(saved, tables=settings.tables) != settings:
             raise ValueError(f"{out_dir} holds a reproduction with other settings ({path}); "
                              "use the same flags or another --out")
         settings = replace(settings, tables=tuple(sorted(set(saved.tables) | set(settings.tables))))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps({**settings.to_dict(), "provenance": provenance()},
-                               indent=2) + "\n")
+    write_atomic(path, json.dumps({**settings.to_dict(), PROVENANCE_KEY: _first_provenance(path)},
+                                  indent=2) + "\n")  # a kill leaves the old plan or the new one
     return settings
+
+
+def _first_provenance(path: Path) -> dict:
+    """The provenance the reproduction in ``path`` was started with (kept when it is resumed,
+    so the report compares every run with the start), or this process's for a new one."""
+    if path.exists():
+        saved = json.loads(path.read_text()).get(PROVENANCE_KEY)
+        if isinstance(saved, dict):
+            return saved
+    return provenance()
 
 
 def reproduce(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
