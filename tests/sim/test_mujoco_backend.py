@@ -153,3 +153,10 @@ def test_the_body_turns_as_its_wheels_say_when_a_turn_follows_a_straight(open_fl
         if period >= 1:
             kinematic = robot.WHEEL_RADIUS_M * 1.5 / robot.AXLE_LENGTH_M * 0.1
             assert turned == pytest.approx(kinematic, rel=0.1)
+
+
+def test_a_scenario_name_is_data_not_xml():
+    """Quotes and brackets in a name taken from a file are escaped, not parsed as MJCF."""
+    walls = [{"from": [10, -1], "to": [10, 1]}]
+    odd = make(walls, name='x" extra="1')  # unescaped: an attribute MuJoCo refuses
+    assert odd.model.nbody == make(walls).model.nbody

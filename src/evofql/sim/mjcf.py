@@ -12,6 +12,7 @@ frame with flow from the robot's own motion, which says nothing about the walls.
 from __future__ import annotations
 
 import math
+from xml.sax.saxutils import quoteattr
 
 from evofql import robot
 from evofql.scenario import Scenario
@@ -126,7 +127,8 @@ def build_mjcf(scenario: Scenario, *, camera_fov_deg: float = robot.CAMERA_FOV_D
     # A finite floor with one grid cell: MuJoCo draws an infinite or finely gridded plane
     # as many quads, which triples the software render time.
     xmin, xmax, ymin, ymax = scenario.bounds(margin=FLOOR_MARGIN_M)
-    return f"""<mujoco model="evofql-{scenario.name}">
+    model_name = quoteattr(f"evofql-{scenario.name}")  # a name from a file is data, not XML
+    return f"""<mujoco model={model_name}>
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{PHYSICS_TIMESTEP_S}" integrator="implicitfast"/>
   <visual>
