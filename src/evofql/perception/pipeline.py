@@ -15,34 +15,36 @@ flow grows with speed / depth).
 
 Measured against the true image motion from MuJoCo's depth buffer and the camera poses
 (``evofql bench perception``: 240 steps of a scripted mix of a1, a2, a3; one core of the
-shared 2-core machine under load from other work, so ms are rough and the ratio to the
+shared 2-core machine under heavy load from other work, so ms are rough and the ratio to the
 pyramid in the same run is the figure to compare). rel EPE = median over steps of mean
 endpoint error / mean true flow on textured wall pixels; sign = share of region-steps
 whose mean u has the true sign; r = correlation of region ‖flow‖ with the truth's; near ρ
 = Spearman of a region's density with 1 / its nearest wall depth, total / translational
-densities. Scenarios curve, s-curve, maze:
+densities. Scenarios curve, s-curve, maze (the open maze); with the wheel torque limit of
+:data:`evofql.sim.mjcf.WHEEL_TORQUE_LIMIT_NM`:
 
-    method          | rel EPE        | sign u, %  | r              | near ρ, curve | ms   × pyr
-    classic 256²    | 0.95 0.99 1.03 |  81  84  77 | 0.70 0.70 0.59 | 0.46 / 0.30   |  9.1  8.0
-    pyramid         | 0.21 0.20 0.28 |  84  86  91 | 0.75 0.69 0.67 | 0.45 / 0.26   | 1.13  1
-    ego, commanded  | 0.24 0.20 0.34 | 100 100 100 | 0.84 0.72 0.82 | 0.20 / 0.48   | 1.11  0.99
-    ego, measured   | 0.12 0.06 0.11 | 100 100 100 | 1.00 1.00 1.00 | 0.25 / 0.43   | 1.10  0.98
-    cv2 DIS medium  | 0.09 0.08 0.07 |  92  90  99 | 0.79 0.74 0.94 | 0.25 / 0.30   |  6.1  5.4
-    cv2 Farnebäck   | 0.10 0.11 0.09 |  93  90  98 | 0.78 0.72 0.89 | 0.39 / 0.29   | 13.2 11.7
-    truth           |                |             |                | 0.43 / 0.46   |
+    method          | rel EPE        | sign u, %   | r              | near ρ, curve | ms   × pyr
+    classic 256²    | 1.15 1.13 1.10 |  83  90  71 | 0.94 0.95 0.86 | 0.42 / 0.22   | 18.6 13.2
+    pyramid         | 0.22 0.20 0.27 |  92  97  98 | 0.91 0.94 0.84 | 0.45 / −0.17  | 1.41  1
+    ego, commanded  | 0.05 0.05 0.08 | 100 100 100 | 1.00 1.00 1.00 | 0.13 / 0.25   | 1.41  1.00
+    ego, measured   | 0.04 0.04 0.04 | 100 100 100 | 1.00 1.00 1.00 | 0.03 / 0.34   | 1.32  0.94
+    cv2 DIS medium  | 0.03 0.02 0.02 |  98 100 100 | 0.99 1.00 1.00 | 0.22 / −0.05  | 14.3 10.2
+    cv2 Farnebäck   | 0.07 0.08 0.04 | 100 100 100 | 0.99 0.97 1.00 | 0.31 / −0.07  | 27.9 19.8
+    truth           |                |             |                | 0.31 / 0.33   |
 
-Classic single-scale HS sees the image motion of a turn (region means of u reach 47 px per
-period here) as a fraction of it, its rel EPE is about 1, and it gets the sign of a region's
-mean u wrong in 16–23 % of the region-steps; the pyramid cuts the error to a fifth but still
-errs in the sign in 9–16 %. The warm start from the measured yaw change
-(``ego_motion="measured"``, the default; the agent passes the pose difference the
-environment reports) meets issue 10's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2, ≤ 1.5
-ms) on all three scenarios at the pyramid's cost. The commanded yaw change misses them: the
-simulated P3-DX yaws 0.10–0.145 rad in the first period of a turn against the 0.044 rad the
-wheel kinematics give (and its wheel encoders show), and less in the next. r is dominated by
-the robot's rotation (the rotation alone scores 0.99–1.00), so it cannot tell apart methods
-that know the turn; sign and rel EPE can. Nearness: with "ego", translational densities rank
-nearness about twice as well as total ones (the total flow of a turn is mostly the
+Classic single-scale HS sees the image motion of a turn as a fraction of it: its rel EPE is
+about 1 and it gets the sign of a region's mean u wrong in 10–29 % of the region-steps; the
+pyramid cuts the error to a fifth but still errs in the sign in 2–8 %. The warm start from
+the robot's own turn meets issue 10's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2,
+≤ 1.5 ms) at the pyramid's cost, from the commanded turn (the default: the kinematics of the
+action, which the robot always knows) or from the measured one (``ego_motion="measured"``:
+the yaw change the environment reports, i.e. perfect odometry); the maze's 1.56 ms for
+"commanded" was 0.88× the pyramid in the same run. Before the wheel torque limit, the body
+skidded at the start of a turn (0.145 rad of yaw where the wheels gave 0.036) and the
+commanded turn missed the targets (rel EPE 0.20–0.34). r is dominated by the robot's
+rotation (the rotation alone scores 0.98–0.99), so it cannot tell apart methods that know
+the turn; sign and rel EPE can. Nearness: with "ego", translational densities rank nearness
+better than total ones, near the truth's own ranking (the total flow of a turn is mostly the
 depth-independent rotation). Total densities of the methods that find no flow on the
 untextured floor rank nearness partly because a near wall covers more of its region (the
 truth row, zero off the walls, shows it too). Which kind the presets use is for the
@@ -108,11 +110,11 @@ class PerceptionSettings:
     flow, ``warm_start``); "classic", single-scale HS on the full frame with α = 1 and 100
     iterations, as the paper ran it (``alpha``, ``num_iter``, ``tol``, ``pyramid_levels``
     and ``downsample`` apply to "ego" and "pyramid" only)."""
-    ego_motion: EgoMotionSource = "measured"
-    """Where the robot's yaw change comes from: "measured", the measured yaw change passed
-    to each call (odometry; the environment's pose difference); "commanded", the kinematics
-    of the action applied (``DriveSettings``), which miss the simulated robot's yaw
-    overshoot at the start of a turn (module docstring)."""
+    ego_motion: EgoMotionSource = "commanded"
+    """Where the robot's yaw change comes from: "commanded", the kinematics of the action
+    applied (``DriveSettings``), which the robot always knows; "measured", the measured yaw
+    change passed to each call (odometry; the environment's pose difference). Both meet
+    the accuracy targets (module docstring)."""
     densities: DensityFlow = "total"
     """What eq. (3) is taken over: "total", the flow; "translational", the flow minus its
     predicted rotational part, which grows with speed / depth, so that dense means near."""
