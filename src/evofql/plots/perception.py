@@ -42,12 +42,65 @@ def plot_flow_overlay(
     -------
     Path
     """
-    height, width = frame.shape[:2]
-    factor = width / flow.shape[2]
-    step = max(1, round(grid_px / factor))
-    rows, cols = np.mgrid[step // 2 : flow.shape[1] : step, step // 2 : flow.shape[2] : step]
     fig, ax = plt.subplots(figsize=(6, 6.4))
+    draw_flow(ax, frame, flow, densities, grid_px=grid_px, scale=3.0)
+    ax.set_title("optical flow (arrows ×3) and region densities, eq. (3)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def arrow_grid(flow_shape: tuple[int, ...], width: int, grid_px: int
+               ) -> tuple[float, np.ndarray, np.ndarray]:
+    """Where the arrows go: the flow grid's coarseness, and the rows and columns (of the
+    flow grid) of the arrows, ``grid_px`` frame pixels apart."""
+    factor = width / flow_shape[-1]
+    step = max(1, round(grid_px / factor))
+    rows, cols = np.mgrid[step // 2 : flow_shape[-2] : step, step // 2 : flow_shape[-1] : step]
+    return factor, rows, cols
+
+
+def draw_flow(
+    ax,
+    frame: np.ndarray,
+    flow: np.ndarray,
+    densities: np.ndarray,
+    *,
+    grid_px: int = 12,
+    scale: float = 3.0,
+    valid: np.ndarray | None = None,
+    mean_u: np.ndarray | None = None,
+) -> None:
+    """Draw the frame, the flow as arrows, the strips of eq. (3) and their densities.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    frame : ndarray, uint8, shape (H, W, 3)
+    flow : ndarray, shape (2, h, w)
+        (u, v) in frame pixels on a grid that may be coarser than the frame.
+    densities : ndarray, shape (n,)
+        Region densities, left to right.
+    grid_px : int
+        Spacing of the arrows in frame pixels.
+    scale : float
+        Arrows are drawn ``scale`` times as long as the motion.
+    valid : ndarray, bool, shape (h, w), optional
+        Where the flow means something; elsewhere the frame is dimmed and no arrow drawn.
+    mean_u : ndarray, shape (n,), optional
+        A mean u per region (px per frame) to print under its density.
+    """
+    height, width = frame.shape[:2]
+    factor, rows, cols = arrow_grid(flow.shape, width, grid_px)
     ax.imshow(frame)
+    if valid is not None:
+        shade = np.zeros((*valid.shape, 4))
+        shade[..., 3] = np.where(valid, 0.0, 0.6)
+        ax.imshow(shade, extent=(-0.5, width - 0.5, height - 0.5, -0.5),
+                  interpolation="nearest")
+        shown = valid[rows, cols]
+        rows, cols = rows[shown], cols[shown]
     ax.quiver(
         (cols + 0.5) * factor - 0.5,
         (rows + 0.5) * factor - 0.5,
@@ -56,29 +109,28 @@ def plot_flow_overlay(
         color="yellow",
         angles="xy",
         scale_units="xy",
-        scale=1 / 3,
+        scale=1 / scale,
         width=0.004,
     )
     bounds = strip_bounds(width, len(densities))
     for edge in bounds[1:-1]:
         ax.axvline(edge - 0.5, color="white", ls="--", lw=1)
     for k, density in enumerate(densities):
+        label = f"R{k + 1} = {density:.2f}"
+        if mean_u is not None:
+            label += "\nū = –" if not np.isfinite(mean_u[k]) else f"\nū = {mean_u[k]:+.1f} px"
         ax.text(
             (bounds[k] + bounds[k + 1]) / 2,
             height * 0.06,
-            f"R{k + 1} = {density:.2f}",
+            label,
             ha="center",
+            va="top",
             color="white",
             bbox={"facecolor": "black", "alpha": 0.6, "pad": 2},
         )
-    ax.set_title("optical flow (arrows ×3) and region densities, eq. (3)")
     ax.set_xlim(-0.5, width - 0.5)
     ax.set_ylim(height - 0.5, -0.5)
     ax.set_axis_off()
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
 
 
 def plot_memberships(
