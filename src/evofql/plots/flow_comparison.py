@@ -4,6 +4,7 @@ regions' mean u, and the step's scores against the truth."""
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -90,11 +91,14 @@ def plot_flow_comparison(snapshot: FlowSnapshot, path: Path, *, grid_px: int = 1
         draw_flow(axes[0, 1], frame, truth.flow, snapshot.truth_densities, grid_px=grid_px,
                   scale=scale, valid=truth.valid, mean_u=scores.true_mean_u)
         axes[0, 1].set_title("truth (depth buffer, camera poses)")
-    fig.suptitle(f"step {snapshot.step} (a{snapshot.action + 1}): {describe(snapshot)}, "
-                 f"arrows ×{scale:.2g}\n{scores_line(snapshot)}", fontsize=10)
-    fig.text(0.5, 0.01, f"at the frame of step {snapshot.step - 1}; R = region density "
-             "(eq. 3), ū = mean u over the textured wall pixels (not dimmed)", ha="center",
-             fontsize=8)
+    width_chars = 70 * len(panels)
+    fig.suptitle(textwrap.fill(f"step {snapshot.step} (a{snapshot.action + 1}): "
+                               f"{describe(snapshot)}, arrows ×{scale:.2g}", width_chars)
+                 + "\n" + textwrap.fill(scores_line(snapshot), width_chars), fontsize=10)
+    footer = f"at the frame of step {snapshot.step - 1}; R = region density (eq. 3)"
+    if truth is not None:
+        footer += ", ū = mean u over the textured wall pixels (not dimmed)"
+    fig.text(0.5, 0.01, textwrap.fill(footer, width_chars + 20), ha="center", fontsize=8)
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     fig.savefig(path, dpi=100)
     plt.close(fig)

@@ -117,14 +117,15 @@ def plot_failures(examples: Sequence[FailureExample], kind: str, path: Path) -> 
 def plot_flow_field(path: Path, *, scenario: str = "curve", action: int = 1,
                     steps: int = 3) -> Path:
     """Fig. 1b: the flow the robot sees after ``steps`` periods of ``action`` (a2, left),
-    rendered by the MuJoCo backend (as ``evofql view-flow``)."""
-    from evofql.agents import drive_and_perceive
+    rendered by the MuJoCo backend, beside the true image motion (as ``evofql view-flow``)."""
     from evofql.env import NavigationEnv
-    from evofql.plots.perception import plot_flow_overlay
+    from evofql.flow_snapshot import scripted_snapshot
+    from evofql.perception.pipeline import PerceptionSettings
+    from evofql.plots.flow_comparison import plot_flow_comparison
 
     env = NavigationEnv(scenario)
     try:
-        frame, seen = drive_and_perceive(env, [action] * steps)
+        snapshot = scripted_snapshot(env, [action] * steps, steps, PerceptionSettings())
     finally:
         env.close()
-    return plot_flow_overlay(frame, seen.flow, seen.densities, path)
+    return plot_flow_comparison(snapshot, path)
