@@ -127,3 +127,6 @@ def test_a_bad_run_step_fails_in_one_line(run_path, tmp_path, capsys):
     assert err.count("\n") == 1 and "no step 13" in err and "steps 1-12" in err
     assert main(["view-flow", "--run", str(run_path), "--out", str(tmp_path)]) == 2
     assert "needs --step" in capsys.readouterr().err
+    assert main(["view-flow", "--run", str(run_path), "--step", "2", "--fov", "90",
+                 "--out", str(tmp_path)]) == 2
+    assert "replayed with the run's own" in capsys.readouterr().err

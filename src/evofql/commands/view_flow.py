@@ -47,7 +47,7 @@ def register(subparsers) -> None:
     scripted.add_argument("--action", type=int, default=1, choices=range(4),
                           help="action index, 0 = a1 … 3 = a4 (default a2, left)")
     scripted.add_argument("--steps", type=int, default=3, help="control periods of the action")
-    scripted.add_argument("--fov", type=float, default=robot.CAMERA_FOV_DEG, metavar="DEGREES",
+    scripted.add_argument("--fov", type=float, default=None, metavar="DEGREES",
                           help="the camera's field of view (default 60)")
     recorded = parser.add_argument_group("a step of a training run")
     recorded.add_argument("--run", dest="run_dir", type=Path, default=None, metavar="RUN_DIR",
@@ -113,11 +113,12 @@ def _scripted_snapshot(args):
     scenario = load_scenario(args.scenario)
     settings = perception_settings(PerceptionSettings(), flow_method=args.flow,
                                    densities=args.densities)
-    backend = backend_from_args(args, scenario, camera_fov_deg=args.fov)
+    fov = robot.CAMERA_FOV_DEG if args.fov is None else args.fov
+    backend = backend_from_args(args, scenario, camera_fov_deg=fov)
     env = NavigationEnv(scenario, backend=backend)
     try:
         snapshot = scripted_snapshot(env, actions, step, settings, backend_name=args.backend,
-                                     camera_fov_deg=args.fov)
+                                     camera_fov_deg=fov)
     finally:
         env.close()
     return snapshot, scenario.name
@@ -129,6 +130,9 @@ def _run_snapshot(args):
 
     if args.step is None:
         raise ValueError("view-flow --run needs --step K, the step of the attempt to show")
+    if args.backend != "mujoco" or args.fov is not None or args.actions is not None:
+        raise ValueError("--backend, --fov and --actions are for a scripted drive; a step of a "
+                         "run is replayed with the run's own (config.json)")
     attempt = args.attempt
     if attempt is None:
         rows = RunDir(args.run_dir).read_attempts()
