@@ -6,13 +6,18 @@
   also a setting of its own: R1's d_max capped at the sonar range (1 m) and R1's progress
   term × 500 (``--d-max-cap``, ``--progress-gain``).
 
-A run's ``config.json`` records the preset and every value of :class:`TrainConfig`.
+A run's ``config.json`` records the preset and every value of :class:`TrainConfig`;
+:meth:`TrainConfig.from_dict` checks every value read back (its type, that it is finite and
+within :data:`SETTING_RANGES` or :data:`MAX_MAGNITUDE`) and names the key of a bad one.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import math
+import types
+import typing
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -24,6 +29,26 @@ from evofql.robot import CAMERA_FOV_DEG, DriveSettings
 
 PRESETS = ("paper", "tuned")
 REWARDS = ("r0", "r1")
+MAX_MAGNITUDE = 1e6
+"""The largest size of a number setting read from a file, where no range says otherwise."""
+SETTING_RANGES: dict[str, tuple[float, float]] = {
+    "seed": (0, 2**63 - 1),
+    "num_attempts": (1, 1_000_000),
+    "time_limit_s": (1e-3, MAX_MAGNITUDE),
+    "camera_fov_deg": (1.0, 179.0),
+    "collision_distance_m": (0.0, 10.0),
+    "safety_distance_m": (0.0, 10.0),
+    "perception.num_regions": (1, 8),
+    "perception.num_iter": (1, 10_000),
+    "perception.pyramid_levels": (1, 8),
+    "perception.downsample": (1, 64),
+    "evolution.parents": (1, 1000),
+    "evolution.patience": (1, 1_000_000),
+    "drive.control_period_s": (1e-3, 10.0),
+    "drive.a4_reverse_fraction": (0.0, 1.0),
+}
+"""Inclusive bounds of the settings that need tighter ones than :data:`MAX_MAGNITUDE` (a
+``num_regions`` of 30 would mean 2**30 rules), by dotted key."""
 
 
 @dataclass(frozen=True)
@@ -83,15 +108,99 @@ class TrainConfig:
         return json.dumps(self.to_dict(), indent=2, sort_keys=True)
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
-        types = {"fql": FQLSettings, "r1": R1Settings, "r0": R0Settings,
-                 "evolution": EvolutionSettings, "perception": PerceptionSettings,
-                 "drive": DriveSettings}
-        unknown = set(data) - {f.name for f in dataclasses.fields(cls)}
-        if unknown:
-            raise ValueError(f"unknown settings {sorted(unknown)}")
-        values = {k: types[k](**v) if k in types else v for k, v in data.items()}
+    def from_dict(cls, data: Any) -> TrainConfig:
+        """The config that :meth:`to_dict` wrote; ``ValueError`` naming the key of any value
+        of the wrong type, not finite, out of range, or unknown."""
+        return settings_from_dict(cls, data, "", _SECTIONS)
+
+
+_SECTIONS = {"fql": FQLSettings, "r1": R1Settings, "r0": R0Settings,
+             "evolution": EvolutionSettings, "perception": PerceptionSettings,
+             "drive": DriveSettings}
+"""The fields of :class:`TrainConfig` that are settings dataclasses of their own."""
+
+
+def settings_from_dict(cls: type, data: Any, prefix: str = "",
+                       sections: dict[str, type] | None = None) -> Any:
+    """``cls(**data)`` for a settings dataclass, every value checked against ``cls``'s
+    annotations (and :data:`SETTING_RANGES`) first; ``ValueError`` naming the key
+    (``prefix`` + name) otherwise. ``sections`` maps fields that are settings of their own
+    to their classes."""
+    sections = sections or {}
+    where = prefix.rstrip(".") or "settings"
+    if not isinstance(data, dict):
+        raise ValueError(f"{where}: expected a mapping, got {type(data).__name__}")
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(str(k) for k in data if k not in names)
+    if unknown:
+        raise ValueError(f"{prefix}{unknown[0][:60]}: unknown setting")
+    values = {}
+    for name, value in data.items():
+        key = f"{prefix}{name}"
+        if name in sections:
+            values[name] = settings_from_dict(sections[name], value, f"{key}.")
+        else:
+            values[name] = _checked_value(key, value, hints[name])
+    try:
         return cls(**values)
+    except ValueError as error:
+        raise ValueError(f"{where}: {error}") from None
+
+
+def _checked_value(key: str, value: Any, annotation: Any) -> Any:
+    """``value`` if it fits ``annotation`` (and the key's range), ints as floats where
+    floats are expected; else ``ValueError`` naming ``key``."""
+    options = typing.get_args(annotation) if _is_union(annotation) else (annotation,)
+    if value is None:
+        if type(None) in options:
+            return None
+        raise ValueError(f"{key}: expected {_describe(options)}, got null")
+    for option in options:
+        if typing.get_origin(option) is typing.Literal:
+            if isinstance(value, str) and value in typing.get_args(option):
+                return value
+        elif option is bool:
+            if isinstance(value, bool):
+                return value
+        elif option is str:
+            if isinstance(value, str):
+                return value
+        elif option is int:
+            if isinstance(value, int) and not isinstance(value, bool):
+                return _in_range(key, value)
+        elif option is float and isinstance(value, int | float) and not isinstance(value, bool):
+            if not math.isfinite(value):
+                raise ValueError(f"{key}: must be finite, got {value!r}")
+            return _in_range(key, float(value))
+    shown = repr(value) if len(repr(value)) <= 40 else repr(value)[:37] + "..."
+    raise ValueError(f"{key}: expected {_describe(options)}, got {shown}")
+
+
+def _in_range(key: str, value: int | float) -> int | float:
+    low, high = SETTING_RANGES.get(key, (-MAX_MAGNITUDE, MAX_MAGNITUDE))
+    if not low <= value <= high:
+        shown = f"{value:.6g}" if isinstance(value, float) else (
+            str(value) if len(str(value)) <= 20 else f"a number of {len(str(value))} digits")
+        raise ValueError(f"{key}: must be from {low:g} to {high:g}, got {shown}")
+    return value
+
+
+def _is_union(annotation: Any) -> bool:
+    return typing.get_origin(annotation) in (typing.Union, types.UnionType)
+
+
+def _describe(options: tuple[Any, ...]) -> str:
+    names = []
+    for option in options:
+        if typing.get_origin(option) is typing.Literal:
+            names.append("one of " + ", ".join(map(str, typing.get_args(option))))
+        elif option is type(None):
+            names.append("null")
+        else:
+            names.append({bool: "true or false", int: "an integer", float: "a number",
+                          str: "a string"}.get(option, str(option)))
+    return " or ".join(names)
 
 
 def preset_config(preset: str, **overrides: Any) -> TrainConfig:

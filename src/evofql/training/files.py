@@ -17,6 +17,13 @@ attempt: the settings, the controller, the evolution (archive, trigger, events),
 of every random stream and the rows of ``attempts.csv`` so far. A file that is not valid
 JSON, is of another format or version, or lacks a part, is refused with
 :class:`CheckpointError`, and is never overwritten.
+
+**Reading** any of these files gives its content or a :class:`RunFileError` (a
+``ValueError``) whose one-line message starts with the file's path and says why: missing, a
+directory, unreadable, not UTF-8, not valid JSON (NaN and infinities are not JSON), nested
+too deeply, a CSV without the expected columns or with a value of the wrong kind
+(:func:`read_table`). **Writing** that fails (a full disk) leaves the previous file as it
+was and raises ``OSError`` naming the file (:func:`write_atomic`).
 """
 
 from __future__ import annotations
@@ -25,9 +32,10 @@ import csv
 import io
 import itertools
 import json
+import math
 import os
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -44,25 +52,55 @@ CHECKPOINT_VERSION = 2
 CHECKPOINT_PARTS = ("config", "controller", "evolution", "rng", "rows")
 
 
-class CheckpointError(ValueError):
+class RunFileError(ValueError):
+    """A file of a run that cannot be used; the one-line message starts with its path."""
+
+
+class CheckpointError(RunFileError):
     """A checkpoint or Q-table file that cannot be used; the message says why."""
 
 
+PARTIAL_PREFIX = "."
+"""Temporary files of :func:`write_atomic` are ``.NAME.<random>`` beside ``NAME``."""
+
+
 def write_atomic(path: Path, text: str) -> None:
-    """Replace ``path`` with ``text`` in one step (never a half-written file)."""
+    """Replace ``path`` with ``text`` in one step (never a half-written file).
+
+    Raises
+    ------
+    OSError
+        When the text cannot be written in full (e.g. ``ENOSPC``, a full disk); the
+        message names ``path``, and ``path`` is left as it was.
+    """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle, temporary = tempfile.mkstemp(dir=path.parent,
+                                             prefix=f"{PARTIAL_PREFIX}{path.name}.")
+    except OSError as error:
+        raise _write_error(path, error) from error
     try:
         os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
-        with os.fdopen(handle, "w", newline="") as file:
-            file.write(text)
-            file.flush()
-            os.fsync(file.fileno())
+        data = memoryview(text.encode("utf-8"))
+        while data:
+            data = data[os.write(handle, data):]
+        os.fsync(handle)
+        os.close(handle)
+        handle = -1
         os.replace(temporary, path)
-    except BaseException:
+    except BaseException as error:
+        if handle >= 0:
+            os.close(handle)
         Path(temporary).unlink(missing_ok=True)
+        if isinstance(error, OSError):
+            raise _write_error(path, error) from error
         raise
+
+
+def _write_error(path: Path, error: OSError) -> OSError:
+    reason = error.strerror or str(error)
+    return OSError(error.errno, f"{path}: cannot write ({reason}); the file is as it was")
 
 
 def _umask() -> int:
@@ -80,10 +118,88 @@ def csv_text(fieldnames: Sequence[str], rows: Sequence[dict[str, Any]]) -> str:
     return buffer.getvalue()
 
 
+Column = Callable[[str], object]
+"""How one CSV column is checked: a function of the cell's text that raises ``ValueError``."""
+
+
+def integer(text: str) -> int:
+    """A CSV cell holding an integer (of at most 18 digits)."""
+    if len(text.strip()) > 18:
+        raise ValueError(f"expected an integer of at most 18 digits, got {_clip(text)}")
+    return int(text)
+
+
+def number(text: str) -> float:
+    """A CSV cell holding a finite number."""
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"expected a finite number, got {_clip(text)}")
+    return value
+
+
+def optional(column: Column) -> Column:
+    """A column whose cells may also be empty."""
+    return lambda text: None if text == "" else column(text)
+
+
+def several(column: Column) -> Column:
+    """A column of space-separated values (possibly none)."""
+    return lambda text: [column(part) for part in text.split()]
+
+
+def one_of(choices: Sequence[str]) -> Column:
+    def check(text: str) -> str:
+        if text not in choices:
+            raise ValueError(f"expected one of {', '.join(choices)}, got {_clip(text)}")
+        return text
+    return check
+
+
+def read_table(path: Path, what: str, columns: Mapping[str, Column]) -> list[dict[str, str]]:
+    """The rows of a CSV file with a header that holds ``columns``, every cell checked.
+
+    The rows are returned as text (as :class:`csv.DictReader` gives them); a missing
+    column, a row of another length or a cell that ``columns`` refuses is a
+    :class:`RunFileError` naming the file, the line and the column.
+    """
+    text = read_text(path, what)
+    try:
+        reader = csv.DictReader(io.StringIO(text, newline=""))
+        header = reader.fieldnames
+        if not header:
+            raise RunFileError(f"{path}: damaged {what} (empty, no header)")
+        missing = [name for name in columns if name not in header]
+        if missing:
+            raise RunFileError(f"{path}: damaged {what} (no column {', '.join(missing)})")
+        rows = []
+        for row in reader:
+            if None in row or None in row.values():
+                raise RunFileError(f"{path}: damaged {what} (line {reader.line_num} has "
+                                   f"another number of fields than the header)")
+            for name, column in columns.items():
+                try:
+                    column(row[name])
+                except ValueError as error:
+                    raise RunFileError(f"{path}: damaged {what} (line {reader.line_num}, "
+                                       f"{name}: {_reason(error)})") from None
+            rows.append(row)
+    except csv.Error as error:
+        raise RunFileError(f"{path}: damaged {what} (not valid CSV: {error})") from None
+    return rows
+
+
 def read_csv(path: Path) -> list[dict[str, str]]:
-    """The rows of a CSV file with a header (``attempts.csv``, a trajectory file)."""
-    with open(path, newline="") as file:
-        return list(csv.DictReader(file))
+    """The rows of a CSV file with a header, unchecked (a file this run just wrote)."""
+    return read_table(path, "CSV file", {})
+
+
+def _reason(error: Exception) -> str:
+    return _clip(" ".join(str(error).split()), 120)
+
+
+def _clip(text: str, size: int = 40) -> str:
+    text = repr(text) if not text.isprintable() else text
+    return text if len(text) <= size else text[:size - 3] + "..."
 
 
 def rule_labels(num_regions: int) -> list[str]:
@@ -108,18 +224,32 @@ def load_qtable(path: Path, *, num_rules: int, num_actions: int) -> np.ndarray:
     document = read_json(Path(path), "Q-table")
     if document.get("format") != QTABLE_FORMAT:
         raise CheckpointError(f"{path}: not an evofql Q-table (format is "
-                              f"{document.get('format')!r}, expected {QTABLE_FORMAT!r})")
+                              f"{_clip(repr(document.get('format')))}, expected "
+                              f"{QTABLE_FORMAT!r})")
     try:
-        q = np.array(document["q"], dtype=float)
-    except (KeyError, TypeError, ValueError) as error:
-        raise CheckpointError(f"{path}: the Q-table's 'q' is missing or not a table of numbers"
-                              ) from error
+        q = number_table(document.get("q"))
+    except ValueError as error:
+        raise CheckpointError(f"{path}: the Q-table's 'q' {error}") from None
     if q.shape != (num_rules, num_actions):
         raise CheckpointError(f"{path}: Q-table of shape {q.shape}, but this run needs "
                               f"({num_rules}, {num_actions}) (rules × actions)")
-    if not np.all(np.isfinite(q)):
-        raise CheckpointError(f"{path}: the Q-table holds non-finite values")
     return q
+
+
+MAX_VALUE = 1e300
+"""The largest size of a number in a table read from a file (beyond: not a usable q)."""
+
+
+def number_table(value: Any) -> np.ndarray:
+    """``value``, a non-empty list of equally long non-empty lists of finite numbers, as a
+    float array; ``ValueError`` ("is not ...") otherwise."""
+    if not (isinstance(value, list) and value and all(
+            isinstance(row, list) and row and len(row) == len(value[0]) for row in value)):
+        raise ValueError("is not a table (a list of equally long rows)")
+    if not all(isinstance(v, int | float) and not isinstance(v, bool)
+               and abs(v) <= MAX_VALUE for row in value for v in row):
+        raise ValueError(f"is not a table of numbers of at most {MAX_VALUE:g} in size")
+    return np.array(value, dtype=float)
 
 
 def save_checkpoint(path: Path, state: dict[str, Any]) -> None:
@@ -142,14 +272,49 @@ def load_checkpoint(path: Path) -> dict[str, Any]:
     return document
 
 
-def read_json(path: Path, what: str) -> dict[str, Any]:
-    """The JSON object in ``path``; :class:`CheckpointError` naming the file if it is not one."""
+def read_text(path: Path, what: str) -> str:
+    """The UTF-8 text of ``path``; :class:`RunFileError` naming it and why it cannot be read."""
+    path = Path(path)
     try:
-        document = json.loads(path.read_text())
+        data = path.read_bytes()
     except FileNotFoundError:
-        raise CheckpointError(f"{path}: no such {what} file") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as error:
-        raise CheckpointError(f"{path}: damaged {what} (not valid JSON: {error})") from error
+        raise RunFileError(f"{path}: no such {what} file") from None
+    except IsADirectoryError:
+        raise RunFileError(f"{path}: is a directory, not a {what} file") from None
+    except OSError as error:
+        raise RunFileError(f"{path}: cannot read the {what} ({error.strerror or error})"
+                           ) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise RunFileError(f"{path}: damaged {what} (not UTF-8 text: byte "
+                           f"0x{data[error.start]:02x} at position {error.start})") from None
+
+
+def read_json(path: Path, what: str) -> dict[str, Any]:
+    """The JSON object in ``path``; :class:`CheckpointError` naming the file if it is not one.
+
+    Strict JSON: NaN, Infinity and numbers too large for a float are refused.
+    """
+    text = read_text(path, what)
+    try:
+        document = json.loads(text, parse_constant=_refuse_constant, parse_float=_finite_float)
+    except RecursionError:
+        raise CheckpointError(f"{path}: damaged {what} (nested too deeply)") from None
+    except ValueError as error:  # JSONDecodeError, the refusals above, too many digits
+        raise CheckpointError(f"{path}: damaged {what} (not valid JSON: {_reason(error)})"
+                              ) from None
     if not isinstance(document, dict):
         raise CheckpointError(f"{path}: damaged {what} (not a JSON object)")
     return document
+
+
+def _refuse_constant(name: str) -> float:
+    raise ValueError(f"{name} is not a number")
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"{_clip(text)} is too large")
+    return value

@@ -119,6 +119,9 @@ class TrainingRun(Callback):
         self.config = config
         self.run_dir = RunDir(out_dir)
         self.out_dir = self.run_dir.path
+        num_rules = config.perception.num_rules
+        init_q = None if config.init_qtable is None else files.load_qtable(
+            Path(config.init_qtable), num_rules=num_rules, num_actions=robot.NUM_ACTIONS)
         checkpoint = self._open(resume)
         seeds = np.random.SeedSequence(config.seed).spawn(2)
         self._controller_rng = np.random.default_rng(seeds[0])
@@ -127,12 +130,9 @@ class TrainingRun(Callback):
                               rng=self._controller_rng,
                               safety_distance_m=config.safety_distance_m,
                               drive=config.drive, camera_fov_deg=config.camera_fov_deg)
-        num_rules = self.agent.perception.num_rules
         if checkpoint is None:
-            if config.init_qtable is not None:
-                self.agent.controller.set_q(files.load_qtable(
-                    Path(config.init_qtable), num_rules=num_rules,
-                    num_actions=robot.NUM_ACTIONS))
+            if init_q is not None:
+                self.agent.controller.set_q(init_q)
             self.evolution = EvolutionaryCorrection(config.evolution, self._evolution_rng)
             self.rows: list[dict[str, Any]] = []
         else:
@@ -154,6 +154,8 @@ class TrainingRun(Callback):
     def _open(self, resume: bool) -> dict[str, Any] | None:
         """Check the run directory; return the checkpoint to resume from, if any."""
         run_dir, settings = self.run_dir, self.config.to_dict()
+        if resume:
+            run_dir.remove_partial_writes()
         if resume and run_dir.has_checkpoint():
             checkpoint = run_dir.load_checkpoint()
             saved, mine = checkpoint["config"], json.loads(json.dumps(settings))

@@ -18,6 +18,11 @@ A run counts as finished only when ``finished.json`` exists (and, for a planned 
 no marker and is resumed, never counted.
 
 Attempts are numbered from 1 (``attempt`` columns, file names, ``bred_after_attempt``).
+
+Every file is checked as it is read (:func:`evofql.training.files.read_table`, the checks
+of :mod:`evofql.training.checkpoint_checks`, :meth:`TrainConfig.from_dict
+<evofql.training.config.TrainConfig.from_dict>`): a damaged one is a
+:class:`~evofql.training.files.RunFileError` whose one-line message names it and says why.
 """
 
 from __future__ import annotations
@@ -30,7 +35,9 @@ from typing import Any
 
 import numpy as np
 
+from evofql.rollout import OUTCOMES
 from evofql.training import files
+from evofql.training.checkpoint_checks import check_checkpoint
 
 ATTEMPT_FIELDS = (
     "attempt", "outcome", "num_steps", "sim_time_s", "path_length_m", "min_target_distance_m",
@@ -49,6 +56,22 @@ the action instead. A policy without perception leaves ``densities`` and ``top_r
 EVOLUTION_FIELDS = ("bred_after_attempt", "parent_attempts", "parent_scores_m")
 """Columns of ``evolution.csv``: the attempt after which a child was bred, its parents'
 attempt numbers and scores (closest approaches, m), space-separated."""
+ATTEMPT_INTEGERS = ("attempt", "num_steps", "evolved", "num_safety_steps")
+"""The integer columns of ``attempts.csv``; ``outcome`` is text, the others numbers."""
+ATTEMPT_COLUMNS: dict[str, files.Column] = {
+    name: files.integer if name in ATTEMPT_INTEGERS
+    else files.one_of(OUTCOMES) if name == "outcome" else files.number
+    for name in ATTEMPT_FIELDS}
+STEP_COLUMNS: dict[str, files.Column] = {
+    "step": files.integer, "sim_time_s": files.number, "x": files.number, "y": files.number,
+    "yaw": files.number, "action": files.integer, "reward": files.number,
+    "d_min_central_m": files.number, "target_distance_m": files.number,
+    "densities": files.several(files.number), "top_rule": files.optional(files.integer),
+    "safety": files.integer}
+EVOLUTION_COLUMNS: dict[str, files.Column] = {
+    "bred_after_attempt": files.integer, "parent_attempts": files.several(files.integer),
+    "parent_scores_m": files.several(files.number)}
+"""How the cells of each CSV file are checked as they are read."""
 PROVENANCE_KEY = "provenance"
 """The key of ``config.json`` that holds :func:`evofql.provenance.provenance`."""
 
@@ -103,6 +126,20 @@ class RunDir:
             return None
         return files.read_json(path, "run config")
 
+    def read_config(self):
+        """The run's :class:`~evofql.training.config.TrainConfig`, None if there is no
+        config; :class:`~evofql.training.files.RunFileError` naming the file and the key
+        of a bad setting."""
+        from evofql.training.config import TrainConfig
+
+        settings = self.read_settings()
+        if settings is None:
+            return None
+        try:
+            return TrainConfig.from_dict(settings)
+        except ValueError as error:
+            raise files.RunFileError(f"{self.file(self.CONFIG)}: {error}") from None
+
     def read_settings(self) -> dict[str, Any] | None:
         """The run's settings (``TrainConfig.to_dict()``), None if there is no config."""
         document = self._config_document()
@@ -120,7 +157,7 @@ class RunDir:
         files.write_atomic(self.trajectory_file(attempt), files.csv_text(STEP_FIELDS, steps))
 
     def read_trajectory(self, attempt: int) -> list[dict[str, str]]:
-        return files.read_csv(self.trajectory_file(attempt))
+        return files.read_table(self.trajectory_file(attempt), "trajectory", STEP_COLUMNS)
 
     def trajectory_xy(self, attempt: int) -> np.ndarray:
         """(steps, 2) positions of one attempt."""
@@ -133,14 +170,21 @@ class RunDir:
     def read_attempts(self) -> list[dict[str, str]]:
         """Rows of ``attempts.csv``; empty when the run has not written one yet."""
         path = self.file(self.ATTEMPTS)
-        return files.read_csv(path) if path.exists() else []
+        if not path.exists():
+            return []
+        rows = files.read_table(path, "attempts file", ATTEMPT_COLUMNS)
+        for number, row in enumerate(rows, start=1):
+            if int(row["attempt"]) != number:
+                raise files.RunFileError(f"{path}: damaged attempts file (row {number} is "
+                                         f"attempt {row['attempt']})")
+        return rows
 
     def write_evolution(self, rows: Sequence[dict[str, Any]]) -> None:
         files.write_atomic(self.file(self.EVOLUTION), files.csv_text(EVOLUTION_FIELDS, rows))
 
     def read_evolution(self) -> list[dict[str, str]]:
         path = self.file(self.EVOLUTION)
-        return files.read_csv(path) if path.exists() else []
+        return files.read_table(path, "evolution file", EVOLUTION_COLUMNS) if path.exists() else []
 
     def save_qtable(self, q: np.ndarray) -> None:
         files.save_qtable(self.file(self.QTABLE), q)
@@ -156,7 +200,24 @@ class RunDir:
         return self.file(self.CHECKPOINT).exists()
 
     def load_checkpoint(self) -> dict[str, Any]:
-        return files.load_checkpoint(self.file(self.CHECKPOINT))
+        """The checkpoint, every part checked (:mod:`evofql.training.checkpoint_checks`)."""
+        path = self.file(self.CHECKPOINT)
+        document = files.load_checkpoint(path)
+        check_checkpoint(document, path, row_integers=ATTEMPT_INTEGERS, row_numbers=[
+            n for n in ATTEMPT_FIELDS if n not in ATTEMPT_INTEGERS and n != "outcome"])
+        return document
+
+    def remove_partial_writes(self) -> None:
+        """Delete what a kill in the middle of :func:`~evofql.training.files.write_atomic`
+        left behind (its temporary ``.NAME.*`` files), so that a resumed run ends with the
+        files of one never stopped."""
+        names = [getattr(self, n) for n in ("CONFIG", "ATTEMPTS", "EVOLUTION", "QTABLE",
+                                             "CHECKPOINT", "SUMMARY", "FINISHED")]
+        for name in names:
+            for partial in self.path.glob(f"{files.PARTIAL_PREFIX}{name}.*"):
+                partial.unlink(missing_ok=True)
+        for partial in (self.path / self.TRAJECTORIES).glob(f"{files.PARTIAL_PREFIX}attempt-*"):
+            partial.unlink(missing_ok=True)
 
     # --- the end ----------------------------------------------------------------------------
 
