@@ -42,15 +42,13 @@ def run(args) -> int:
     from evofql.evaluation import evaluate_policy, evaluation_scenario, write_evaluation
     from evofql.scenario import StartJitter
     from evofql.sim.factory import backend_from_args
-    from evofql.training.config import TrainConfig
     from evofql.training.run import make_env, training_scenario
     from evofql.training.run_dir import RunDir
 
     run_dir = RunDir(args.run_dir)
-    settings = run_dir.read_settings()
-    if settings is None:
+    config = run_dir.read_config()
+    if config is None:
         raise ValueError(f"{args.run_dir}: no config.json; is it the --out of 'evofql train'?")
-    config = TrainConfig.from_dict(settings)
     num_rules = 2 ** config.perception.num_regions
     q = run_dir.load_qtable(num_rules=num_rules, num_actions=robot.NUM_ACTIONS)
     jitter = None

@@ -72,16 +72,15 @@ def classify_collision(steps: list[dict[str, str]], collision_distance_m: float
 def find_failure_examples(runs: Iterable[tuple[str, Path]], *, per_kind: int = 3
                           ) -> list[FailureExample]:
     """Up to ``per_kind`` examples of each mode and scenario in ``runs`` (scenario, run dir)."""
-    from evofql.training.config import TrainConfig
     from evofql.training.run_dir import RunDir
 
     found: list[FailureExample] = []
     for scenario, run_dir in runs:
         run = RunDir(run_dir)
-        settings = run.read_settings()
-        if settings is None:
+        config = run.read_config()
+        if config is None:
             continue
-        d_l = TrainConfig.from_dict(settings).collision_distance_m
+        d_l = config.collision_distance_m
         for row in run.read_attempts():
             if row["outcome"] != "collision":
                 continue

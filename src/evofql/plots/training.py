@@ -9,28 +9,23 @@ import numpy as np
 
 from evofql.plots.scenario import draw_scenario
 from evofql.scenario import Scenario
-from evofql.training.files import read_csv
+from evofql.training.run_dir import RunDir
 
 OUTCOME_COLOURS = {"success": "#2ca02c", "collision": "#d62728", "timeout": "#7f7f7f"}
-
-
-def read_trajectory(path: Path) -> np.ndarray:
-    """(steps, 2) positions of one attempt's trajectory file."""
-    rows = read_csv(path)
-    return np.array([[float(r["x"]), float(r["y"])] for r in rows]).reshape(-1, 2)
 
 
 def plot_trajectories(scenario: Scenario, run_dir: Path, path: Path, *,
                       only_successes: bool = False) -> Path:
     """Every attempt of the run in ``run_dir`` over the map, coloured by outcome."""
-    rows = read_csv(Path(run_dir) / "attempts.csv")
+    run = RunDir(run_dir)
+    rows = run.read_attempts()
     fig, ax = plt.subplots(figsize=(6, 6), dpi=120)
     draw_scenario(ax, scenario)
     for row in rows:
         if only_successes and row["outcome"] != "success":
             continue
         number = int(row["attempt"])
-        xy = read_trajectory(Path(run_dir) / "trajectories" / f"attempt-{number:04d}.csv")
+        xy = run.trajectory_xy(number)
         success = row["outcome"] == "success"
         ax.plot(xy[:, 0], xy[:, 1], lw=1.6 if success else 0.6, alpha=0.9 if success else 0.35,
                 color=OUTCOME_COLOURS[row["outcome"]], zorder=3 if success else 2)
@@ -48,7 +43,7 @@ def plot_trajectories(scenario: Scenario, run_dir: Path, path: Path, *,
 
 def plot_learning_curve(run_dir: Path, path: Path) -> Path:
     """Smallest distance to the target per attempt, outcome markers, bred children marked."""
-    rows = read_csv(Path(run_dir) / "attempts.csv")
+    rows = RunDir(run_dir).read_attempts()
     attempts = np.array([int(r["attempt"]) for r in rows])
     distance = np.array([float(r["min_target_distance_m"]) for r in rows])
     fig, ax = plt.subplots(figsize=(8, 3.8), dpi=120)

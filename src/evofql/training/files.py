@@ -188,11 +188,6 @@ def read_table(path: Path, what: str, columns: Mapping[str, Column]) -> list[dic
     return rows
 
 
-def read_csv(path: Path) -> list[dict[str, str]]:
-    """The rows of a CSV file with a header, unchecked (a file this run just wrote)."""
-    return read_table(path, "CSV file", {})
-
-
 def _reason(error: Exception) -> str:
     return _clip(" ".join(str(error).split()), 120)
 
