@@ -11,10 +11,12 @@ hours (about 4 min on the 2-core development machine, MuJoCo, software GL).
 Reported, early against late, measured in the same run: the RSS after the baseline
 attempt (50, or the middle attempt of a run shorter than 100) and after the last; the median
 wall time per control step over attempts 2 to the baseline (attempt 1 compiles the flow
-kernels) and over as many last attempts; and the median time the run takes between an
-attempt's last step and the next attempt (the evolutionary correction and writing the
-attempt's files, which grow with the number of attempts: ``attempts.csv`` and the
-checkpoint hold every row so far).
+kernels) and over as many last attempts, each also in units of its peer, a bare render of
+the env's scene timed after every attempt (so that a machine busier late than early does
+not read as growth: the verdict is on the ratio of those); and the median time the run
+takes between an attempt's last step and the next attempt (the evolutionary correction and
+writing the attempt's files, which grow with the number of attempts: ``attempts.csv`` and
+the checkpoint hold every row so far, the checkpoint every archived Q-table).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import json
 import math
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -61,18 +64,25 @@ def baseline_attempt(num_attempts: int) -> int:
     return 50 if num_attempts >= 100 else max(1, num_attempts // 2)
 
 
+PEER_REPEATS = 5
+"""Bare renders timed after each attempt (their median is the attempt's peer time)."""
+
+
 class SoakMonitor(Callback):
-    """Per attempt: the RSS at its end, the wall seconds of each of its steps, and the
-    seconds from its last step to the next attempt's start (the run's own bookkeeping).
+    """Per attempt: the RSS at its end, the wall seconds of each of its steps, the seconds
+    from its last step to its end as the run's callbacks see it (the run's own bookkeeping),
+    and the median seconds of :data:`PEER_REPEATS` calls of ``peer``.
 
     It must come after the :class:`~evofql.training.run.TrainingRun` among the callbacks,
     so that an attempt's end is seen after the run wrote its files.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, peer: Callable[[], object]) -> None:
+        self.peer = peer
         self.rss_bytes: dict[int, int] = {}
         self.step_seconds: dict[int, list[float]] = {}
         self.bookkeeping_seconds: dict[int, float] = {}
+        self.peer_seconds: dict[int, float] = {}
         self._last = 0.0
 
     def on_attempt_start(self, attempt, observation, info) -> None:
@@ -87,6 +97,12 @@ class SoakMonitor(Callback):
     def on_attempt_end(self, result: AttemptResult) -> None:
         self.bookkeeping_seconds[result.attempt] = time.perf_counter() - self._last
         self.rss_bytes[result.attempt] = resident_set_bytes()
+        seconds = []
+        for _ in range(PEER_REPEATS):
+            started = time.perf_counter()
+            self.peer()
+            seconds.append(time.perf_counter() - started)
+        self.peer_seconds[result.attempt] = float(np.median(seconds))
 
 
 @dataclass(frozen=True)
@@ -109,6 +125,12 @@ class SoakReport:
     """The same over as many last attempts."""
     step_ratio: float
     """late / early."""
+    peer_ms_early: float
+    """Median time of the peer (a bare render of the scene) after attempts 2 .. baseline."""
+    peer_ms_late: float
+    relative_step_ratio: float
+    """(step_ms_late / peer_ms_late) / (step_ms_early / peer_ms_early): the growth of the
+    time per step with the machine's speed taken out."""
     bookkeeping_ms_early: float
     """Median time from an attempt's last step to the next (evolution and files), early."""
     bookkeeping_ms_late: float
@@ -129,10 +151,11 @@ def soak(num_attempts: int, *, time_limit_s: float, scenario: str = "curve", see
         raise ValueError(f"--time-limit must be a positive number of seconds, got {time_limit_s}")
     config = preset_config("tuned", scenario=scenario, seed=seed, num_attempts=num_attempts,
                            time_limit_s=time_limit_s)
-    monitor = SoakMonitor()
     with tempfile.TemporaryDirectory(prefix="evofql-soak-") as scratch:
         started = time.perf_counter()
-        TrainingRun(config, out or Path(scratch)).run([monitor])
+        training = TrainingRun(config, out or Path(scratch))
+        monitor = SoakMonitor(peer=lambda: training.env.backend.camera_frame())
+        training.run([monitor])
         wall = time.perf_counter() - started
     base = baseline_attempt(num_attempts)
     window = max(1, base - 1)
@@ -148,6 +171,8 @@ def soak(num_attempts: int, *, time_limit_s: float, scenario: str = "curve", see
     rss_base, rss_end = monitor.rss_bytes[base], monitor.rss_bytes[num_attempts]
     growth = (rss_end - rss_base) / rss_base
     step_early, step_late = median_ms(steps_of(early)), median_ms(steps_of(late))
+    peer_early = median_ms(monitor.peer_seconds[a] for a in early)
+    peer_late = median_ms(monitor.peer_seconds[a] for a in late)
     return SoakReport(
         num_attempts=num_attempts,
         num_steps=sum(len(s) for s in monitor.step_seconds.values()),
@@ -155,6 +180,8 @@ def soak(num_attempts: int, *, time_limit_s: float, scenario: str = "curve", see
         rss_baseline_mib=rss_base / 2**20, rss_end_mib=rss_end / 2**20, rss_growth=growth,
         rss_within_tolerance=growth <= RSS_TOLERANCE,
         step_ms_early=step_early, step_ms_late=step_late, step_ratio=step_late / step_early,
+        peer_ms_early=peer_early, peer_ms_late=peer_late,
+        relative_step_ratio=(step_late / peer_late) / (step_early / peer_early),
         bookkeeping_ms_early=median_ms(monitor.bookkeeping_seconds[a] for a in early),
         bookkeeping_ms_late=median_ms(monitor.bookkeeping_seconds[a] for a in late),
     )
@@ -172,7 +199,9 @@ def run(args) -> int:
           f"{RSS_TOLERANCE:.0%} bound)")
     print(f"time per step: median {report.step_ms_early:.2f} ms over attempts 2-"
           f"{report.baseline_attempt}, {report.step_ms_late:.2f} ms over the last "
-          f"{report.baseline_attempt - 1}: {report.step_ratio:.2f}x")
+          f"{report.baseline_attempt - 1}: {report.step_ratio:.2f}x; its peer, a bare render, "
+          f"{report.peer_ms_early:.2f} ms and {report.peer_ms_late:.2f} ms: "
+          f"{report.relative_step_ratio:.2f}x relative to the peer")
     print(f"between attempts (evolution, files): median {report.bookkeeping_ms_early:.1f} ms "
           f"early, {report.bookkeeping_ms_late:.1f} ms late")
     if args.json is not None:

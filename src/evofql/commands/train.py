@@ -5,12 +5,15 @@ Example::
     evofql train --scenario curve --reward r1 --evo --seed 0 --attempts 50 --out runs/curve
 
 Ctrl-C or a kill leaves the checkpoint of the last finished attempt; the same command with
-``--resume`` continues the run and ends with the same results as one that never stopped.
+``--resume`` continues the run and ends with the same results as one that never stopped. A
+write that fails (a full disk) stops the run with one line; the checkpoint before it is
+intact, and ``--resume`` continues from it.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import sys
 from pathlib import Path
 
 from evofql.sim.factory import add_backend_arguments
@@ -120,6 +123,10 @@ def run(args) -> int:
         print(f"\nstopped after attempt {training.num_attempts_done}; the checkpoint is in "
               f"{args.out}; continue with the same command and --resume")
         return 130
+    except OSError as error:  # a write that failed, e.g. a full disk (files.write_atomic)
+        print(f"evofql: error: {error.strerror or error}; the last checkpoint is intact: free "
+              "some space, then continue with the same command and --resume", file=sys.stderr)
+        return 2
     figures = [
         plot_trajectories(scenario, args.out, args.out / "trajectories.png"),
         plot_learning_curve(args.out, args.out / "learning-curve.png"),

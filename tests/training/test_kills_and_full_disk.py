@@ -1,0 +1,213 @@
+"""Kill a run at any moment, or fill its disk, and lose nothing (issue 13, items 2 and 3): the
+same command with ``--resume`` ends with the files of a run never stopped, bit for bit."""
+
+import errno
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pytest
+
+from evofql.cli import main
+from evofql.training import files
+from evofql.training.config import preset_config
+from evofql.training.run import TrainingRun
+from evofql.training.run_dir import RunDir
+
+SRC = Path(__file__).resolve().parents[2] / "src"
+TRAIN = ["train", "--scenario", "curve", "--seed", "5", "--attempts", "4", "--time-limit", "1",
+         "--patience", "1", "--quiet"]
+
+
+def run_files(directory: Path) -> dict[str, bytes]:
+    """Every file under ``directory``, by relative path, as bytes."""
+    return {p.relative_to(directory).as_posix(): p.read_bytes()
+            for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """The files of the run of ``TRAIN``, never stopped (the figures included)."""
+    out = tmp_path_factory.mktemp("reference") / "run"
+    assert main([*TRAIN, "--out", str(out)]) == 0
+    return run_files(out)
+
+
+class Killed(BaseException):
+    """Stands for a kill: nothing of the run handles it."""
+
+
+def tiny_config(num_attempts=4):
+    return preset_config("tuned", scenario="curve", seed=5, num_attempts=num_attempts,
+                         time_limit_s=1.0)
+
+
+def test_a_crash_before_each_write_then_resume_gives_the_files_of_a_run_never_stopped(
+        tmp_path, monkeypatch):
+    config = tiny_config(num_attempts=2)
+    write_atomic = files.write_atomic
+    written = []
+    monkeypatch.setattr(files, "write_atomic", lambda path, text: (
+        written.append(Path(path).name), write_atomic(path, text)))
+    TrainingRun(config, tmp_path / "never-stopped").run()
+    expected = run_files(tmp_path / "never-stopped")
+    # The config; per attempt its trajectory, rows, evolution, Q-table, then the checkpoint;
+    # at the end the summary and the marker.
+    assert written[:7] == ["config.json", "attempt-0001.csv", "attempts.csv", "evolution.csv",
+                           "qtable.json", "checkpoint.json", "attempt-0002.csv"]
+    assert written[-2:] == ["summary.json", "finished.json"] and len(written) == 13
+    for crash_at in range(1, len(written) + 1):
+        calls = {"n": 0}
+
+        def crash_at_write(path, text, crash_at=crash_at, calls=calls):
+            calls["n"] += 1
+            if calls["n"] == crash_at:
+                # What a SIGKILL in the middle of this write leaves: its temporary file.
+                Path(path).parent.mkdir(parents=True, exist_ok=True)
+                (Path(path).parent / f".{Path(path).name}.killed").write_text(text[:10])
+                raise Killed
+            write_atomic(path, text)
+
+        out = tmp_path / f"crash-{crash_at:02d}"
+        monkeypatch.setattr(files, "write_atomic", crash_at_write)
+        with pytest.raises(Killed):
+            TrainingRun(config, out, resume=True).run()
+        monkeypatch.setattr(files, "write_atomic", write_atomic)
+        if crash_at == 6:  # attempt 1's files are written, its checkpoint is not
+            assert (out / "attempts.csv").exists() and not (out / "checkpoint.json").exists()
+        TrainingRun(config, out, resume=True).run()
+        assert run_files(out) == expected, f"crash before write {crash_at}"
+
+
+def test_a_crash_between_the_attempts_files_and_its_checkpoint(tmp_path, monkeypatch):
+    never_stopped = tmp_path / "never-stopped"
+    TrainingRun(tiny_config(), never_stopped).run()
+    out = tmp_path / "crashed"
+    save_checkpoint = RunDir.save_checkpoint
+
+    def crash_at_attempt_three(self, state):
+        if len(state["rows"]) == 3:
+            raise Killed
+        save_checkpoint(self, state)
+
+    monkeypatch.setattr(RunDir, "save_checkpoint", crash_at_attempt_three)
+    with pytest.raises(Killed):
+        TrainingRun(tiny_config(), out).run()
+    monkeypatch.setattr(RunDir, "save_checkpoint", save_checkpoint)
+    # attempts.csv already counts attempt 3; the checkpoint holds two: the run is unfinished.
+    assert len(RunDir(out).read_attempts()) == 3 and not RunDir(out).is_finished()
+    assert len(RunDir(out).load_checkpoint()["rows"]) == 2
+    TrainingRun(tiny_config(), out, resume=True).run()
+    assert run_files(out) == run_files(never_stopped)
+
+
+def start_train(out: Path) -> subprocess.Popen:
+    environment = {**os.environ, "PYTHONPATH": str(SRC), "MUJOCO_GL": "egl"}
+    return subprocess.Popen([sys.executable, "-m", "evofql.cli", *TRAIN, "--out", str(out),
+                             "--resume"], env=environment, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def rows_in_checkpoint(out: Path) -> int:
+    try:
+        return len(RunDir(out).load_checkpoint()["rows"])
+    except files.RunFileError:
+        return 0
+
+
+KILL_POINTS = [
+    ("while starting up", lambda out, age: age > 0.3),
+    ("config written, during attempt 1", lambda out, age: (out / "config.json").exists()),
+    ("attempt 1's trajectory written",
+     lambda out, age: (out / "trajectories" / "attempt-0001.csv").exists()),
+    ("attempt 1's rows written", lambda out, age: (out / "attempts.csv").exists()),
+    ("attempt 1 checkpointed", lambda out, age: rows_in_checkpoint(out) >= 1),
+    ("attempt 2's trajectory written",
+     lambda out, age: (out / "trajectories" / "attempt-0002.csv").exists()),
+    ("attempt 2 checkpointed", lambda out, age: rows_in_checkpoint(out) >= 2),
+    ("attempt 3 checkpointed", lambda out, age: rows_in_checkpoint(out) >= 3),
+    ("summary written", lambda out, age: (out / "summary.json").exists()),
+    ("finished, drawing the figures", lambda out, age: (out / "finished.json").exists()),
+]
+"""Where the real process is killed: as soon as the test sees the run reach each point
+(polling every millisecond, so the kill lands at or shortly after it)."""
+
+
+def test_sigkill_at_ten_points_then_resume_gives_the_files_of_a_run_never_stopped(
+        reference, tmp_path):
+    out = tmp_path / "run"
+    reached = []
+    for name, reached_point in KILL_POINTS:
+        process = start_train(out)
+        started = time.monotonic()
+        while process.poll() is None and not reached_point(out, time.monotonic() - started):
+            time.sleep(0.001)
+        if process.poll() is None:
+            process.send_signal(signal.SIGKILL)
+            reached.append(name)
+        process.wait(timeout=120)
+        assert process.returncode in (0, -signal.SIGKILL), process.stderr.read()
+        process.stderr.close()
+    # At least the points before the end are reached by a live process.
+    assert len(reached) >= 8, reached
+    final = start_train(out)
+    assert final.wait(timeout=300) == 0, final.stderr.read()
+    final.stderr.close()
+    assert run_files(out) == reference
+
+
+class FullDisk:
+    """``os.write`` that fails with ENOSPC, after writing half, on the temporary file of
+    ``name`` at its ``nth`` write; it keeps the bytes ``name`` held at that moment."""
+
+    def __init__(self, monkeypatch, out: Path, name: str, nth: int):
+        self.out, self.name, self.nth = out, name, nth
+        self.count, self.before, self.doomed = 0, None, set()
+        self._write, self._mkstemp = os.write, tempfile.mkstemp
+        monkeypatch.setattr(os, "write", self.write)
+        monkeypatch.setattr(tempfile, "mkstemp", self.mkstemp)
+
+    def mkstemp(self, *args, prefix="", **kwargs):
+        handle, path = self._mkstemp(*args, prefix=prefix, **kwargs)
+        if prefix == f".{Path(self.name).name}.":
+            self.count += 1
+            if self.count == self.nth:
+                self.doomed.add(handle)
+        return handle, path
+
+    def write(self, handle, data):
+        if handle in self.doomed:
+            self.doomed.discard(handle)
+            target = self.out / self.name
+            self.before = target.read_bytes() if target.exists() else None
+            self._write(handle, bytes(data[:len(data) // 2]))
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return self._write(handle, data)
+
+
+@pytest.mark.parametrize(("name", "nth"), [
+    ("checkpoint.json", 2), ("attempts.csv", 3), ("trajectories/attempt-0004.csv", 1),
+    ("summary.json", 1),
+])
+def test_a_full_disk_stops_the_run_in_one_line_and_resume_completes_it(
+        reference, tmp_path, monkeypatch, capsys, name, nth):
+    out = tmp_path / "run"
+    with monkeypatch.context() as patch:
+        disk = FullDisk(patch, out, name, nth)
+        assert main([*TRAIN, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    assert f"{out / name}: cannot write (No space left on device)" in err
+    assert "continue with the same command and --resume" in err
+    target = out / name
+    assert (target.read_bytes() if target.exists() else None) == disk.before
+    if name == "checkpoint.json":
+        assert len(files.load_checkpoint(target)["rows"]) == 1  # attempt 1's, intact
+    assert not [p for p in out.rglob(".*") if p.is_file()]  # no temporary file left
+    assert not RunDir(out).is_finished()
+    assert main([*TRAIN, "--out", str(out), "--resume"]) == 0
+    assert run_files(out) == reference
