@@ -93,6 +93,14 @@ class RespawningPool(cf.Executor):
     def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
         self._pool.shutdown(wait=wait, cancel_futures=cancel_futures)
 
+    def stop(self) -> None:
+        """End the workers now, their jobs with them (Ctrl-C): every write of a run is
+        atomic, so a stopped job resumes from its last checkpoint when the command reruns."""
+        # ProcessPoolExecutor has no public way to end its workers before Python 3.14.
+        for process in list((self._pool._processes or {}).values()):
+            process.terminate()
+        self._pool.shutdown(wait=True, cancel_futures=True)
+
 
 @contextlib.contextmanager
 def make_executor(workers: int, scheduler: str | None = None
@@ -110,7 +118,11 @@ def make_executor(workers: int, scheduler: str | None = None
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
         with RespawningPool(workers) as pool:
-            yield pool, workers
+            try:
+                yield pool, workers
+            except KeyboardInterrupt:
+                pool.stop()
+                raise
         return
     from distributed import Client
 

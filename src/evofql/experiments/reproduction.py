@@ -19,6 +19,7 @@ from evofql.experiments.jobs import PlanSettings, plan_jobs
 from evofql.experiments.markdown_tables import tables_markdown
 from evofql.experiments.tables import Table, build_tables
 from evofql.provenance import provenance
+from evofql.training.files import RunFileError, read_json, write_atomic
 
 PLAN_FILE = "plan.json"
 
@@ -32,19 +33,29 @@ class Reproduction:
     claims: list[Claim]
 
 
+def load_plan(path: Path) -> PlanSettings:
+    """The :class:`PlanSettings` of a ``plan.json``; :class:`RunFileError` naming the file."""
+    try:
+        return PlanSettings.from_dict(read_json(path, "reproduction plan"))
+    except (TypeError, ValueError) as error:
+        if isinstance(error, RunFileError):
+            raise
+        raise RunFileError(f"{path}: damaged reproduction plan ({error})") from None
+
+
 def save_plan(settings: PlanSettings, out_dir: Path) -> PlanSettings:
     """Write ``plan.json``; refuse a directory planned with other settings (the tables asked
     for may differ: the plan then covers the union)."""
     path = Path(out_dir) / PLAN_FILE
     if path.exists():
-        saved = PlanSettings.from_dict(json.loads(path.read_text()))
+        saved = load_plan(path)
         if replace(saved, tables=settings.tables) != settings:
             raise ValueError(f"{out_dir} holds a reproduction with other settings ({path}); "
                              "use the same flags or another --out")
         settings = replace(settings, tables=tuple(sorted(set(saved.tables) | set(settings.tables))))
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps({**settings.to_dict(), "provenance": provenance()},
-                               indent=2) + "\n")
+    write_atomic(path, json.dumps({**settings.to_dict(), "provenance": provenance()},
+                                  indent=2) + "\n")
     return settings
 
 
@@ -71,13 +82,13 @@ def reproduce(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
     failures = [r for r in results if r.status == "failed"]
     failure_file = out_dir / "failures.txt"
     if failures:
-        failure_file.write_text("".join(f"{r.job.key}: {r.error}\n" for r in failures))
+        write_atomic(failure_file, "".join(f"{r.job.key}: {r.error}\n" for r in failures))
     else:
         failure_file.unlink(missing_ok=True)
     built = build_tables(settings, jobs)
     claims = check_claims(built)
     table_dir = out_dir / "tables"
     table_dir.mkdir(exist_ok=True)
-    (table_dir / "tables.csv").write_text(tables_csv(built))
-    (table_dir / "tables.md").write_text(tables_markdown(built, claims))
+    write_atomic(table_dir / "tables.csv", tables_csv(built))
+    write_atomic(table_dir / "tables.md", tables_markdown(built, claims))
     return Reproduction(results, built, claims)

@@ -1,0 +1,77 @@
+"""Ctrl-C on ``evofql reproduce`` (SIGINT to its process group, as a terminal sends it) stops
+its workers, says how to resume, and the same command resumes to the runs' exact files."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from evofql.training.files import RunFileError, load_checkpoint
+from evofql.training.run import TrainingRun
+from evofql.training.run_dir import RunDir
+
+SRC = Path(__file__).resolve().parents[2] / "src"
+REPRODUCE = ["reproduce", "--table", "3", "--presets", "tuned", "--scenarios", "curve",
+             "s-curve", "--seeds", "1", "--budget", "3", "--time-limit", "2", "--workers", "2",
+             "--quiet"]
+
+
+def run_files(directory: Path) -> dict[str, bytes]:
+    return {p.relative_to(directory).as_posix(): p.read_bytes()
+            for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+def checkpointed_runs(out: Path) -> dict[Path, int]:
+    """The run directories under ``out`` with a checkpoint, and its number of attempts."""
+    found = {}
+    for checkpoint in (out / "runs").rglob("checkpoint.json"):
+        try:
+            found[checkpoint.parent] = len(load_checkpoint(checkpoint)["rows"])
+        except RunFileError:
+            continue
+    return found
+
+
+def process_group_is_gone(group: int, timeout_s: float) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(group, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def test_ctrl_c_stops_the_workers_says_how_to_resume_and_resumes(tmp_path):
+    out = tmp_path / "reproduction"
+    command = [sys.executable, "-m", "evofql.cli", *REPRODUCE, "--out", str(out)]
+    environment = {**os.environ, "PYTHONPATH": str(SRC), "MUJOCO_GL": "egl"}
+    process = subprocess.Popen(command, env=environment, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 300
+    while not checkpointed_runs(out) and time.monotonic() < deadline:
+        assert process.poll() is None, process.communicate()
+        time.sleep(0.05)
+    os.killpg(process.pid, signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130, err
+    assert "the workers are stopped" in err and "resume with the same command" in err
+    assert "Traceback" not in err
+    assert process_group_is_gone(process.pid, 30), "a worker outlived Ctrl-C"
+    unfinished = {run: rows for run, rows in checkpointed_runs(out).items()
+                  if not RunDir(run).is_finished()}
+    assert unfinished, "Ctrl-C came after every run had finished"
+
+    again = subprocess.run(command, env=environment, capture_output=True, text=True,
+                           timeout=600)
+    assert again.returncode == 0, again.stderr
+    runs = [p.parent for p in (out / "runs").rglob("config.json")]
+    assert len(runs) == 8 and all(RunDir(run).is_finished() for run in runs)
+    # An interrupted run ends with the files of the same run never stopped.
+    run = min(unfinished, key=lambda r: unfinished[r])
+    never_stopped = tmp_path / "never-stopped"
+    TrainingRun(RunDir(run).read_config(), never_stopped).run()
+    assert run_files(run) == run_files(never_stopped)
