@@ -19,6 +19,7 @@ from evofql.experiments.jobs import PlanSettings, plan_jobs
 from evofql.experiments.markdown_tables import tables_markdown
 from evofql.experiments.tables import Table, build_tables
 from evofql.provenance import provenance
+from evofql.training.config import PRESETS, settings_from_dict
 from evofql.training.files import RunFileError, read_json, write_atomic
 
 PLAN_FILE = "plan.json"
@@ -35,12 +36,16 @@ class Reproduction:
 
 def load_plan(path: Path) -> PlanSettings:
     """The :class:`PlanSettings` of a ``plan.json``; :class:`RunFileError` naming the file."""
+    document = read_json(path, "reproduction plan")
+    document.pop("provenance", None)
     try:
-        return PlanSettings.from_dict(read_json(path, "reproduction plan"))
-    except (TypeError, ValueError) as error:
-        if isinstance(error, RunFileError):
-            raise
+        settings = settings_from_dict(PlanSettings, document)
+        unknown = sorted(set(settings.presets) - set(PRESETS))
+        if unknown:
+            raise ValueError(f"presets: unknown {unknown[0][:40]!r}")
+    except ValueError as error:
         raise RunFileError(f"{path}: damaged reproduction plan ({error})") from None
+    return settings
 
 
 def save_plan(settings: PlanSettings, out_dir: Path) -> PlanSettings:
