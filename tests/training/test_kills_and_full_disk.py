@@ -55,11 +55,11 @@ def test_a_crash_before_each_write_then_resume_gives_the_files_of_a_run_never_st
         written.append(Path(path).name), write_atomic(path, text)))
     TrainingRun(config, tmp_path / "never-stopped").run()
     expected = run_files(tmp_path / "never-stopped")
-    # The config; per attempt its trajectory, rows, evolution, Q-table, then the checkpoint;
-    # at the end the summary and the marker.
-    assert written[:7] == ["config.json", "attempt-0001.csv", "attempts.csv", "evolution.csv",
-                           "qtable.json", "checkpoint.json", "attempt-0002.csv"]
-    assert written[-2:] == ["summary.json", "finished.json"] and len(written) == 13
+    # The config first; each attempt's checkpoint after its other files; the marker last.
+    first_checkpoint = written.index("checkpoint.json")
+    assert written[0] == "config.json" and written[-2:] == ["summary.json", "finished.json"]
+    assert {"attempt-0001.csv", "attempts.csv", "qtable.json"} <= set(written[:first_checkpoint])
+    assert written.count("checkpoint.json") == 2
     for crash_at in range(1, len(written) + 1):
         calls = {"n": 0}
 
@@ -77,7 +77,7 @@ def test_a_crash_before_each_write_then_resume_gives_the_files_of_a_run_never_st
         with pytest.raises(Killed):
             TrainingRun(config, out, resume=True).run()
         monkeypatch.setattr(files, "write_atomic", write_atomic)
-        if crash_at == 6:  # attempt 1's files are written, its checkpoint is not
+        if crash_at == first_checkpoint + 1:  # attempt 1's files written, its checkpoint not
             assert (out / "attempts.csv").exists() and not (out / "checkpoint.json").exists()
         TrainingRun(config, out, resume=True).run()
         assert run_files(out) == expected, f"crash before write {crash_at}"

@@ -15,8 +15,8 @@ the previous scenario, and are scheduled once that run has finished.
 Runs are independent jobs, one single-threaded job per core on a local process pool, or on
 a Dask cluster with ``--scheduler tcp://HOST:PORT`` (the same code path; the workers must
 see DIR at the same path). Restarting the same command skips the finished runs and resumes
-interrupted ones (Ctrl-C stops the local workers and says so); a failed run is reported
-(its traceback in ``error.txt`` of its directory) and the others go on.
+interrupted ones; a failed run is reported (its traceback in ``error.txt`` of its directory)
+and the others go on.
 
 Size of the default (measured on the 2-core development machine, MuJoCo, software GL):
 one control step takes 4.4–6.2 ms on one core with the runs sharing the machine; attempts
@@ -99,9 +99,8 @@ def run(args) -> int:
             outcome = reproduce(settings, args.out, workers=args.workers,
                                 scheduler=args.scheduler, on_change=on_change)
     except KeyboardInterrupt:
-        print(f"\nstopped; the workers are stopped, the finished runs in {args.out} are kept "
-              "and the others continue from their last checkpoint: resume with the same "
-              "command", file=sys.stderr)
+        print(f"\nstopped; the finished runs in {args.out} are kept and the others continue "
+              "from their last checkpoint: resume with the same command", file=sys.stderr)
         return 130
     for table in outcome.tables:
         console.print(rich_table(table))

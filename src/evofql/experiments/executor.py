@@ -90,9 +90,6 @@ class RespawningPool(cf.Executor):
             self._pool = self._start()
             return self._pool.submit(fn, *args, **kwargs)
 
-    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
-        self._pool.shutdown(wait=wait, cancel_futures=cancel_futures)
-
     def stop(self) -> None:
         """End the workers now, their jobs with them (Ctrl-C): every write of a run is
         atomic, so a stopped job resumes from its last checkpoint when the command reruns."""
@@ -100,6 +97,9 @@ class RespawningPool(cf.Executor):
         for process in list((self._pool._processes or {}).values()):
             process.terminate()
         self._pool.shutdown(wait=True, cancel_futures=True)
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        self._pool.shutdown(wait=wait, cancel_futures=cancel_futures)
 
 
 @contextlib.contextmanager

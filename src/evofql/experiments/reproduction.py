@@ -19,8 +19,7 @@ from evofql.experiments.jobs import PlanSettings, plan_jobs
 from evofql.experiments.markdown_tables import tables_markdown
 from evofql.experiments.tables import Table, build_tables
 from evofql.provenance import provenance
-from evofql.training.config import PRESETS, settings_from_dict
-from evofql.training.files import RunFileError, read_json, write_atomic
+from evofql.training.files import write_atomic
 
 PLAN_FILE = "plan.json"
 
@@ -34,33 +33,19 @@ class Reproduction:
     claims: list[Claim]
 
 
-def load_plan(path: Path) -> PlanSettings:
-    """The :class:`PlanSettings` of a ``plan.json``; :class:`RunFileError` naming the file."""
-    document = read_json(path, "reproduction plan")
-    document.pop("provenance", None)
-    try:
-        settings = settings_from_dict(PlanSettings, document)
-        unknown = sorted(set(settings.presets) - set(PRESETS))
-        if unknown:
-            raise ValueError(f"presets: unknown {unknown[0][:40]!r}")
-    except ValueError as error:
-        raise RunFileError(f"{path}: damaged reproduction plan ({error})") from None
-    return settings
-
-
 def save_plan(settings: PlanSettings, out_dir: Path) -> PlanSettings:
     """Write ``plan.json``; refuse a directory planned with other settings (the tables asked
     for may differ: the plan then covers the union)."""
     path = Path(out_dir) / PLAN_FILE
     if path.exists():
-        saved = load_plan(path)
+        saved = PlanSettings.from_dict(json.loads(path.read_text()))
         if replace(saved, tables=settings.tables) != settings:
             raise ValueError(f"{out_dir} holds a reproduction with other settings ({path}); "
                              "use the same flags or another --out")
         settings = replace(settings, tables=tuple(sorted(set(saved.tables) | set(settings.tables))))
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, json.dumps({**settings.to_dict(), "provenance": provenance()},
-                                  indent=2) + "\n")
+    path.write_text(json.dumps({**settings.to_dict(), "provenance": provenance()},
+                               indent=2) + "\n")
     return settings
 
 

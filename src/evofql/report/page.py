@@ -6,17 +6,17 @@ from __future__ import annotations
 
 import base64
 import html
+import json
 from pathlib import Path
 
 from evofql.experiments.claims import check_claims
 from evofql.experiments.failure_modes import OVERSHOOT, SIDE_SCRAPE, find_failure_examples
-from evofql.experiments.jobs import is_finished, jobs_by_key, plan_jobs
-from evofql.experiments.reproduction import PLAN_FILE, load_plan
+from evofql.experiments.jobs import PlanSettings, is_finished, jobs_by_key, plan_jobs
+from evofql.experiments.reproduction import PLAN_FILE
 from evofql.experiments.tables import CELL_LEGEND, Table, build_tables
 from evofql.experiments.worker import ERROR_FILE
 from evofql.report import figures
 from evofql.report.provenance import check_provenance, provenance_html
-from evofql.training.files import read_json
 from evofql.training.run_dir import RunDir
 
 STYLE = """
@@ -35,7 +35,7 @@ def read_plan(out_dir: Path) -> dict:
     path = Path(out_dir) / PLAN_FILE
     if not path.exists():
         raise OSError(f"{path} not found: is {out_dir} the --out of 'evofql reproduce'?")
-    return read_json(path, "reproduction plan")
+    return json.loads(path.read_text())
 
 
 def _image(path: Path | None, caption: str) -> str:
@@ -67,7 +67,7 @@ def write_report(out_dir: Path) -> Path:
 
     out_dir = Path(out_dir)
     plan = read_plan(out_dir)
-    settings = load_plan(out_dir / PLAN_FILE)
+    settings = PlanSettings.from_dict(plan)
     jobs = plan_jobs(settings, out_dir)
     by_key = jobs_by_key(jobs)
     report = out_dir / "report"

@@ -151,11 +151,6 @@ def settings_from_dict(cls: type, data: Any, prefix: str = "",
 def _checked_value(key: str, value: Any, annotation: Any) -> Any:
     """``value`` if it fits ``annotation`` (and the key's range), ints as floats where
     floats are expected; else ``ValueError`` naming ``key``."""
-    if typing.get_origin(annotation) is tuple:  # tuple[X, ...]: a list of X
-        if not isinstance(value, list | tuple):
-            raise ValueError(f"{key}: expected a list, got {type(value).__name__}")
-        item = typing.get_args(annotation)[0]
-        return tuple(_checked_value(f"{key}[{k}]", v, item) for k, v in enumerate(value))
     options = typing.get_args(annotation) if _is_union(annotation) else (annotation,)
     if value is None:
         if type(None) in options:

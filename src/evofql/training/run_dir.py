@@ -209,15 +209,12 @@ class RunDir:
 
     def remove_partial_writes(self) -> None:
         """Delete what a kill in the middle of :func:`~evofql.training.files.write_atomic`
-        left behind (its temporary ``.NAME.*`` files), so that a resumed run ends with the
-        files of one never stopped."""
-        names = [getattr(self, n) for n in ("CONFIG", "ATTEMPTS", "EVOLUTION", "QTABLE",
-                                             "CHECKPOINT", "SUMMARY", "FINISHED")]
-        for name in names:
-            for partial in self.path.glob(f"{files.PARTIAL_PREFIX}{name}.*"):
-                partial.unlink(missing_ok=True)
-        for partial in (self.path / self.TRAJECTORIES).glob(f"{files.PARTIAL_PREFIX}attempt-*"):
-            partial.unlink(missing_ok=True)
+        left behind (its temporary ``.NAME.*`` files: every hidden file of the run
+        directory), so that a resumed run ends with the files of one never stopped."""
+        if self.path.is_dir():
+            for partial in self.path.rglob(f"{files.PARTIAL_PREFIX}*"):
+                if partial.is_file():
+                    partial.unlink(missing_ok=True)
 
     # --- the end ----------------------------------------------------------------------------
 
