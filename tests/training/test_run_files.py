@@ -88,6 +88,7 @@ def test_the_real_files_load(real_run, tmp_path):
      r"perception.num_regions: must be from 1 to 8, got 40"),
     ("config.json", b'{"fql": {"discount": 3}}', r"fql: discount must be in \[0, 1\]"),
     ("config.json", b'{"fql": {"gamma": 3}}', r"fql.gamma: unknown setting"),
+    ("config.json", b'{"fql": {"a\\nb": 3}}', r"fql.'a\\nb': unknown setting"),
     ("config.json", b"[" * 100_000, r"nested too deeply|not valid JSON"),
     ("qtable.json", b'{"format": "evofql-qtable", "q": [["a"]]}',
      r"'q' is not a table of numbers"),

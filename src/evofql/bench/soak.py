@@ -6,7 +6,8 @@ step. The run is a real :class:`~evofql.training.run.TrainingRun` (preset ``tune
 with the evolutionary correction), writing its files after every attempt as ``evofql
 train`` does, into a temporary directory unless ``--out`` is given; attempts are cut short
 (``--time-limit``, 5 simulated seconds by default) so that 500 of them take minutes, not
-hours (about 4 min on the 2-core development machine, MuJoCo, software GL).
+hours (24 921 steps; 267 s on the 2-core development machine, MuJoCo, software GL, and
+563 s while other jobs loaded it about tenfold).
 
 Reported, early against late, measured in the same run: the RSS after the baseline
 attempt (50, or the middle attempt of a run shorter than 100) and after the last; the median

@@ -132,7 +132,7 @@ def settings_from_dict(cls: type, data: Any, prefix: str = "",
         raise ValueError(f"{where}: expected a mapping, got {type(data).__name__}")
     hints = typing.get_type_hints(cls)
     names = {f.name for f in dataclasses.fields(cls)}
-    unknown = sorted(str(k) for k in data if k not in names)
+    unknown = sorted(k if k.isprintable() else repr(k) for k in data if k not in names)
     if unknown:
         raise ValueError(f"{prefix}{unknown[0][:60]}: unknown setting")
     values = {}
