@@ -42,6 +42,7 @@ curve cells reach the target within it, the others mostly do not.
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 from evofql.experiments.jobs import QUICK, SCENARIOS, PlanSettings
@@ -100,9 +101,14 @@ def run(args) -> int:
 
     settings = settings_from_args(args)
     console = Console()
-    with job_progress(console, disable=args.quiet) as on_change:
-        outcome = reproduce(settings, args.out, workers=args.workers, scheduler=args.scheduler,
-                            on_change=on_change)
+    try:
+        with job_progress(console, disable=args.quiet) as on_change:
+            outcome = reproduce(settings, args.out, workers=args.workers,
+                                scheduler=args.scheduler, on_change=on_change)
+    except KeyboardInterrupt:
+        print(f"\nstopped; the finished runs in {args.out} are kept and the others continue "
+              "from their last checkpoint: resume with the same command", file=sys.stderr)
+        return 130
     for table in outcome.tables:
         console.print(rich_table(table))
     console.print(CELL_LEGEND, markup=False)

@@ -139,13 +139,13 @@ def reproduce(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
     failures = [r for r in results if r.status == "failed"]
     failure_file = out_dir / "failures.txt"
     if failures:
-        failure_file.write_text("".join(f"{r.job.key}: {r.error}\n" for r in failures))
+        write_atomic(failure_file, "".join(f"{r.job.key}: {r.error}\n" for r in failures))
     else:
         failure_file.unlink(missing_ok=True)
     built = build_tables(settings, jobs)
     claims = check_claims(built)
     table_dir = out_dir / "tables"
     table_dir.mkdir(exist_ok=True)
-    (table_dir / "tables.csv").write_text(tables_csv(built))
-    (table_dir / "tables.md").write_text(tables_markdown(built, claims))
+    write_atomic(table_dir / "tables.csv", tables_csv(built))
+    write_atomic(table_dir / "tables.md", tables_markdown(built, claims))
     return Reproduction(results, built, claims)
