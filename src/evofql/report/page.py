@@ -1,12 +1,14 @@
 """``DIR/report/index.html``: one self-contained page (images inlined as base64 PNG data
-URIs, no scripts, no network) with the tables, the claims and the figures; the PNGs are also
-written beside it."""
+URIs and videos as WebM ones, no scripts, no network) with the tables, the claims, the
+figures and the videos (:mod:`evofql.report.videos`); the PNGs and videos are also written
+beside it."""
 
 from __future__ import annotations
 
 import base64
 import html
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 from evofql.experiments.claims import check_claims
@@ -17,6 +19,7 @@ from evofql.experiments.tables import CELL_LEGEND, Table, build_tables
 from evofql.experiments.worker import ERROR_FILE
 from evofql.report import figures
 from evofql.report.provenance import check_provenance, provenance_html
+from evofql.report.videos import MAX_VIDEOS, VideoResult, videos_section
 from evofql.training.run_dir import RunDir
 
 STYLE = """
@@ -24,6 +27,7 @@ body { font-family: sans-serif; max-width: 1250px; margin: 1em auto; color: #222
 table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }
 th, td { border: 1px solid #bbb; padding: 0.3em 0.6em; text-align: left; }
 th { background: #eef; } td.paper { color: #555; background: #f7f7f7; }
+video { max-width: 100%; display: block; }
 img { max-width: 100%; border: 1px solid #ddd; margin: 0.3em 0; }
 .agrees { color: #1a7f37; } .disagrees { color: #b42318; } .mixed { color: #9a6700; }
 """
@@ -58,8 +62,22 @@ def table_html(table: Table) -> str:
             f"<table><tr><th>Model</th>{head}</tr>{''.join(rows)}</table>")
 
 
-def write_report(out_dir: Path) -> Path:
-    """Write ``out_dir/report/index.html`` and its PNGs from the runs in ``out_dir``."""
+def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 1,
+                 on_video: Callable[[VideoResult], None] | None = None) -> Path:
+    """Write ``out_dir/report/index.html``, its PNGs and videos from the runs in ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : Path
+        The ``--out`` of ``evofql reproduce``.
+    max_videos : int
+        Videos of the cells' best runs to make at most; 0: none
+        (:func:`evofql.report.videos.videos_section`).
+    workers : int
+        Processes that make the videos in parallel.
+    on_video : callable, optional
+        Called with each video made, as it is made (progress).
+    """
     from evofql.perception.pipeline import PerceptionSettings
     from evofql.plots.perception import plot_memberships
     from evofql.plots.rewards import write_reward_plots
@@ -107,6 +125,8 @@ def write_report(out_dir: Path) -> Path:
         path = figures.plot_successes(by_key, preset, settings.scenarios, settings.num_seeds,
                                       report / f"successes-{preset}.png")
         body.append(_image(path, f"successful attempts, preset '{preset}'"))
+    body.append(videos_section(settings, by_key, report, max_videos=max_videos,
+                               workers=workers, on_done=on_video))
     body.append("<h2>Failure modes (Fig. 9)</h2><p>Found by the heuristics of "
                 "<code>evofql.experiments.failure_modes</code>.</p>")
     examples = find_failure_examples((j.config["scenario"], Path(j.run_dir)) for j in finished)
