@@ -1,5 +1,6 @@
 import json
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -29,9 +30,24 @@ def _chromium(*args, profile):
                           capture_output=True, text=True, timeout=120, check=True)
 
 
-def test_report_is_self_contained(tiny_reproduction):
+NUM_VIDEOS = 3
+"""Videos made in these tests: the tiny reproduction's 10 runs of one attempt each ask
+for 10 (no run succeeds within 3 s, so each shows its last attempt only)."""
+VIDEO = re.compile(r'<video controls muted loop preload="auto" width="480" '
+                   r'src="(data:video/webm;base64,[A-Za-z0-9+/=]+)"></video>')
+
+
+@pytest.fixture(scope="module")
+def report_page(tiny_reproduction):
     out, _ = tiny_reproduction
-    page = write_report(out)
+    made = []
+    page = write_report(out, max_videos=NUM_VIDEOS, workers=2, on_video=made.append)
+    return page, made
+
+
+def test_report_is_self_contained(tiny_reproduction, report_page):
+    out, _ = tiny_reproduction
+    page, _ = report_page
     text = page.read_text()
     assert "Table III" in text and "Table IV" in text and "Table V" in text
     assert text.count("data:image/png;base64,") >= 8
@@ -50,7 +66,8 @@ def test_report_names_the_runs_made_with_other_versions(tiny_reproduction, tmp_p
     run = RunDir(out / "runs/tuned/curve/r1-evo/seed-00")
     older = {**run.read_provenance(), "numpy": "1.0.0", "git_commit": "abc123"}
     run.write_config(run.read_settings(), older)
-    text = write_report(out).read_text()
+    text = write_report(out, max_videos=0).read_text()
+    assert "<video" not in text and "Videos were not made (--no-videos)" in text
     # The copy's Table V runs start from Q-tables at the original's paths: not finished here.
     assert "1 of 8 finished runs differ in provenance from the reproduction" in text
     planned = json.loads((out / "plan.json").read_text())["provenance"]
@@ -59,10 +76,24 @@ def test_report_names_the_runs_made_with_other_versions(tiny_reproduction, tmp_p
             f"NumPy 1.0.0 (reproduction: {planned['numpy']})</li>" in text)
 
 
+def test_report_embeds_a_video_of_the_best_run_of_the_first_cells(report_page):
+    page, made = report_page
+    text = page.read_text()
+    assert [(v.request.run.job.key, v.request.attempt, v.error) for v in made] == [
+        ("runs/r0/curve/r0-noevo/seed-00", 1, None), ("runs/tuned/curve/r1-noevo/seed-00", 1, None),
+        ("runs/r0/curve/r0-evo/seed-00", 1, None)]
+    assert len(VIDEO.findall(text)) == NUM_VIDEOS
+    assert f"{10 - NUM_VIDEOS} more videos left out (--max-videos {NUM_VIDEOS})" in text
+    for video in made:
+        num_steps = int(video.request.row["num_steps"])  # 30 at most: every step drawn
+        assert video.request.every == 1 and video.num_frames == num_steps + 1
+        assert video.size_bytes == video.request.out.stat().st_size
+        assert f"{video.num_frames} frames, {video.size_bytes / 1024:.0f} KB</figcaption>" in text
+
+
 @needs_chromium
-def test_report_renders_in_headless_chromium(tiny_reproduction, tmp_path):
-    out, _ = tiny_reproduction
-    page = write_report(out)
+def test_report_renders_in_headless_chromium(report_page, tmp_path):
+    page, _ = report_page
     url = page.resolve().as_uri()
     with tempfile.TemporaryDirectory() as profile:
         dom = _chromium("--dump-dom", url, profile=profile).stdout
@@ -77,3 +108,30 @@ def test_report_renders_in_headless_chromium(tiny_reproduction, tmp_path):
     # The tables' grey borders and blue headers are in the top third, where they belong.
     top = pixels[:700]
     assert np.any(np.all(np.abs(top - [0.933, 0.933, 1.0]) < 0.02, axis=-1))
+
+
+@needs_chromium
+def test_the_report_videos_load_in_headless_chromium(report_page, tmp_path):
+    """The report has no script; its videos' sources are put into a page with one that
+    writes each video's readyState and size once its data has loaded."""
+    page, _ = report_page
+    sources = VIDEO.findall(page.read_text())
+    videos = "".join(f'<video muted preload="auto" src="{s}"></video>' for s in sources)
+    test_page = tmp_path / "videos.html"
+    test_page.write_text(
+        f'{videos}<p id="out">pending</p><script>'
+        'const out = document.getElementById("out"); const seen = [];'
+        'document.querySelectorAll("video").forEach((v, n) => {'
+        'v.onloadeddata = () => { seen[n] = `${v.readyState}:${v.videoWidth}x${v.videoHeight}`;'
+        'out.textContent = seen.join(" "); };'
+        'v.onerror = () => { seen[n] = `error ${v.error.code}`;'
+        'out.textContent = seen.join(" "); };'
+        '});</script>')
+    with tempfile.TemporaryDirectory() as profile:
+        dom = _chromium("--virtual-time-budget=15000", "--dump-dom",
+                        test_page.resolve().as_uri(), profile=profile).stdout
+    shown = re.search(r'<p id="out">([^<]*)</p>', dom).group(1).split()
+    assert len(shown) == len(sources) == NUM_VIDEOS
+    for state in shown:
+        ready, size = state.split(":")
+        assert int(ready) >= 2 and size == "480x270"  # HAVE_CURRENT_DATA or more
