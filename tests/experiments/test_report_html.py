@@ -79,9 +79,13 @@ def test_report_names_the_runs_made_with_other_versions(tiny_reproduction, tmp_p
 def test_report_embeds_a_video_of_the_best_run_of_the_first_cells(report_page):
     page, made = report_page
     text = page.read_text()
-    assert [(v.request.run.job.key, v.request.attempt, v.error) for v in made] == [
-        ("runs/r0/curve/r0-noevo/seed-00", 1, None), ("runs/tuned/curve/r1-noevo/seed-00", 1, None),
-        ("runs/r0/curve/r0-evo/seed-00", 1, None)]
+    keys = ["runs/r0/curve/r0-noevo/seed-00", "runs/tuned/curve/r1-noevo/seed-00",
+            "runs/r0/curve/r0-evo/seed-00"]  # the first three cells of Table III
+    # ``made`` is in the order the workers finished; the page, in table order.
+    assert sorted((v.request.run.job.key, v.request.attempt, v.error) for v in made) == sorted(
+        (key, 1, None) for key in keys)
+    positions = [text.index(f"{key}, attempt 1 (last attempt)") for key in keys]
+    assert positions == sorted(positions)
     assert len(VIDEO.findall(text)) == NUM_VIDEOS
     assert f"{10 - NUM_VIDEOS} more videos left out (--max-videos {NUM_VIDEOS})" in text
     for video in made:

@@ -23,7 +23,7 @@ def register(subparsers) -> None:
     parser.add_argument("dir", type=Path, help="the --out directory of 'evofql reproduce'")
     parser.add_argument("--max-videos", type=int, default=MAX_VIDEOS, metavar="N",
                         help="videos of the cells' best runs to make at most, in table order "
-                             f"(default: {MAX_VIDEOS}, some 300 KB each)")
+                             f"(default: {MAX_VIDEOS}, 250-400 KB each)")
     parser.add_argument("--no-videos", action="store_true", help="make no videos")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="processes that make the videos (default: one per core)")

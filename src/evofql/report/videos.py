@@ -8,11 +8,12 @@ is shown once. Of each best run, two attempts are replayed
 (:func:`~evofql.plots.attempt_video.write_attempt_video`): its first success, and its last
 attempt within the budget (one video when they are the same attempt).
 
-A replay costs its attempt's simulation plus some 50 ms of drawing per frame, so at most
+A replay costs its attempt's simulation plus 50–150 ms of drawing a frame, so at most
 :data:`MAX_VIDEOS` are made (``evofql report --max-videos``; the cells in table order, the
 rest named as left out), each with at most :data:`MAX_FRAMES` frames (every k-th step drawn),
-480 pixels wide, VP9 WebM (about 300 KB for 150 frames), in parallel on the reproduction's
-process pool (:func:`~evofql.experiments.executor.make_executor`, one process per video).
+480 pixels wide, VP9 WebM (some 2.5 KB a frame: 250–400 KB a video), in parallel on the
+reproduction's process pool (:func:`~evofql.experiments.executor.make_executor`, one video at a
+time per process).
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ from evofql.experiments.statistics import first_success
 from evofql.training.run_dir import RunDir
 
 MAX_VIDEOS = 24
-"""Videos made by default (``--max-videos``): some 7 MB of page at about 300 KB each."""
+"""Videos made by default (``--max-videos``): at most some 9 MB of page."""
 MAX_FRAMES = 150
 """Frames per video at most: every ⌈steps / 150⌉-th step is drawn (4 for 560 steps)."""
 WIDTH_PX = 480
