@@ -116,6 +116,55 @@ def test_trigger_after_patience_attempts_without_a_new_best():
     assert correction.best_score == 3.0
 
 
+# Closest approaches of a run that reaches the target (success radius 0.3 m) at attempt 2:
+# later successes (0.30, 0.29) cannot beat its 0.28, then two failures.
+SUCCESS_RUN = [(1.20, False), (0.28, True), (0.30, True), (0.29, True), (0.90, False),
+               (0.80, False)]
+
+
+def _counters(settings):
+    correction = EvolutionaryCorrection(settings, np.random.default_rng(9))
+    counters, bred = [], []
+    for attempt, (score, succeeded) in enumerate(SUCCESS_RUN, start=1):
+        _, event = correction.end_attempt(attempt, _q(attempt), score, succeeded=succeeded)
+        counters.append(correction.attempts_without_improvement)
+        bred += [attempt] if event else []
+    return counters, bred
+
+
+def test_without_the_success_rule_breeding_replaces_a_table_that_just_succeeded():
+    # 1: first → 0, 2: new best → 0, 3: 0.30 ≥ 0.28 → 1, 4: → 2, 5: → 3 = patience → breed, 0;
+    # 6: → 1. The child replaced the table of attempt 5 right after three successes
+    counters, bred = _counters(EvolutionSettings(patience=3))
+    assert counters == [0, 0, 1, 2, 0, 1]
+    assert bred == [5]
+    # with patience 2, the table of attempt 4, which had just succeeded, is replaced
+    counters, bred = _counters(EvolutionSettings(patience=2))
+    assert counters == [0, 0, 1, 0, 1, 0]
+    assert bred == [4, 6]
+
+
+def test_a_success_counts_as_no_decrease_with_success_resets_patience():
+    # 3 and 4 succeed: counter back to 0 each time; 5: 1, 6: 2 = patience → breed
+    counters, bred = _counters(EvolutionSettings(patience=2, success_resets_patience=True))
+    assert counters == [0, 0, 0, 0, 1, 0]
+    assert bred == [6]
+    counters, bred = _counters(EvolutionSettings(patience=3, success_resets_patience=True))
+    assert counters == [0, 0, 0, 0, 1, 2]
+    assert bred == []
+
+
+def test_the_success_rule_survives_a_checkpoint():
+    settings = EvolutionSettings(patience=2, success_resets_patience=True)
+    correction = EvolutionaryCorrection(settings, np.random.default_rng(10))
+    correction.end_attempt(1, _q(1), 1.0)
+    state = json.loads(json.dumps(correction.state_dict()))
+    restored = EvolutionaryCorrection.from_state(state, rng=np.random.default_rng(10))
+    assert restored.settings.success_resets_patience is True
+    restored.end_attempt(2, _q(2), 1.5, succeeded=True)
+    assert restored.attempts_without_improvement == 0
+
+
 def test_trigger_waits_for_enough_archived_tables():
     settings = EvolutionSettings(patience=1, parents=3)
     correction = EvolutionaryCorrection(settings, np.random.default_rng(6))

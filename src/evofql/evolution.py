@@ -13,6 +13,14 @@ the best resets it to 0; any other adds 1. When it reaches ``patience`` (3) and 
 holds at least ``parents`` (3) tables, the child of the ``parents`` best is bred, it becomes
 the live table for the next attempt, and the counter restarts at 0. The first attempt
 always improves on "no best yet".
+
+The score saturates at the success radius: once an attempt has reached the target, later
+successes can hardly improve the closest approach, so the counter above runs up through
+successful attempts and breeding replaces tables that already succeed. With
+``success_resets_patience`` (the ``evofql`` preset's trigger), a successful attempt counts
+as no decrease: it resets the counter to 0 like an improvement, so a table whose last attempt
+succeeded is never replaced at its end, and only ``patience`` failures in a row after the
+last success or improvement breed.
 """
 
 from __future__ import annotations
@@ -66,6 +74,9 @@ class EvolutionSettings:
     """How many of the best archived tables are averaged (the paper's three)."""
     patience: int = 3
     """Consecutive attempts without a new best score that trigger a child (our default)."""
+    success_resets_patience: bool = False
+    """Count a successful attempt as no decrease: it resets the trigger's counter like a new
+    best score (module docstring); False (the paper's presets): only a new best does."""
     low: float = 0.95
     """Smallest mutation factor of eq. (7)."""
     high: float = 1.05
@@ -194,7 +205,7 @@ class EvolutionaryCorrection:
         self.events: list[BreedEvent] = []
 
     def end_attempt(
-        self, attempt: int, q: np.ndarray, score: float
+        self, attempt: int, q: np.ndarray, score: float, *, succeeded: bool = False
     ) -> tuple[np.ndarray, BreedEvent | None]:
         """Archive the attempt and decide the live table for the next one.
 
@@ -206,6 +217,8 @@ class EvolutionaryCorrection:
             Its q table at the end; not modified.
         score : float
             The smallest distance to the target reached in it (m).
+        succeeded : bool
+            Whether it reached the goal (read only with ``success_resets_patience``).
 
         Returns
         -------
@@ -217,6 +230,8 @@ class EvolutionaryCorrection:
         self.archive.add(attempt, score, q)
         if self.best_score is None or score < self.best_score:
             self.best_score = float(score)
+            self.attempts_without_improvement = 0
+        elif succeeded and self.settings.success_resets_patience:
             self.attempts_without_improvement = 0
         else:
             self.attempts_without_improvement += 1

@@ -210,7 +210,8 @@ class TrainingRun(Callback):
         evolved = int(bool(self.evolution.events)
                       and self.evolution.events[-1].attempt == attempt - 1)
         q_end = self.agent.controller.end_attempt()
-        q_next, _ = self.evolution.end_attempt(attempt, q_end, result.min_target_distance_m)
+        q_next, _ = self.evolution.end_attempt(attempt, q_end, result.min_target_distance_m,
+                                               succeeded=result.success)
         self.agent.controller.set_q(q_next)
         trajectory = self._trajectory.rows
         self.rows.append({
