@@ -23,3 +23,15 @@ def test_table_five_waits_for_its_source(tmp_path):
     for job in transfer:
         assert job.config["init_qtable"].endswith(f"{job.depends_on}/qtable.json")
         assert job.config["scenario"] == "s-curve"
+
+
+def test_the_evofql_preset_has_its_own_r0_runs(tmp_path):
+    # evofql changes the perception and the camera, so R0 under it is not paper's R0
+    jobs = plan_jobs(PlanSettings(presets=("paper", "evofql"), scenarios=("curve",),
+                                  tables=(3,), num_seeds=1), tmp_path)
+    r0 = {job.key: job.config for job in jobs if job.config["reward"] == "r0"}
+    assert sorted(r0) == ["runs/evofql/curve/r0-evo/seed-00", "runs/evofql/curve/r0-noevo/seed-00",
+                          "runs/r0/curve/r0-evo/seed-00", "runs/r0/curve/r0-noevo/seed-00"]
+    assert r0["runs/evofql/curve/r0-evo/seed-00"]["preset"] == "evofql"
+    assert r0["runs/evofql/curve/r0-evo/seed-00"]["perception"]["densities"] == "translational"
+    assert r0["runs/r0/curve/r0-evo/seed-00"]["perception"]["densities"] == "total"

@@ -37,6 +37,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from evofql.commands.train import PRESETS
 from evofql.experiments.jobs import QUICK, SCENARIOS, PlanSettings
 
 DEFAULTS = PlanSettings()
@@ -56,8 +57,8 @@ def register(subparsers) -> None:
                              f"(default: {DEFAULTS.num_transfer_attempts})")
     parser.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                         help="simulated seconds per attempt (default: the scenario's, 120)")
-    parser.add_argument("--presets", nargs="+", choices=("paper", "tuned"), default=None,
-                        help="presets (default: both)")
+    parser.add_argument("--presets", nargs="+", choices=PRESETS, default=None,
+                        help="presets (default: paper and tuned)")
     parser.add_argument("--scenarios", nargs="+", choices=SCENARIOS, default=None,
                         help="scenarios (default: all three)")
     parser.add_argument("--quick", action="store_true",

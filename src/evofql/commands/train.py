@@ -15,6 +15,10 @@ from pathlib import Path
 
 from evofql.sim.factory import add_backend_arguments
 
+PRESETS = ("paper", "tuned", "evofql")
+"""The presets of :data:`evofql.training.config.PRESETS`, here without importing the training
+code (it loads the perception), so that the command line starts fast."""
+
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("train", help="train the FQL controller in a scenario")
@@ -33,9 +37,10 @@ def add_train_arguments(parser) -> None:
                         help="curve, s-curve, maze, or a scenario file (default: curve)")
     parser.add_argument("--reward", choices=("r0", "r1"), default="r1",
                         help="R1 of Table II (default) or the fixed R0 of [31]")
-    parser.add_argument("--preset", choices=("paper", "tuned"), default="tuned",
+    parser.add_argument("--preset", choices=PRESETS, default="tuned",
                         help="'paper': Table II as written; 'tuned' (default): d_max capped "
-                             "at 1 m and the progress term x500 (DESIGN.md)")
+                             "at 1 m and the progress term x500 (DESIGN.md); 'evofql': our "
+                             "navigator, provisional (docs/navigator.md)")
     evo = parser.add_mutually_exclusive_group()
     evo.add_argument("--evo", dest="evo", action="store_true", default=True,
                      help="with the evolutionary correction of eq. (7) (default)")
@@ -61,11 +66,13 @@ def add_train_arguments(parser) -> None:
     extensions = parser.add_argument_group("the paper's proposed extensions (Section V)")
     extensions.add_argument("--regions", type=int,
                             help="image regions n (3 in the paper; 5 proposed)")
-    extensions.add_argument("--fov", type=float, default=60.0, metavar="DEGREES",
-                            help="camera field of view (60 in the paper; wider proposed)")
+    extensions.add_argument("--fov", type=float, default=None, metavar="DEGREES",
+                            help="camera field of view (60 in the paper; wider proposed; "
+                                 "default: the preset's)")
     extensions.add_argument("--safety-distance", type=float, default=None, metavar="METRES",
                             help="below this central sonar reading, run the escape routine "
-                                 "(a4) instead of the controller (off in the paper)")
+                                 "(a4) instead of the controller (off in the paper; "
+                                 "default: the preset's)")
 
 
 def config_from_args(args):
@@ -76,8 +83,9 @@ def config_from_args(args):
         args.preset, scenario=str(args.scenario), reward=args.reward, seed=args.seed,
         num_attempts=args.attempts, backend=args.backend,
         init_qtable=str(args.init_qtable) if args.init_qtable else None,
-        time_limit_s=args.time_limit, camera_fov_deg=args.fov,
-        safety_distance_m=args.safety_distance,
+        time_limit_s=args.time_limit,
+        **{k: v for k, v in (("camera_fov_deg", args.fov),
+                             ("safety_distance_m", args.safety_distance)) if v is not None},
     )
     replace = dataclasses.replace
     fql = {k: v for k, v in (("learning_rate", args.learning_rate),

@@ -4,8 +4,10 @@
   solutions within the budget (Table IV) are both read from the same ``attempts.csv``. One
   run per preset × scenario × reward (R0, R1) × evolution (evo, non evo) × seed, of
   ``num_attempts`` attempts, in ``runs/<preset>/<scenario>/<reward>-<evo|noevo>/seed-NN``.
-  R0 reads none of the R1 settings that tell the presets apart, so both presets share one
-  set of R0 runs, in ``runs/r0/…`` (saving a fifth of the default plan).
+  R0 reads none of the R1 settings that tell ``paper`` and ``tuned`` apart, so these two
+  share one set of R0 runs, in ``runs/r0/…`` (saving a fifth of the default plan); the
+  ``evofql`` preset also changes the perception, the camera and more, so its R0 runs are
+  its own, in ``runs/evofql/…``.
 - Table V: R1 with and without evolution on scenario k+1, started from the final Q-table of
   the same preset, seed and variant's R1 run on scenario k (1 → 2, 2 → 3), of
   ``num_transfer_attempts`` attempts, in ``runs/<preset>/transfer-<from>-to-<to>/r1-<evo>/seed-NN``.
@@ -104,13 +106,15 @@ QUICK = PlanSettings(num_seeds=2, num_attempts=5, num_transfer_attempts=5, time_
 each: long enough for the easier cells to reach the target, short enough for a few minutes."""
 
 R0_PRESET = "paper"
-"""The preset recorded for the R0 runs that both presets share."""
+"""The preset recorded for the R0 runs that the presets of :data:`R0_SHARED_PRESETS` share."""
+R0_SHARED_PRESETS = ("paper", "tuned")
+"""The presets that differ only in R1's settings, so that their R0 runs are the same."""
 
 
 def run_key(preset: str, group: str, reward: str, evolution: bool, seed: int) -> str:
-    """``runs/<preset>/<scenario or transfer>/<variant>/seed-NN``; R0 runs under
-    ``runs/r0/`` whatever the preset (they are the same runs)."""
-    owner = "r0" if reward == "r0" else preset
+    """``runs/<preset>/<scenario or transfer>/<variant>/seed-NN``; R0 runs of the presets of
+    :data:`R0_SHARED_PRESETS` under ``runs/r0/`` (they are the same runs)."""
+    owner = "r0" if reward == "r0" and preset in R0_SHARED_PRESETS else preset
     return f"runs/{owner}/{group}/{variant_name(reward, evolution)}/seed-{seed:02d}"
 
 
@@ -126,7 +130,7 @@ def job_config(preset: str, scenario: str, reward: str, evolution: bool, seed: i
 
     from evofql.training.config import preset_config
 
-    if reward == "r0":
+    if reward == "r0" and preset in R0_SHARED_PRESETS:
         preset = R0_PRESET
     config = preset_config(preset, scenario=scenario, reward=reward, seed=seed,
                            num_attempts=num_attempts, time_limit_s=time_limit_s,

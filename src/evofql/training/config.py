@@ -1,10 +1,15 @@
-"""Every setting of a training run, and the two presets (DESIGN.md, "Two presets").
+"""Every setting of a training run, and the three presets (DESIGN.md, "Two presets").
 
 - ``paper``: Table II as written (d_max may be 999; the progress term α(pdt − dt)/dt),
   with our defaults only where the paper is silent (DESIGN.md, "What the paper leaves out").
 - ``tuned`` (the default): the changes that were measured to make the method learn, each
   also a setting of its own: R1's d_max capped at the sonar range (1 m) and R1's progress
   term × 500 (``--d-max-cap``, ``--progress-gain``).
+- ``evofql``: our navigator, ``paper`` with the ingredients of
+  :data:`evofql.training.ingredients.EVOFQL_INGREDIENTS` (translational densities, 5
+  regions, a 90° camera, the sonar safety routine, the success-aware evolution trigger and
+  ``tuned``'s R1). PROVISIONAL until the ablation in results/ablation completes
+  (docs/navigator.md, ``evofql ablate``): the choice is all of them, not yet measured.
 
 A run's ``config.json`` records the preset and every value of :class:`TrainConfig`.
 """
@@ -22,7 +27,7 @@ from evofql.perception.pipeline import PerceptionSettings
 from evofql.rewards import COLLISION_DISTANCE_M, R0Settings, R1Settings
 from evofql.robot import CAMERA_FOV_DEG, DriveSettings
 
-PRESETS = ("paper", "tuned")
+PRESETS = ("paper", "tuned", "evofql")
 REWARDS = ("r0", "r1")
 
 
@@ -35,7 +40,7 @@ class TrainConfig:
     reward: str = "r1"
     """"r1" (Table II) or "r0" (the fixed reward of [31])."""
     preset: str = "tuned"
-    """"paper" or "tuned": which R1 settings the run started from (recorded, see module)."""
+    """"paper", "tuned" or "evofql": which preset the run started from (recorded, see module)."""
     seed: int = 0
     """Root seed; the controller and the evolution draw from streams spawned from it."""
     num_attempts: int = 50
@@ -95,8 +100,16 @@ class TrainConfig:
 
 
 def preset_config(preset: str, **overrides: Any) -> TrainConfig:
-    """The :class:`TrainConfig` of ``preset`` with ``overrides`` (top-level fields)."""
+    """The :class:`TrainConfig` of ``preset`` with ``overrides`` (top-level fields, which
+    replace the preset's own values of those fields)."""
     if preset not in PRESETS:
         raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {preset!r}")
-    r1 = R1Settings.paper() if preset == "paper" else R1Settings.tuned()
-    return TrainConfig(preset=preset, r1=overrides.pop("r1", r1), **overrides)
+    if preset == "tuned":
+        base = TrainConfig(preset="tuned", r1=R1Settings.tuned())
+    else:
+        base = TrainConfig(preset="paper", r1=R1Settings.paper())
+    if preset == "evofql":
+        from evofql.training.ingredients import EVOFQL_INGREDIENTS, with_ingredients
+
+        base = dataclasses.replace(with_ingredients(base, EVOFQL_INGREDIENTS), preset="evofql")
+    return dataclasses.replace(base, **overrides)

@@ -1,0 +1,83 @@
+"""The three presets and the ingredients of the ``evofql`` preset."""
+
+import dataclasses
+
+import pytest
+
+from evofql.commands.train import PRESETS as TRAIN_PRESETS
+from evofql.evolution import EvolutionSettings
+from evofql.perception.pipeline import PerceptionSettings
+from evofql.rewards import R1Settings
+from evofql.training.config import PRESETS, TrainConfig, preset_config
+from evofql.training.ingredients import (
+    EVOFQL_INGREDIENTS,
+    INGREDIENTS,
+    ingredient,
+    with_ingredients,
+)
+
+
+def test_the_command_line_offers_every_preset():
+    assert TRAIN_PRESETS == PRESETS == ("paper", "tuned", "evofql")
+
+
+def test_each_ingredient_changes_only_its_own_setting():
+    paper = preset_config("paper")
+    changed = {}
+    for each in INGREDIENTS:
+        after = each.apply(paper)
+        changed[each.name] = {k for k, v in after.to_dict().items() if paper.to_dict()[k] != v}
+    assert changed == {"tuned-reward": {"r1"}, "translational": {"perception"},
+                       "regions-5": {"perception"}, "fov-90": {"camera_fov_deg"},
+                       "safety": {"safety_distance_m"}, "success-patience": {"evolution"}}
+    assert preset_config("paper") == paper  # the base is not modified
+
+
+def test_the_ingredients_take_their_stated_values():
+    config = with_ingredients(preset_config("paper"), [i.name for i in INGREDIENTS])
+    assert config.r1 == R1Settings.tuned()
+    assert config.perception == PerceptionSettings(densities="translational", num_regions=5)
+    assert config.perception.num_rules == 32
+    assert config.camera_fov_deg == 90.0
+    assert config.safety_distance_m == 0.3
+    assert config.evolution == EvolutionSettings(success_resets_patience=True)
+
+
+def test_the_evofql_preset_is_paper_with_its_ingredients():
+    evofql = preset_config("evofql")
+    assert evofql.preset == "evofql"
+    full = with_ingredients(preset_config("paper"), EVOFQL_INGREDIENTS)
+    assert dataclasses.replace(full, preset="evofql") == evofql
+    # it survives its own config.json
+    assert TrainConfig.from_dict(evofql.to_dict()) == evofql
+
+
+def test_overrides_replace_the_presets_values():
+    config = preset_config("evofql", camera_fov_deg=60.0, seed=3)
+    assert config.camera_fov_deg == 60.0 and config.seed == 3
+    assert config.safety_distance_m == 0.3
+    assert preset_config("tuned").r1 == R1Settings.tuned()
+    assert preset_config("paper").r1 == R1Settings.paper()
+
+
+def test_unknown_names_are_refused():
+    with pytest.raises(ValueError, match="unknown ingredient 'wider'"):
+        ingredient("wider")
+    with pytest.raises(ValueError, match=r"unknown ingredients \['wider'\]"):
+        with_ingredients(preset_config("paper"), ["wider"])
+    with pytest.raises(ValueError, match="preset must be one of paper, tuned, evofql"):
+        preset_config("ours")
+
+
+def test_train_flags_keep_the_presets_values_unless_given():
+    from evofql.cli import build_parser
+    from evofql.commands.train import config_from_args
+
+    parser = build_parser()
+    config = config_from_args(parser.parse_args(["train", "--preset", "evofql", "--out", "x"]))
+    assert config == dataclasses.replace(preset_config("evofql"), backend=config.backend)
+    config = config_from_args(parser.parse_args(
+        ["train", "--preset", "evofql", "--out", "x", "--fov", "60", "--safety-distance", "0.2"]))
+    assert (config.camera_fov_deg, config.safety_distance_m) == (60.0, 0.2)
+    config = config_from_args(parser.parse_args(["train", "--preset", "paper", "--out", "x"]))
+    assert (config.camera_fov_deg, config.safety_distance_m) == (60.0, None)
