@@ -8,7 +8,8 @@ import sys
 
 from evofql import __version__
 
-COMMAND_MODULES = ("view", "view_flow", "train", "evaluate", "bench", "reproduce", "report")
+COMMAND_MODULES = ("view", "view_flow", "train", "evaluate", "bench", "reproduce", "ablate",
+                   "report")
 """Modules of :mod:`evofql.commands`; each has ``register(subparsers)`` that adds its
 subcommand with ``set_defaults(run=callable)``; the callable takes the parsed arguments and
 returns the exit status."""
