@@ -1,6 +1,7 @@
 """The three presets and the ingredients of the ``evofql`` preset."""
 
 import dataclasses
+import json
 
 import pytest
 
@@ -8,6 +9,7 @@ from evofql.commands.train import PRESETS as TRAIN_PRESETS
 from evofql.evolution import EvolutionSettings
 from evofql.perception.pipeline import PerceptionSettings
 from evofql.rewards import R1Settings
+from evofql.rollout import Callback
 from evofql.training.config import PRESETS, TrainConfig, preset_config
 from evofql.training.ingredients import (
     EVOFQL_INGREDIENTS,
@@ -81,3 +83,37 @@ def test_train_flags_keep_the_presets_values_unless_given():
     assert (config.camera_fov_deg, config.safety_distance_m) == (60.0, 0.2)
     config = config_from_args(parser.parse_args(["train", "--preset", "paper", "--out", "x"]))
     assert (config.camera_fov_deg, config.safety_distance_m) == (60.0, None)
+
+
+class _Stop(Exception):
+    pass
+
+
+class _StopAfterOne(Callback):
+    def on_attempt_end(self, result):
+        if result.attempt == 1:
+            raise _Stop
+
+
+def _run_files(directory):
+    return {p.relative_to(directory).as_posix(): p.read_bytes()
+            for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+def test_a_run_of_the_evofql_preset_is_bit_for_bit_reproducible(tmp_path, monkeypatch):
+    from evofql.training.run import TrainingRun
+
+    monkeypatch.setenv("MUJOCO_GL", "egl")
+    config = preset_config("evofql", scenario="s-curve", num_attempts=3, seed=4,
+                           time_limit_s=1.5)
+    config = dataclasses.replace(config, evolution=dataclasses.replace(config.evolution,
+                                                                       patience=1))
+    TrainingRun(config, tmp_path / "a").run()
+    TrainingRun(config, tmp_path / "b").run()
+    with pytest.raises(_Stop):  # a third run, stopped after its first attempt and resumed
+        TrainingRun(config, tmp_path / "c").run([_StopAfterOne()])
+    TrainingRun(config, tmp_path / "c", resume=True).run()
+    first = _run_files(tmp_path / "a")
+    assert "trajectories/attempt-0003.csv" in first
+    assert len(json.loads(first["qtable.json"])["q"]) == 32  # 5 regions
+    assert first == _run_files(tmp_path / "b") == _run_files(tmp_path / "c")
