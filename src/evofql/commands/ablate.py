@@ -86,7 +86,7 @@ def run(args) -> int:
             failure_file.unlink(missing_ok=True)
     document = ablation_markdown(settings, ablation_results(settings, jobs))
     (args.out / "ablation.md").write_text(document)
-    console.print(document, markup=False)
+    print(document)
     console.print(f"table in {args.out / 'ablation.md'}; {len(failed)} runs failed"
                   + (f" (see {args.out / 'failures.txt'})" if failed else ""), markup=False)
     return 1 if failed else 0
