@@ -1,5 +1,6 @@
 """The Kaplan–Meier estimate of the attempts to the first success, with censored runs."""
 
+import numpy as np
 import pytest
 
 from evofql.experiments.statistics import first_success_km, kaplan_meier
@@ -59,3 +60,26 @@ def test_bad_input_is_refused():
         kaplan_meier([], [])
     with pytest.raises(ValueError, match="one length"):
         kaplan_meier([1, 2], [True])
+
+
+def test_a_survival_of_exactly_one_half_is_the_median_despite_rounding():
+    # 10 runs: t = 2: 10 at risk, 2 events → 0.8; t = 3: 8, 1 → 0.7; t = 5: 7, 2 → 0.5,
+    # which the product 0.8 · 7/8 · 5/7 rounds to 0.5000000000000001
+    km = first_success_km([3, 5, None, 5, None, 12, 7, None, 2, 2], budget=20)
+    assert km.survival[2] == pytest.approx(0.5)
+    assert km.median == 5.0
+
+
+def test_the_estimate_and_its_bounds_agree_with_scipy():
+    stats = pytest.importorskip("scipy.stats", reason="scipy is not installed")
+    firsts = [3, 5, None, 5, None, 12, 7, None, 2, 2]
+    km = first_success_km(firsts, budget=20)
+    data = stats.CensoredData(uncensored=[f for f in firsts if f is not None],
+                              right=[20 for f in firsts if f is None])
+    sf = stats.ecdf(data).sf
+    interval = sf.confidence_interval(method="log-log")
+    events = len(km.times)  # scipy adds the censoring time 20 at the end
+    np.testing.assert_allclose(sf.quantiles[:events], km.times)
+    np.testing.assert_allclose(sf.probabilities[:events], km.survival)
+    np.testing.assert_allclose(interval.low.probabilities[:events], km.lower)
+    np.testing.assert_allclose(interval.high.probabilities[:events], km.upper)

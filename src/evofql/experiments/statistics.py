@@ -100,6 +100,9 @@ def _number(value: float) -> str:
 
 Z_95 = 1.959963984540054
 """The standard normal quantile of a two-sided 95 % interval."""
+HALF_TOLERANCE = 1e-9
+"""How far above 0.5 a product of (1 − d/n) may round and still count as 0.5 (0.8 · 0.875 ·
+(5/7) · … is 0.5000000000000001 in floating point)."""
 
 
 @dataclass(frozen=True)
@@ -124,14 +127,15 @@ class KaplanMeier:
 
     def _first_time_at_or_below_half(self, curve: Sequence[float]) -> float | None:
         for time, value in zip(self.times, curve, strict=True):
-            if value <= 0.5:
+            if value <= 0.5 + HALF_TOLERANCE:
                 return time
         return None
 
     @property
     def median(self) -> float | None:
-        """The smallest time at which S ≤ 0.5; None when S stays above 0.5 (more than half
-        the runs never had the event: the median lies beyond the last follow-up)."""
+        """The smallest time at which S ≤ 0.5 (where S is exactly 0.5 over an interval, its
+        start: no midpoint rule); None when S stays above 0.5 (more than half the runs
+        never had the event: the median lies beyond the last follow-up)."""
         return self._first_time_at_or_below_half(self.survival)
 
     @property
