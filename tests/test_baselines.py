@@ -203,13 +203,30 @@ def test_baselines_run_through_evaluate(name, tmp_path, capsys):
         assert summary["success_rate"] == 1.0 and summary["spl"] > 0.5
 
 
-def test_flow_balance_turns_round_at_a_dead_end(tmp_path):
-    out = tmp_path / "dead-end"
-    assert main(["evaluate", "--policy", "flow-balance", "--scenario",
-                 str(SCENARIOS / "dead-end.yaml"), "--episodes", "1", "--jitter-xy", "0",
-                 "--jitter-yaw", "0", "--out", str(out)]) == 0
-    summary = json.loads((out / "evaluation.json").read_text())
-    assert summary["collision_rate"] == 0.0
+def test_flow_balance_sees_the_end_wall_of_a_dead_end_before_it_hits_it():
+    from evofql.env import NavigationEnv
+    from evofql.rollout import Callback, rollout
+
+    class Actions(Callback):
+        def __init__(self):
+            self.actions, self.first_escape_x = [], None
+
+        def on_step(self, step):
+            self.actions.append(step.transition.action)
+            if step.transition.action == ESCAPE and self.first_escape_x is None:
+                self.first_escape_x = step.transition.info["x"]
+
+    env = NavigationEnv(SCENARIOS / "dead-end.yaml")
+    seen = Actions()
+    try:
+        rollout(env, FlowBalancePolicy(), num_attempts=1, callbacks=[seen])
+    finally:
+        env.close()
+    # Straight at the end wall (its face at x = 2.95): a1 until the divergence says it is
+    # near, then the escape, while the body (0.18 m ahead of the axle) is still clear of it.
+    first_turn = next(i for i, a in enumerate(seen.actions) if a != FORWARD)
+    assert first_turn > 50
+    assert seen.first_escape_x is not None and seen.first_escape_x < 2.95 - 0.18 - 0.05
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -34,10 +34,19 @@ distance, none fitted to a scenario:
    with balanced sides: a2);
 3. else a1 forward.
 
+The flow is read only after an a1 step, where the robot translates along its optical axis as
+the formulas assume; after a turn or an escape, whose flow is mostly the robot's own rotation
+(compensated only up to the flow's error, which swamps the small translation), the policy
+drives one a1 step to look again. This is the saccade-and-translate strategy of flying insects
+(Schilstra & van Hateren 1999, "Blowfly flight and optic flow"; Egelhaaf et al. 2012): they
+turn in short saccades and gauge distances from the translational flow in between.
+
 Checked on a dead end of our own (``tests/scenarios/dead-end.yaml``, driving a1 at the end
-wall): the estimated Z is within about 1.3–1.5 × the true camera-to-wall distance below 0.8 m
-(too far: HS's smoothness term damps the expansion) and scatters by a factor of 2 beyond
-1.2 m, where the wall fills little of the strip.
+wall): the estimated Z is 1.2–1.7 × the true camera-to-wall distance below 0.8 m (too far:
+HS's smoothness term damps the expansion) and scatters by a factor of 2 beyond 1.2 m, where
+the wall fills little of the strip. Head-on at that wall (no jitter) the robot escapes in
+time, but still collides: the a4 / a1 alternation of the look-again rule nets about 1 cm
+towards the wall per pair while a4 turns it by a few degrees, too little to turn round.
 """
 
 from __future__ import annotations
@@ -219,6 +228,7 @@ class FlowBalancePolicy:
         self._details: dict[str, Any] = {}
         self._pose: dict[str, Any] = {}
         self._forward_m = 0.0
+        self._last_action: int | None = None
 
     @property
     def seen(self) -> PerceptionOutput | None:
@@ -233,8 +243,12 @@ class FlowBalancePolicy:
     def reset(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> None:
         self.perception.start(observation, info)
         self._pose, self._forward_m = info, 0.0
+        self._last_action: int | None = None
 
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+        if self._last_action not in (None, FORWARD):
+            self._details = {"looking": 1}
+            return FORWARD
         flow = self.translational_flow()
         means = region_means(flow, self.num_regions)
         half = self.num_regions // 2
@@ -248,6 +262,7 @@ class FlowBalancePolicy:
 
     def observe(self, transition: Transition) -> None:
         self._forward_m = _forward_displacement(self._pose, transition.info)
+        self._last_action = transition.action
         self._pose = transition.info
         self.perception.update(transition)
 
