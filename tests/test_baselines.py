@@ -33,7 +33,7 @@ from evofql.perception.egomotion import RotationalFlow
 from evofql.perception.pipeline import PerceptionOutput
 
 SCENARIOS = Path(__file__).parent / "scenarios"
-SETTINGS = FlowBalanceSettings(turn_m=0.45, escape_m=0.31)
+SETTINGS = FlowBalanceSettings(turn_m=0.45, escape_m=0.31, min_forward_m=0.01)
 GRID = (128, 128)
 
 
@@ -115,6 +115,45 @@ def test_the_policy_steers_by_the_translational_flow_only():
     # The same total flow, all of it the robot's own turn: nothing near.
     assert _perceived(policy, flow, rotational=flow.copy()) == FORWARD
     assert policy.step_details()["right_flow"] == 0.0
+
+
+def _step(policy, action, x, yaw, image):
+    from evofql.rollout import Transition
+
+    info = {"x": x, "y": 0.0, "yaw": yaw}
+    policy.observe(Transition(action, 0.0, {"image": image, "sonar": np.full(16, 999.0)},
+                              info, False, False))
+
+
+def test_an_escape_turns_a_quarter_turn_then_looks_again():
+    policy = FlowBalancePolicy()
+    image = np.random.default_rng(1).integers(0, 256, (*robot.CAMERA_RESOLUTION, 3),
+                                              dtype=np.uint8)
+    policy.reset({"image": image, "sonar": np.full(16, 999.0)}, {"x": 0.0, "y": 0.0, "yaw": 0.0})
+    _step(policy, FORWARD, 0.02, 0.0, image)  # a full a1 step: the flow may be read
+    # The centre expands as a wall 0.2 m ahead would after 0.02 m (below escape_m).
+    assert _perceived(policy, _expansion(2 * 0.02 / 0.2)) == ESCAPE
+    yaw, actions = 0.0, []
+    for _ in range(5):
+        yaw -= 0.5  # each a4 turns the robot right by 0.5 rad
+        _step(policy, ESCAPE, 0.02, yaw, image)
+        actions.append(policy.act({"image": image}, {}))
+    # a4 until the turn exceeds 90° (after the fourth), then one a1 to look again.
+    assert actions[:3] == [ESCAPE] * 3 and actions[3] == FORWARD
+
+
+def test_the_flow_is_not_read_after_a_turn_or_a_short_step():
+    policy = FlowBalancePolicy()
+    image = np.zeros((*robot.CAMERA_RESOLUTION, 3), dtype=np.uint8)
+    policy.reset({"image": image, "sonar": np.full(16, 999.0)}, {"x": 0.0, "y": 0.0, "yaw": 0.0})
+    near_right = np.zeros((2, *GRID), dtype=np.float32)
+    near_right[0, :, 86:] = 4.0
+    _step(policy, LEFT, 0.02, 0.0, image)
+    assert _perceived(policy, near_right) == FORWARD  # after a2: look first
+    _step(policy, FORWARD, 0.025, 0.0, image)  # a1 that moved only 5 mm
+    assert _perceived(policy, near_right) == FORWARD
+    _step(policy, FORWARD, 0.045, 0.0, image)  # a full a1 step: now it reads the flow
+    assert _perceived(policy, near_right) == LEFT
 
 
 def test_flow_balance_needs_an_odd_number_of_regions():

@@ -27,19 +27,24 @@ The decision of each step (:func:`flow_balance_action`), with the thresholds of
 :class:`FlowBalanceSettings`, derived from the robot's geometry, the drive and the collision
 distance, none fitted to a scenario:
 
-1. Z below ``escape_m`` (a wall nearer than an arc turn can clear): a4, back then turn right;
+1. Z below ``escape_m`` (a wall nearer than an arc turn can clear): escape, a4 (back then
+   turn right) until the robot has turned right by ``escape_turn_rad`` (90°: the wall from
+   ahead to the side), by odometry;
 2. else the imbalance (L − R) / (L + R) of the left and right strips' mean translational flow
    beyond ± ``deadband``, or Z below ``turn_m`` (a wall ahead): turn away from the side with
    more flow (a3 right when the left has more, a2 left when the right has more; a wall ahead
    with balanced sides: a2);
 3. else a1 forward.
 
-The flow is read only after an a1 step, where the robot translates along its optical axis as
-the formulas assume; after a turn or an escape, whose flow is mostly the robot's own rotation
-(compensated only up to the flow's error, which swamps the small translation), the policy
-drives one a1 step to look again. This is the saccade-and-translate strategy of flying insects
-(Schilstra & van Hateren 1999, "Blowfly flight and optic flow"; Egelhaaf et al. 2012): they
-turn in short saccades and gauge distances from the translational flow in between.
+The flow is read only after an a1 step that carried the camera forward by at least half a1's
+nominal step, where the robot translates along its optical axis as the formulas assume: after
+a turn or an escape, whose flow is mostly the robot's own rotation (compensated only up to the
+flow's error, which swamps the small translation), and after an a1 that the wheels' lag kept
+short (the first a1 after a4, which barely moves: Z = 2 Δs / |b + d| then reads the flow's
+error as a wall centimetres away), the policy drives a1 to look again. This is the
+saccade-and-translate strategy of flying insects (Schilstra & van Hateren 1999, "Blowfly
+flight and optic flow"; Egelhaaf et al. 2012): they turn in short saccades and gauge distances
+from the translational flow in between.
 
 Checked on a dead end of our own (``tests/scenarios/dead-end.yaml``, driving a1 at the end
 wall): the estimated Z is 1.2–1.7 × the true camera-to-wall distance below 0.8 m (too far:
@@ -58,7 +63,7 @@ from typing import Any
 import numpy as np
 
 from evofql import robot
-from evofql.agents.perceiving import AgentPerception
+from evofql.agents.perceiving import AgentPerception, wrapped_angle
 from evofql.perception.horn_schunck import downsample, to_gray
 from evofql.perception.pipeline import PerceptionOutput, PerceptionSettings
 from evofql.perception.regions import region_means, strip_bounds
@@ -91,6 +96,11 @@ class FlowBalanceSettings:
     """Depth ahead of the camera (m) below which a wall ahead makes the robot turn."""
     escape_m: float
     """Depth ahead of the camera (m) below which it escapes with a4."""
+    min_forward_m: float
+    """Least forward displacement of the camera over the last period for the flow to be
+    read: half of a1's nominal step."""
+    escape_turn_rad: float = math.pi / 2
+    """How far an escape turns the robot right: a quarter turn puts the wall ahead beside it."""
     deadband: float = 0.2
     """Largest imbalance |L − R| / (L + R) that still drives straight. 0.2 is issue 10's bound
     on the ego flow's relative endpoint error (met on every scenario, see
@@ -104,10 +114,12 @@ class FlowBalanceSettings:
         camera (x_c: its position on the robot): a wall nearer than that cannot be cleared
         by an arc (escape), and one within d_l (the collision distance) more is the last
         moment to start the arc (turn). The defaults (R = 0.28 m, S = 0.50 m, x_c = 0.19 m,
-        d_l = 0.14 m) give turn below 0.45 m, escape below 0.31 m."""
+        d_l = 0.14 m) give turn below 0.45 m, escape below 0.31 m. The flow is read after a
+        forward displacement of at least half a1's step (0.0098 m)."""
         drive = drive or DriveSettings()
         clear = swept_radius_m(drive) - robot.CAMERA_POSITION_M[0]
-        return cls(turn_m=clear + collision_distance_m, escape_m=clear)
+        step = drive.forward_rad_s * robot.WHEEL_RADIUS_M * drive.control_period_s
+        return cls(turn_m=clear + collision_distance_m, escape_m=clear, min_forward_m=step / 2)
 
 
 def centre_divergence(flow: np.ndarray, weights: np.ndarray | None = None, *,
@@ -229,6 +241,7 @@ class FlowBalancePolicy:
         self._pose: dict[str, Any] = {}
         self._forward_m = 0.0
         self._last_action: int | None = None
+        self._escape_left_rad = 0.0
 
     @property
     def seen(self) -> PerceptionOutput | None:
@@ -244,9 +257,14 @@ class FlowBalancePolicy:
         self.perception.start(observation, info)
         self._pose, self._forward_m = info, 0.0
         self._last_action: int | None = None
+        self._escape_left_rad = 0.0
 
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
-        if self._last_action not in (None, FORWARD):
+        if self._escape_left_rad > 0:
+            self._details = {"escaping": 1}
+            return ESCAPE
+        if self._last_action is not None and (self._last_action != FORWARD or
+                                              self._forward_m < self.settings.min_forward_m):
             self._details = {"looking": 1}
             return FORWARD
         flow = self.translational_flow()
@@ -258,10 +276,15 @@ class FlowBalancePolicy:
                                        num_regions=self.num_regions, grid_factor=factor)
         depth = depth_ahead_m(divergence, self._forward_m)
         self._details = {"left_flow": left, "right_flow": right, "depth_ahead_m": depth}
-        return flow_balance_action(left, right, depth, self.settings)
+        action = flow_balance_action(left, right, depth, self.settings)
+        if action == ESCAPE:
+            self._escape_left_rad = self.settings.escape_turn_rad
+        return action
 
     def observe(self, transition: Transition) -> None:
         self._forward_m = _forward_displacement(self._pose, transition.info)
+        if self._escape_left_rad > 0:
+            self._escape_left_rad += wrapped_angle(transition.info["yaw"] - self._pose["yaw"])
         self._last_action = transition.action
         self._pose = transition.info
         self.perception.update(transition)
