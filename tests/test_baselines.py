@@ -33,7 +33,8 @@ from evofql.perception.egomotion import RotationalFlow
 from evofql.perception.pipeline import PerceptionOutput
 
 SCENARIOS = Path(__file__).parent / "scenarios"
-SETTINGS = FlowBalanceSettings(turn_m=0.45, escape_m=0.31, min_forward_m=0.01)
+SETTINGS = FlowBalanceSettings(turn_m=0.45, escape_m=0.31, min_forward_m=0.01,
+                               max_yaw_change_rad=0.01)
 GRID = (128, 128)
 
 

@@ -15,9 +15,8 @@ divergence"; the expansion cue of landing bees, Srinivasan et al. 2000).
 centre strip (the first-order flow of Santos-Victor & Sandini 1997, "Visual behaviors for
 docking"), and :func:`depth_ahead_m` turns it into Z = 2 |Δs| / |b + d| with the camera's
 forward displacement Δs of the last period from odometry (the pose difference, like the
-measured yaw change of the ego-motion compensation). The magnitude is used, so that a wall
-also stays near after a4's reversal (whose flow contracts) and the escape goes on until the
-wall has left the centre.
+measured yaw change of the ego-motion compensation). The magnitudes are used (a reversing
+camera's flow contracts).
 
 The flow is the one the FQL agent sees (:class:`~evofql.agents.perceiving.AgentPerception`,
 default ego-motion-compensated "ego" flow); its translational part is ``seen.flow −
@@ -37,21 +36,26 @@ distance, none fitted to a scenario:
 3. else a1 forward.
 
 The flow is read only after an a1 step that carried the camera forward by at least half a1's
-nominal step, where the robot translates along its optical axis as the formulas assume: after
-a turn or an escape, whose flow is mostly the robot's own rotation (compensated only up to the
-flow's error, which swamps the small translation), and after an a1 that the wheels' lag kept
-short (the first a1 after a4, which barely moves: Z = 2 Δs / |b + d| then reads the flow's
-error as a wall centimetres away), the policy drives a1 to look again. This is the
-saccade-and-translate strategy of flying insects (Schilstra & van Hateren 1999, "Blowfly
-flight and optic flow"; Egelhaaf et al. 2012): they turn in short saccades and gauge distances
-from the translational flow in between.
+step and turned it by less than ``max_yaw_change_rad``: a translation along the optical
+axis, as the formulas assume. After a turn or an escape, and in the period or two after them
+while the simulated robot still yaws (its wheels lag and overshoot, see
+:mod:`evofql.perception.pipeline`), the flow is mostly the robot's own rotation, compensated
+only up to the flow's error, which swamps the small translation (Z = 2 Δs / |b + d| then
+reads that error as a wall centimetres away); after the first a1 out of a4 the camera barely
+moves. Then the policy drives a1 to look again. This is the saccade-and-translate strategy
+of flying insects (Schilstra & van Hateren 1999, "Blowfly flight and optic flow"; Egelhaaf
+et al. 2012): they turn in short saccades and gauge distances from the translational flow in
+between.
 
 Checked on a dead end of our own (``tests/scenarios/dead-end.yaml``, driving a1 at the end
 wall): the estimated Z is 1.2–1.7 × the true camera-to-wall distance below 0.8 m (too far:
 HS's smoothness term damps the expansion) and scatters by a factor of 2 beyond 1.2 m, where
-the wall fills little of the strip. Head-on at that wall (no jitter) the robot escapes in
-time, but still collides: the a4 / a1 alternation of the look-again rule nets about 1 cm
-towards the wall per pair while a4 turns it by a few degrees, too little to turn round.
+the wall fills little of the strip. Head-on at that wall (no jitter) the robot escapes,
+turns round and drives back, to hit the corridor's closed start end after 23.9 s; from
+jittered starts (``evofql evaluate --policy flow-balance --scenario
+tests/scenarios/dead-end.yaml --episodes 5``) all 5 collide, after 5–16 s; in the one traced
+(episode 4) it approached the corner at an angle, reading the wall 0.5–0.8 m away while the
+sonars put it at 0.2–0.4 m.
 """
 
 from __future__ import annotations
@@ -64,6 +68,7 @@ import numpy as np
 
 from evofql import robot
 from evofql.agents.perceiving import AgentPerception, wrapped_angle
+from evofql.perception.groundtruth import focal_length_px
 from evofql.perception.horn_schunck import downsample, to_gray
 from evofql.perception.pipeline import PerceptionOutput, PerceptionSettings
 from evofql.perception.regions import region_means, strip_bounds
@@ -99,6 +104,11 @@ class FlowBalanceSettings:
     min_forward_m: float
     """Least forward displacement of the camera over the last period for the flow to be
     read: half of a1's nominal step."""
+    max_yaw_change_rad: float
+    """Largest yaw change over the last period for the flow to be read: one whose image
+    motion f |Δθ| is at most the expansion a wall at ``turn_m`` gives at the edge of the centre
+    strip after a1's step (the ego compensation leaves a part of the rotation, which must not
+    swamp that signal)."""
     escape_turn_rad: float = math.pi / 2
     """How far an escape turns the robot right: a quarter turn puts the wall ahead beside it."""
     deadband: float = 0.2
@@ -108,18 +118,25 @@ class FlowBalanceSettings:
 
     @classmethod
     def from_drive(cls, drive: DriveSettings | None = None, *,
-                   collision_distance_m: float = COLLISION_DISTANCE_M) -> FlowBalanceSettings:
+                   collision_distance_m: float = COLLISION_DISTANCE_M,
+                   camera_fov_deg: float = robot.CAMERA_FOV_DEG,
+                   num_regions: int = 3) -> FlowBalanceSettings:
         """Thresholds for ``drive``. An arc of a2 / a3 turned through 90° sweeps the body's
         outer front corner S = :func:`swept_radius_m` ahead of the axle, S − x_c ahead of the
         camera (x_c: its position on the robot): a wall nearer than that cannot be cleared
         by an arc (escape), and one within d_l (the collision distance) more is the last
         moment to start the arc (turn). The defaults (R = 0.28 m, S = 0.50 m, x_c = 0.19 m,
         d_l = 0.14 m) give turn below 0.45 m, escape below 0.31 m. The flow is read after a
-        forward displacement of at least half a1's step (0.0098 m)."""
+        forward displacement of at least half a1's step Δs₁ (0.0098 m) with a yaw change of
+        at most (W / 2n) Δs₁ / (turn_m · f) (0.0084 rad: W = 256 px, n = 3, f = 222 px)."""
         drive = drive or DriveSettings()
         clear = swept_radius_m(drive) - robot.CAMERA_POSITION_M[0]
+        turn_m = clear + collision_distance_m
         step = drive.forward_rad_s * robot.WHEEL_RADIUS_M * drive.control_period_s
-        return cls(turn_m=clear + collision_distance_m, escape_m=clear, min_forward_m=step / 2)
+        height, width = robot.CAMERA_RESOLUTION
+        expansion_px = width / (2 * num_regions) * step / turn_m
+        return cls(turn_m=turn_m, escape_m=clear, min_forward_m=step / 2,
+                   max_yaw_change_rad=expansion_px / focal_length_px(camera_fov_deg, height))
 
 
 def centre_divergence(flow: np.ndarray, weights: np.ndarray | None = None, *,
@@ -236,10 +253,11 @@ class FlowBalancePolicy:
         if self.num_regions % 2 == 0:
             raise ValueError("flow balance needs an odd perception setting num_regions, got "
                              f"{self.num_regions}")
-        self.settings = settings or FlowBalanceSettings.from_drive(self.drive)
+        self.settings = settings or FlowBalanceSettings.from_drive(
+            self.drive, camera_fov_deg=camera_fov_deg, num_regions=self.num_regions)
         self._details: dict[str, Any] = {}
         self._pose: dict[str, Any] = {}
-        self._forward_m = 0.0
+        self._forward_m = self._yaw_change_rad = 0.0
         self._last_action: int | None = None
         self._escape_left_rad = 0.0
 
@@ -255,7 +273,7 @@ class FlowBalancePolicy:
 
     def reset(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> None:
         self.perception.start(observation, info)
-        self._pose, self._forward_m = info, 0.0
+        self._pose, self._forward_m, self._yaw_change_rad = info, 0.0, 0.0
         self._last_action: int | None = None
         self._escape_left_rad = 0.0
 
@@ -263,8 +281,7 @@ class FlowBalancePolicy:
         if self._escape_left_rad > 0:
             self._details = {"escaping": 1}
             return ESCAPE
-        if self._last_action is not None and (self._last_action != FORWARD or
-                                              self._forward_m < self.settings.min_forward_m):
+        if self._last_action is not None and not self._translated():
             self._details = {"looking": 1}
             return FORWARD
         flow = self.translational_flow()
@@ -281,10 +298,17 @@ class FlowBalancePolicy:
             self._escape_left_rad = self.settings.escape_turn_rad
         return action
 
+    def _translated(self) -> bool:
+        """Whether the last period was the translation the flow is read after."""
+        return (self._last_action == FORWARD
+                and self._forward_m >= self.settings.min_forward_m
+                and abs(self._yaw_change_rad) <= self.settings.max_yaw_change_rad)
+
     def observe(self, transition: Transition) -> None:
         self._forward_m = _forward_displacement(self._pose, transition.info)
+        self._yaw_change_rad = wrapped_angle(transition.info["yaw"] - self._pose["yaw"])
         if self._escape_left_rad > 0:
-            self._escape_left_rad += wrapped_angle(transition.info["yaw"] - self._pose["yaw"])
+            self._escape_left_rad += self._yaw_change_rad
         self._last_action = transition.action
         self._pose = transition.info
         self.perception.update(transition)
