@@ -143,12 +143,13 @@ def centre_divergence(flow: np.ndarray, weights: np.ndarray | None = None, *,
                       num_regions: int = 3, grid_factor: int = 1) -> float:
     """Divergence ∂u/∂x + ∂v/∂y of ``flow`` over the centre strip, per frame.
 
-    The slopes b and d of the weighted least-squares fits u ≈ a + b x and v ≈ c + d y over
-    the strip's pixels, so that for the expansion of an approached surface the result is
-    2 / τ (module docstring). The weights should be the squared image gradient ‖∇I‖², each
-    pixel's weight in the data term of Horn–Schunck (eq. (1)): where the image has no
-    texture (the plain floor) the flow is only the smoothness term's fill-in, not a
-    measurement.
+    The slopes b and d of the weighted least-squares fits u ≈ b x and v ≈ d y over the
+    strip's pixels, x and y measured from the principal point (the focus of expansion of a1,
+    which drives along the optical axis), so that for the expansion of an approached surface
+    the result is 2 / τ (module docstring). The weights should be the squared image
+    gradient ‖∇I‖², each pixel's weight in the data term of Horn–Schunck (eq. (1)): where the
+    image has no texture (the plain floor) the flow is only the smoothness term's fill-in,
+    not a measurement.
 
     Parameters
     ----------
@@ -164,8 +165,8 @@ def centre_divergence(flow: np.ndarray, weights: np.ndarray | None = None, *,
     Returns
     -------
     float
-        b + d; 0 for a uniform flow or no weight, > 0 for expansion (approach), < 0 for
-        contraction.
+        b + d; 0 for a flow uniform or symmetric about the centre, or for no weight; > 0 for
+        expansion (approach), < 0 for contraction.
     """
     flow = np.asarray(flow, dtype=np.float64)
     if flow.ndim != 3 or flow.shape[0] != 2:
