@@ -86,7 +86,7 @@ def test_the_table_censors_runs_that_never_succeed(tmp_path):
     settings = AblationSettings(scenarios=("curve",), num_seeds=3, num_attempts=4,
                                 ingredients=("safety",))
     jobs = {job.key: job for job in plan_ablation(settings, tmp_path)}
-    s, c, f = "success", "collision", "truncated"
+    s, c, f = "success", "collision", "timeout"
     _finish(jobs["runs/curve/base/seed-00"], [c, s, c, s], children=1, spl=0.1)
     _finish(jobs["runs/curve/base/seed-01"], [c, c, c, c], children=2, spl=0.0)
     _finish(jobs["runs/curve/base/seed-02"], [c, c, f, f], children=0, spl=0.0)
