@@ -78,9 +78,9 @@ def add_train_arguments(parser) -> None:
     seeing.add_argument("--densities", choices=("total", "translational"),
                         help="eq. (3) over the whole flow (default) or over the flow minus "
                              "the robot's own rotation (dense = near)")
-    seeing.add_argument("--ego-motion", choices=("commanded", "measured"),
-                        help="the turn the ego flow starts from: the one the action "
-                             "commands (default) or the measured yaw change (odometry)")
+    seeing.add_argument("--ego-motion", choices=("measured", "commanded"),
+                        help="the turn the ego flow starts from: the measured yaw change "
+                             "(default; odometry) or the one the action commands")
     extensions = parser.add_argument_group("the paper's proposed extensions (Section V)")
     extensions.add_argument("--regions", type=int,
                             help="image regions n (3 in the paper; 5 proposed)")

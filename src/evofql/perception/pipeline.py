@@ -36,10 +36,11 @@ Classic single-scale HS sees the image motion of a turn as a fraction of it: its
 about 1 and it gets the sign of a region's mean u wrong in 10–29 % of the region-steps; the
 pyramid cuts the error to a fifth but still errs in the sign in 2–8 %. The warm start from
 the robot's own turn meets issue 10's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2,
-≤ 1.5 ms) at the pyramid's cost, from the commanded turn (the default: the kinematics of the
-action, which the robot always knows) or from the measured one (``ego_motion="measured"``:
-the yaw change the environment reports, i.e. perfect odometry); the maze's 1.56 ms for
-"commanded" was 0.88× the pyramid in the same run. Before the wheel torque limit, the body
+≤ 1.5 ms) at the pyramid's cost, from the measured turn (the default, ``ego_motion=
+"measured"``: the yaw change the environment reports, as the wheel encoders see it) or from
+the commanded one (the kinematics of the action); the maze's 1.56 ms for "commanded" was
+0.88× the pyramid in the same run. The bench's drive has no a4, whose commanded turn is
+wrong by up to 3× (see ``PerceptionSettings.ego_motion``). Before the wheel torque limit, the body
 skidded at the start of a turn (0.145 rad of yaw where the wheels gave 0.036) and the
 commanded turn missed the targets (rel EPE 0.20–0.34). r is dominated by the robot's
 rotation (the rotation alone scores 0.98–0.99), so it cannot tell apart methods that know
@@ -110,11 +111,14 @@ class PerceptionSettings:
     flow, ``warm_start``); "classic", single-scale HS on the full frame with α = 1 and 100
     iterations, as the paper ran it (``alpha``, ``num_iter``, ``tol``, ``pyramid_levels``
     and ``downsample`` apply to "ego" and "pyramid" only)."""
-    ego_motion: EgoMotionSource = "commanded"
-    """Where the robot's yaw change comes from: "commanded", the kinematics of the action
-    applied (``DriveSettings``), which the robot always knows; "measured", the measured yaw
-    change passed to each call (odometry; the environment's pose difference). Both meet
-    the accuracy targets (module docstring)."""
+    ego_motion: EgoMotionSource = "measured"
+    """Where the robot's yaw change comes from: "measured" (default), the measured yaw
+    change passed to each call (the env's pose difference, which agrees with the wheel
+    encoders' odometry to 0.004 rad a step now that the body does not skid); "commanded",
+    the kinematics of the action applied (``DriveSettings``). Both meet the accuracy
+    targets on the bench's drive of a1–a3 (module docstring), but the commanded turn of a4
+    (back 0.05 s, then spin right 0.05 s) is −0.059 rad where the wheel servos' lag leaves
+    −0.020 to −0.066 rad, so "commanded" misjudges every escape step."""
     densities: DensityFlow = "total"
     """What eq. (3) is taken over: "total", the flow; "translational", the flow minus its
     predicted rotational part, which grows with speed / depth, so that dense means near."""
