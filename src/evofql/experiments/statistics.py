@@ -10,7 +10,18 @@
 - :func:`kaplan_meier`: the Kaplan–Meier estimate of the attempts to the first success, with
   the runs that never succeed censored at their budget (not left out, as Table III's median
   over the seeds that succeeded does), its median and the median's 95 % interval
-  (:class:`KaplanMeier`).
+  (:class:`KaplanMeier`);
+- :func:`logrank_test`: two cells' attempts to the first success compared by the log-rank
+  test (:func:`scipy.stats.logrank` on :class:`scipy.stats.CensoredData`), with Peto's hazard
+  ratio and the difference of the restricted mean survival times as effect sizes
+  (:class:`SurvivalComparison`);
+- :func:`mann_whitney_test`: two cells' successes within the budget compared by the
+  Mann–Whitney U test (:func:`scipy.stats.mannwhitneyu`), with the rank-biserial correlation
+  as effect size (:class:`CountComparison`);
+- :func:`holm_adjusted`: Holm's step-down adjustment of several p-values;
+- the power of both tests at a given sample size, from the normal approximations (Schoenfeld
+  for the log-rank test, Noether for the Mann–Whitney test): the smallest effect detectable
+  and the sample needed for an observed one.
 
 Statistics over seeds that do not depend on how a table is laid out belong here.
 """
@@ -22,6 +33,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import stats
 
 BOOTSTRAP_RESAMPLES = 2000
 BOOTSTRAP_SEED = 0
@@ -203,3 +215,175 @@ def first_success_km(first_successes: Sequence[int | None], budget: int) -> Kapl
     succeeded (None) is censored at ``budget``, the number of attempts it had."""
     times = [budget if first is None else first for first in first_successes]
     return kaplan_meier(times, [first is not None for first in first_successes])
+
+
+def restricted_mean(km: KaplanMeier, horizon: float) -> float:
+    """The restricted mean survival time: the area under S from 0 to ``horizon``, E[min(T,
+    horizon)], here the mean attempt of the first success with a run that has none by
+    ``horizon`` counting ``horizon``."""
+    area, last_time, last_s = 0.0, 0.0, 1.0
+    for time, s in zip(km.times, km.survival, strict=True):
+        if time >= horizon:
+            break
+        area += last_s * (time - last_time)
+        last_time, last_s = time, s
+    return area + last_s * (horizon - last_time)
+
+
+@dataclass(frozen=True)
+class SurvivalComparison:
+    """The log-rank test of two cells' attempts to the first success (runs without a success
+    censored at their budget), ``a`` against ``b``."""
+
+    statistic: float
+    """(O − E)/√V for ``a``: observed minus expected first successes over the log-rank
+    variance; positive when ``a`` succeeds sooner. 0 when no run of either succeeded."""
+    p_value: float
+    """Two-sided; 1 when no run of either succeeded (nothing to compare)."""
+    hazard_ratio: float | None
+    """Peto's estimate exp((O − E)/V) of ``a``'s rate of first successes over ``b``'s: > 1
+    when ``a`` succeeds sooner; None when no run succeeded."""
+    rmst_difference: float
+    """``a``'s restricted mean attempts before the first success minus ``b``'s, both
+    restricted to the smaller budget (:func:`restricted_mean`): < 0 when ``a`` is faster."""
+    num_events: int
+    """First successes in both cells together (what the log-rank test's power rests on)."""
+    n: tuple[int, int]
+    """Runs of ``a`` and of ``b``."""
+
+
+def logrank_test(first_a: Sequence[int | None], budget_a: int,
+                 first_b: Sequence[int | None], budget_b: int) -> SurvivalComparison:
+    """Compare two cells' attempts to the first success with the log-rank test.
+
+    Parameters
+    ----------
+    first_a, first_b : sequence of int or None
+        Per finished run: the attempt of its first success, None when it had none within its
+        budget (then censored at the budget). Neither may be empty.
+    budget_a, budget_b : int
+        The attempts each run of the cell had.
+
+    Returns
+    -------
+    SurvivalComparison
+    """
+    if not first_a or not first_b:
+        raise ValueError("logrank_test needs at least one run in each cell")
+    times_a = np.array([budget_a if f is None else f for f in first_a], dtype=float)
+    times_b = np.array([budget_b if f is None else f for f in first_b], dtype=float)
+    event_a = np.array([f is not None for f in first_a])
+    event_b = np.array([f is not None for f in first_b])
+    horizon = min(budget_a, budget_b)
+    rmst = (restricted_mean(first_success_km(first_a, budget_a), horizon)
+            - restricted_mean(first_success_km(first_b, budget_b), horizon))
+    observed_minus_expected, variance = _logrank_sums(times_a, event_a, times_b, event_b)
+    events = int(event_a.sum() + event_b.sum())
+    n = (len(first_a), len(first_b))
+    if variance == 0.0:  # no first success in either cell, or only at one shared time
+        return SurvivalComparison(0.0, 1.0, None if events == 0 else 1.0, rmst, events, n)
+    result = stats.logrank(_censored(times_a, event_a), _censored(times_b, event_b))
+    return SurvivalComparison(float(result.statistic), float(result.pvalue),
+                              math.exp(observed_minus_expected / variance), rmst, events, n)
+
+
+def _censored(times: np.ndarray, events: np.ndarray) -> stats.CensoredData:
+    return stats.CensoredData(uncensored=times[events], right=times[~events])
+
+
+def _logrank_sums(times_a, event_a, times_b, event_b) -> tuple[float, float]:
+    """O − E of ``a`` and the hypergeometric variance V, summed over the distinct event
+    times (runs censored at t still at risk at t)."""
+    times = np.concatenate([times_a, times_b])
+    events = np.concatenate([event_a, event_b])
+    o_minus_e = variance = 0.0
+    for t in np.unique(times[events]):
+        at_risk_a, at_risk = np.sum(times_a >= t), np.sum(times >= t)
+        d_a = np.sum((times_a == t) & event_a)
+        d = np.sum((times == t) & events)
+        o_minus_e += d_a - d * at_risk_a / at_risk
+        if at_risk > 1:
+            variance += (d * (at_risk_a / at_risk) * (1 - at_risk_a / at_risk)
+                         * (at_risk - d) / (at_risk - 1))
+    return float(o_minus_e), float(variance)
+
+
+@dataclass(frozen=True)
+class CountComparison:
+    """The Mann–Whitney U test of two cells' successes per run within the budget, ``a``
+    against ``b``."""
+
+    statistic: float
+    """U of ``a``: the pairs (run of a, run of b) where a's count is larger, ties counted ½."""
+    p_value: float
+    """Two-sided (exact for small samples without ties, else the normal approximation with
+    tie and continuity corrections, as :func:`scipy.stats.mannwhitneyu` chooses); 1 when
+    every count is the same."""
+    rank_biserial: float
+    """2U/(n_a·n_b) − 1, in [−1, 1]: > 0 when ``a`` tends to have more successes."""
+    n: tuple[int, int]
+
+
+def mann_whitney_test(a: Sequence[float], b: Sequence[float]) -> CountComparison:
+    """Compare two cells' successes per run with the Mann–Whitney U test (neither empty)."""
+    if not len(a) or not len(b):
+        raise ValueError("mann_whitney_test needs at least one run in each cell")
+    n = (len(a), len(b))
+    if len(set(a) | set(b)) == 1:  # every count equal: no ranking to test
+        return CountComparison(n[0] * n[1] / 2, 1.0, 0.0, n)
+    result = stats.mannwhitneyu(a, b, alternative="two-sided")
+    u = float(result.statistic)
+    return CountComparison(u, float(result.pvalue), 2 * u / (n[0] * n[1]) - 1, n)
+
+
+def holm_adjusted(p_values: Sequence[float]) -> list[float]:
+    """Holm's step-down adjusted p-values, in the order given: the i-th smallest p times
+    (m − i + 1), made non-decreasing, at most 1. Rejecting where the adjusted p < α keeps the
+    chance of any false rejection among the m at most α."""
+    m = len(p_values)
+    order = sorted(range(m), key=lambda i: p_values[i])
+    adjusted, running = [0.0] * m, 0.0
+    for rank, index in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * p_values[index]))
+        adjusted[index] = running
+    return adjusted
+
+
+def _z_sum(alpha: float, power: float) -> float:
+    return float(stats.norm.ppf(1 - alpha / 2) + stats.norm.ppf(power))
+
+
+def detectable_hazard_ratio(num_events: int, *, alpha: float, power: float) -> float | None:
+    """The smallest hazard ratio (> 1) a two-sided log-rank test at level ``alpha`` detects
+    with probability ``power`` from ``num_events`` events split evenly between two groups
+    (Schoenfeld: d = 4(z₁₋α/₂ + z_power)² / ln²HR); None without events."""
+    if num_events < 1:
+        return None
+    return math.exp(2 * _z_sum(alpha, power) / math.sqrt(num_events))
+
+
+def events_needed(hazard_ratio: float, *, alpha: float, power: float) -> float | None:
+    """The events (both groups) a log-rank test needs to detect ``hazard_ratio``
+    (Schoenfeld); None for a ratio of 1 (no effect to detect)."""
+    if hazard_ratio <= 0 or hazard_ratio == 1:
+        return None
+    return 4 * _z_sum(alpha, power) ** 2 / math.log(hazard_ratio) ** 2
+
+
+def detectable_rank_biserial(n_a: int, n_b: int, *, alpha: float, power: float) -> float:
+    """The smallest |rank-biserial correlation| a two-sided Mann–Whitney test at ``alpha``
+    detects with probability ``power`` with ``n_a`` and ``n_b`` runs (Noether:
+    N = (z₁₋α/₂ + z_power)² / (12·c(1 − c)·(P − ½)²), c = n_a/N, r = 2P − 1); may exceed 1,
+    meaning that no effect is detectable at that size."""
+    total = n_a + n_b
+    share = n_a / total
+    return 2 * _z_sum(alpha, power) / math.sqrt(12 * share * (1 - share) * total)
+
+
+def runs_needed_rank_biserial(rank_biserial: float, *, alpha: float, power: float
+                              ) -> float | None:
+    """Runs per cell (two equal cells) a Mann–Whitney test needs to detect
+    ``rank_biserial`` (Noether); None for 0."""
+    if rank_biserial == 0:
+        return None
+    return 2 * _z_sum(alpha, power) ** 2 / (3 * rank_biserial ** 2)
