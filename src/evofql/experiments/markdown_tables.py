@@ -1,11 +1,16 @@
-"""Tables III–V and the claims as Markdown (``DIR/tables/tables.md`` of a reproduction)."""
+"""Tables III–V and the claims as Markdown (``DIR/tables/tables.md`` of a reproduction, and
+the tables and verdicts of ``docs/results.md``, :mod:`evofql.experiments.results_doc`)."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
-from evofql.experiments.claims import Claim
+from evofql.experiments.claims import LOGRANK, POWER, SIGNIFICANCE, Claim, Comparison
 from evofql.experiments.tables import CELL_LEGEND, Table
+
+COMPARISON_COLUMNS = ("comparison", "n", "statistic", "p", "Holm p", "effect",
+                      f"detectable ({POWER:.0%} power)", "needed for the observed effect")
+"""Columns of a claim's table of comparisons."""
 
 
 def table_markdown(table: Table) -> str:
@@ -21,11 +26,53 @@ def table_markdown(table: Table) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _comparison_cells(comparison: Comparison) -> list[str]:
+    result = comparison.result
+    if result is None:
+        return [comparison.label, "no runs", "", "", "", "", "", ""]
+    if comparison.test == LOGRANK:
+        statistic = f"z = {result.statistic:.2f}"
+        effect = ("HR —" if result.hazard_ratio is None else f"HR {result.hazard_ratio:.2f}")
+        effect += f"; RMST {result.rmst_difference:+.1f} attempts"
+        n = f"{result.n[0]} + {result.n[1]} runs, {result.num_events} successes"
+        detectable = "—" if comparison.detectable is None else f"HR {comparison.detectable:.2f}"
+        needed = "—" if comparison.needed is None else f"{comparison.needed:.0f} successes"
+    else:
+        statistic = f"U = {result.statistic:g}"
+        effect = f"r = {result.rank_biserial:+.2f}"
+        n = f"{result.n[0]} + {result.n[1]} runs"
+        detectable = f"|r| {comparison.detectable:.2f}"
+        needed = "—" if comparison.needed is None else f"{comparison.needed:.0f} runs per cell"
+    return [comparison.label, n, statistic, f"{result.p_value:.3g}",
+            f"{comparison.adjusted_p:.3g}", effect, detectable, needed]
+
+
+def claims_markdown(claims: Sequence[Claim], *, heading: str = "###") -> str:
+    """Each claim's verdict, the test behind it and its comparisons, one table per claim."""
+    parts = [f"Tests are two-sided at α = {SIGNIFICANCE:g}, Holm-adjusted over the comparisons "
+             "of one claim for one preset (`evofql.experiments.claims`). Effects: HR, Peto's "
+             "hazard ratio of the first successes (> 1: the first cell succeeds sooner); "
+             "RMST, the difference of the mean attempts to the first success restricted to "
+             "the budget (< 0: the first cell is faster); r, the rank-biserial correlation "
+             "(> 0: the first cell has more successes). Detectable: the smallest effect found "
+             f"with {POWER:.0%} power at α/m (Schoenfeld for the log-rank test, Noether for "
+             "Mann–Whitney).", ""]
+    for claim in claims:
+        parts += [f"{heading} {claim.preset}: {claim.claim}: **{claim.verdict}**", "",
+                  f"{claim.detail}.", ""]
+        if claim.power_note:
+            parts += [f"Power: {claim.power_note}.", ""]
+        parts += ["| " + " | ".join(COMPARISON_COLUMNS) + " |",
+                  "|" + "---|" * len(COMPARISON_COLUMNS)]
+        parts += ["| " + " | ".join(_comparison_cells(c)) + " |" for c in claim.comparisons]
+        parts.append("")
+    return "\n".join(parts)
+
+
 def tables_markdown(tables: Sequence[Table], claims: Sequence[Claim]) -> str:
-    """The whole document: the legend, every table, then the claims checked."""
+    """The whole document: the legend, every table, then the claims tested."""
     parts = ["# Tables III–V reproduced", "", CELL_LEGEND, ""]
     parts += [table_markdown(t) for t in tables]
     if claims:
-        parts += ["## The paper's claims against ours", ""]
-        parts += [f"- **{c.preset}**: {c.claim}: **{c.verdict}** ({c.detail})" for c in claims]
-    return "\n".join(parts) + "\n"
+        parts += ["## The paper's claims against ours", "", claims_markdown(claims)]
+    return "\n".join(parts).rstrip("\n") + "\n"

@@ -6,7 +6,9 @@
 - :func:`bootstrap_median_interval`: the percentile bootstrap 95 % interval of the median:
   :data:`BOOTSTRAP_RESAMPLES` resamples of the seeds with replacement, from
   ``numpy.random.default_rng(BOOTSTRAP_SEED)``, so the same runs always give the same table;
-- :class:`CellStats`: one statistic of one cell over the seeds whose run finished;
+- :class:`CellStats`: one statistic of one cell over the seeds whose run finished (Table IV);
+- :class:`AttemptsCell`: a Table III / V cell, attempts to the first success of each finished
+  run, shown as the Kaplan–Meier median and interval with the runs censored at the budget;
 - :func:`kaplan_meier`: the Kaplan–Meier estimate of the attempts to the first success, with
   the runs that never succeed censored at their budget (not left out, as Table III's median
   over the seeds that succeeded does), its median and the median's 95 % interval
@@ -75,10 +77,10 @@ def first_success(rows: Sequence[dict[str, str]], budget: int) -> int | None:
 
 @dataclass(frozen=True)
 class CellStats:
-    """One statistic of one cell over seeds."""
+    """One count per finished seed of one cell (Table IV: solutions per run)."""
 
     values: tuple[float, ...]
-    """The numbers the median is taken over (Table III: the seeds that succeeded)."""
+    """One number per finished seed, zero included."""
     seeds: int
     """Seeds whose run finished."""
     succeeded: int
@@ -98,12 +100,13 @@ class CellStats:
         return self.succeeded / self.seeds if self.seeds else None
 
     def text(self) -> str:
-        """``12 [8, 15] 3/5`` (median [95 % interval], seeds succeeded / seeds), or N/A."""
-        share = f"{self.succeeded}/{self.seeds}"
-        if self.median is None or self.succeeded == 0:
-            return f"N/A {share}" if self.seeds else "no runs"
+        """``2 [0, 5] 3/5`` (median [95 % interval], seeds succeeded / seeds), or
+        ``no runs``."""
+        if self.median is None:
+            return "no runs"
         low, high = self.interval
-        return f"{_number(self.median)} [{_number(low)}, {_number(high)}] {share}"
+        return (f"{_number(self.median)} [{_number(low)}, {_number(high)}] "
+                f"{self.succeeded}/{self.seeds}")
 
 
 def _number(value: float) -> str:
@@ -208,6 +211,46 @@ def kaplan_meier(times: Sequence[float], observed: Sequence[bool], *,
             upper.append(s ** math.exp(-half_width))
     return KaplanMeier(tuple(event_times), tuple(survival), tuple(lower), tuple(upper),
                        num_runs=len(t), num_events=int(event.sum()))
+
+
+@dataclass(frozen=True)
+class AttemptsCell:
+    """A Table III / V cell: the attempts to the first success of each finished run."""
+
+    first_successes: tuple[int | None, ...]
+    """Per finished run: the attempt of its first success within the budget, None if none
+    (a censored observation: the run had ``budget`` attempts and no success)."""
+    budget: int
+    """The attempts each run had."""
+
+    @property
+    def seeds(self) -> int:
+        """Seeds whose run finished."""
+        return len(self.first_successes)
+
+    @property
+    def succeeded(self) -> int:
+        """Seeds with a success within the budget."""
+        return sum(first is not None for first in self.first_successes)
+
+    @property
+    def km(self) -> KaplanMeier | None:
+        """:func:`first_success_km` of the cell; None without finished runs."""
+        return first_success_km(self.first_successes, self.budget) if self.seeds else None
+
+    def text(self) -> str:
+        """``12 [8, > 50] 7/10``: the KM median [95 % interval] of the attempts to the first
+        success, ``> B`` where it is not reached within the budget B, then seeds succeeded /
+        seeds; ``no runs`` without a finished run."""
+        if not self.seeds:
+            return "no runs"
+        low, high = self.km.median_interval
+        return (f"{self.attempts_text(self.km.median)} [{self.attempts_text(low)}, "
+                f"{self.attempts_text(high)}] {self.succeeded}/{self.seeds}")
+
+    def attempts_text(self, value: float | None) -> str:
+        """A KM median or bound: the attempt, or ``> B`` when not reached within B."""
+        return f"> {self.budget}" if value is None else _number(value)
 
 
 def first_success_km(first_successes: Sequence[int | None], budget: int) -> KaplanMeier:

@@ -3,12 +3,17 @@
 Per cell, over the seeds whose run finished (:mod:`~evofql.experiments.statistics`):
 
 - Table III (attempts to the first success; scenario 3: the first attempt within 10 % of
-  the initial distance, the ``maze`` scenario's own success rule): the median over the seeds
-  that succeeded within the budget, its bootstrap 95 % interval, and the share of seeds that
-  succeeded; "N/A" where no seed did (the paper's own notation).
+  the initial distance, the ``maze`` scenario's own success rule): attempts to the first
+  success is a time-to-event observation censored at the budget, so the cell is the
+  Kaplan–Meier median with its 95 % interval, a run that never succeeds censored at the
+  budget ("> B" where the median or a bound is not reached within the budget B), and the
+  seeds that succeeded (:class:`~evofql.experiments.statistics.AttemptsCell`).
 - Table IV (solutions within the budget): the median number of successful attempts per
-  run and of *distinct* ones (:mod:`~evofql.experiments.frechet`), each with its interval,
-  over every seed (zero included), and the share of seeds with at least one.
+  run and of *distinct* ones (:mod:`~evofql.experiments.frechet`), each with its bootstrap
+  interval, over every seed (zero included), and the share of seeds with at least one.
+  Distinct solutions need the runs' trajectories; tables built without them
+  (``distinct=False``: the exported results, :mod:`~evofql.experiments.export`) show the
+  solutions only.
 - Table V (transfer, R1): as Table III, on runs started from the previous scenario's final
   Q-table; beside them, for comparison, R1 from scratch on the same scenario (Table III's
   runs, marked as ours: the paper's Table V has no such rows).
@@ -22,7 +27,7 @@ each output format has its renderer (:mod:`~evofql.experiments.markdown_tables`,
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -39,7 +44,7 @@ from evofql.experiments.jobs import (
     transfer_group,
 )
 from evofql.experiments.paper_values import NOT_GIVEN, paper_value
-from evofql.experiments.statistics import CellStats, first_success
+from evofql.experiments.statistics import AttemptsCell, CellStats, first_success
 from evofql.training.run_dir import RunDir
 
 TITLES = {3: "Table III: attempts to reach a solution",
@@ -49,9 +54,13 @@ TITLES = {3: "Table III: attempts to reach a solution",
 METRICS = {3: ("attempts to first success",), 4: ("solutions", "distinct solutions"),
            5: ("attempts to first success",)}
 """The statistics of each table's cells, in the order of :attr:`Table.cells`' tuples."""
-CELL_LEGEND = ("Cells: median [bootstrap 95 % interval] and seeds that succeeded / seeds "
-               "finished; N/A: no seed succeeded within the budget. Paper: the value its text "
-               f"gives, '{NOT_GIVEN}' where the extracted table lacks it.")
+CELL_LEGEND = ("Cells of Tables III and V: attempts to the first success, the Kaplan–Meier "
+               "median [95 % interval, log-log, Brookmeyer–Crowley], a run without a success "
+               "censored at the budget B ('> B': not reached within it), then seeds that "
+               "succeeded / seeds finished. Table IV: successes per run, median [bootstrap "
+               "95 % interval] over every finished seed, and seeds with a success / seeds. "
+               "Paper: the value its text gives ('N/A': no run of the paper succeeded), "
+               f"'{NOT_GIVEN}' where the extracted table lacks it.")
 
 
 def success_trajectories(run_dir: Path, rows: Sequence[dict[str, str]]) -> list[np.ndarray]:
@@ -60,24 +69,28 @@ def success_trajectories(run_dir: Path, rows: Sequence[dict[str, str]]) -> list[
     return [run.trajectory_xy(int(r["attempt"])) for r in rows if r["outcome"] == "success"]
 
 
-def attempts_cell(runs: Sequence[tuple[Job, list[dict[str, str]]]]) -> CellStats:
-    """Table III / V: attempts to the first success over the finished runs of a cell."""
-    firsts = [first_success(rows, job.num_attempts) for job, rows in runs]
-    hits = tuple(float(f) for f in firsts if f is not None)
-    return CellStats(hits, len(runs), len(hits))
+def attempts_cell(runs: Sequence[tuple[Job, list[dict[str, str]]]], budget: int
+                  ) -> AttemptsCell:
+    """Table III / V: attempts to the first success over the finished runs of a cell, each
+    of ``budget`` attempts."""
+    return AttemptsCell(tuple(first_success(rows, job.num_attempts) for job, rows in runs),
+                        budget)
 
 
-def solutions_cells(runs: Sequence[tuple[Job, list[dict[str, str]]]]
-                    ) -> tuple[CellStats, CellStats]:
-    """Table IV: (solutions, distinct solutions) per run within the budget."""
-    solutions, distinct = [], []
+def solutions_cells(runs: Sequence[tuple[Job, list[dict[str, str]]]], *, distinct: bool = True
+                    ) -> tuple[CellStats, ...]:
+    """Table IV: (solutions, distinct solutions) per run within the budget; (solutions,)
+    without ``distinct``."""
+    solutions, different = [], []
     for job, rows in runs:
         within = rows[:job.num_attempts]
         solutions.append(float(sum(r["outcome"] == "success" for r in within)))
-        distinct.append(float(count_distinct(success_trajectories(Path(job.run_dir), within))))
+        if distinct:
+            different.append(float(count_distinct(success_trajectories(Path(job.run_dir),
+                                                                       within))))
     succeeded = sum(s > 0 for s in solutions)
-    return (CellStats(tuple(solutions), len(runs), succeeded),
-            CellStats(tuple(distinct), len(runs), succeeded))
+    cells = (CellStats(tuple(solutions), len(runs), succeeded),)
+    return (*cells, CellStats(tuple(different), len(runs), succeeded)) if distinct else cells
 
 
 @dataclass(frozen=True)
@@ -88,9 +101,11 @@ class Table:
     preset: str
     rows: tuple[ModelRow, ...]
     columns: tuple[Column, ...]
-    cells: dict[tuple[ModelRow, Column], tuple[CellStats, ...]]
-    """(row, column) → one statistic per :data:`METRICS` of the table: (attempts,) or, for
-    Table IV, (solutions, distinct solutions)."""
+    cells: dict[tuple[ModelRow, Column], tuple[AttemptsCell | CellStats, ...]]
+    """(row, column) → one statistic per :attr:`metrics` of the table: (attempts,) or, for
+    Table IV, (solutions, distinct solutions), or (solutions,) without :attr:`distinct`."""
+    distinct: bool = True
+    """Whether Table IV's cells have distinct solutions (they need the trajectories)."""
 
     @property
     def title(self) -> str:
@@ -98,35 +113,49 @@ class Table:
 
     @property
     def metrics(self) -> tuple[str, ...]:
-        return METRICS[self.number]
+        metrics = METRICS[self.number]
+        return metrics if self.distinct else metrics[:1]
 
     def paper(self, row: ModelRow, column: Column) -> str:
         """The paper's value of a cell (:func:`~evofql.experiments.paper_values.paper_value`)."""
         return paper_value(self.number, row, column)
 
     def ours(self, row: ModelRow, column: Column) -> str:
-        """Our cell as text: ``12 [8, 15] 3/5``; Table IV: ``… ; distinct …``."""
+        """Our cell as text: ``12 [8, > 50] 3/5``; Table IV: ``… ; distinct …``."""
         stats = self.cells[(row, column)]
-        if self.number == 4:
+        if self.number == 4 and self.distinct:
             return f"{stats[0].text()}; distinct {stats[1].text()}"
         return stats[0].text()
 
 
-def _finished_runs(jobs: dict[str, Job], keys: Sequence[str]
+def _finished_runs(jobs: dict[str, Job], keys: Sequence[str], finished: Callable[[Job], bool]
                    ) -> list[tuple[Job, list[dict[str, str]]]]:
     return [(jobs[k], RunDir(jobs[k].run_dir).read_attempts()) for k in keys
-            if k in jobs and is_finished(jobs[k])]
+            if k in jobs and finished(jobs[k])]
 
 
-def build_tables(settings: PlanSettings, jobs: Sequence[Job]) -> list[Table]:
-    """Every table of ``settings``, one per preset, from the finished runs of ``jobs``."""
+def build_tables(settings: PlanSettings, jobs: Sequence[Job], *, distinct: bool = True,
+                 finished: Callable[[Job], bool] = is_finished) -> list[Table]:
+    """Every table of ``settings``, one per preset, from the finished runs of ``jobs``.
+
+    Parameters
+    ----------
+    settings : PlanSettings
+    jobs : sequence of Job
+        :func:`~evofql.experiments.jobs.plan_jobs` of ``settings``.
+    distinct : bool
+        Count Table IV's distinct solutions (reads the successful attempts' trajectories).
+    finished : callable
+        Whether a job's run is finished (default :func:`~evofql.experiments.jobs.is_finished`;
+        an exported copy: :func:`evofql.experiments.export.is_exported_finished`).
+    """
     by_key = {job.key: job for job in jobs}
     seeds = range(settings.num_seeds)
     tables = []
     for preset in settings.presets:
         def runs(group: str, row: ModelRow, preset: str = preset):
             return _finished_runs(by_key, [run_key(preset, group, row.reward, row.evolution, s)
-                                           for s in seeds])
+                                           for s in seeds], finished)
 
         rows = tuple(ModelRow(reward, evolution) for reward, evolution in MODELS)
         columns = tuple(ScenarioColumn(s) for s in settings.scenarios)
@@ -137,9 +166,10 @@ def build_tables(settings: PlanSettings, jobs: Sequence[Job]) -> list[Table]:
             for row in rows:
                 for column in columns:
                     found = runs(column.scenario, row)
-                    cells[(row, column)] = ((attempts_cell(found),) if number == 3
-                                            else solutions_cells(found))
-            tables.append(Table(number, preset, rows, columns, cells))
+                    cells[(row, column)] = (
+                        (attempts_cell(found, settings.num_attempts),) if number == 3
+                        else solutions_cells(found, distinct=distinct))
+            tables.append(Table(number, preset, rows, columns, cells, distinct))
         transfers = tuple(TransferColumn(s, t) for s, t in settings.transfers())
         if transfers:
             rows = tuple(ModelRow("r1", evolution, scratch_baseline=baseline)
@@ -149,6 +179,8 @@ def build_tables(settings: PlanSettings, jobs: Sequence[Job]) -> list[Table]:
                 for column in transfers:
                     group = (column.target if row.scratch_baseline
                              else transfer_group(column.source, column.target))
-                    cells[(row, column)] = (attempts_cell(runs(group, row)),)
+                    budget = (settings.num_attempts if row.scratch_baseline
+                              else settings.num_transfer_attempts)
+                    cells[(row, column)] = (attempts_cell(runs(group, row), budget),)
             tables.append(Table(5, preset, rows, transfers, cells))
     return tables
