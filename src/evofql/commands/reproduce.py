@@ -12,6 +12,10 @@ the first success and solutions within the budget come from the same attempts); 
 runs start from the final Q-table of the R1 run, same preset, seed and evolution variant, on
 the previous scenario, and are scheduled once that run has finished.
 
+``evofql export DIR results/NAME`` copies the finished runs' compact files into the
+repository (:mod:`evofql.experiments.export`); ``--from-results results/NAME`` copies them
+back into a fresh ``--out`` so that a reproduction resumes from the committed data.
+
 Runs are independent jobs, one single-threaded job per core on a local process pool, or on
 a Dask cluster with ``--scheduler tcp://HOST:PORT`` (the same code path; the workers must
 see DIR at the same path). On Dask, start the workers the usual way, ``dask worker
@@ -77,6 +81,10 @@ def register(subparsers) -> None:
                         help="local worker processes (default: one per core)")
     parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                         help="run on this Dask scheduler instead of a local pool")
+    parser.add_argument("--from-results", type=Path, default=None, metavar="RESULTS",
+                        help="first copy the finished runs of an exported reproduction "
+                             "(evofql export; e.g. results/tables) into --out, so that only "
+                             "the others run; export --out there again afterwards")
     parser.add_argument("--quiet", action="store_true", help="no progress display")
     parser.set_defaults(run=run)
 
@@ -102,6 +110,13 @@ def run(args) -> int:
 
     settings = settings_from_args(args)
     console = Console()
+    if args.from_results is not None:
+        from evofql.experiments.export import seed_from_results
+
+        seeded = seed_from_results(args.from_results, args.out)
+        console.print(f"copied {seeded.copied} finished runs from {args.from_results}; "
+                      f"{seeded.finished} of {seeded.planned} planned runs finished in "
+                      f"{args.out}", markup=False)
     try:
         with job_progress(console, disable=args.quiet) as on_change:
             outcome = reproduce(settings, args.out, workers=args.workers,

@@ -174,7 +174,11 @@ def _power_note(tested: Sequence[Comparison], level: float) -> str:
     survival = tested[0].test == LOGRANK
     detectable = [c.detectable for c in tested if c.detectable is not None]
     what = "hazard ratio" if survival else "|rank-biserial r|"
-    if detectable:
+    if not survival and min(detectable) > 1:
+        note = (f"with {POWER:.0%} power at α/m = {level:.3g} not even the largest effect "
+                f"(|rank-biserial r| = 1) is detectable with "
+                f"{min(min(c.result.n) for c in tested)} runs a cell")
+    elif detectable:
         reach = (f"{what} ≥ {min(detectable):.2f}" if min(detectable) == max(detectable)
                  else f"{what} ≥ {min(detectable):.2f} to {max(detectable):.2f}")
         note = (f"with {POWER:.0%} power at α/m = {level:.3g} these comparisons detect a "

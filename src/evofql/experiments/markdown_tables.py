@@ -41,7 +41,7 @@ def _comparison_cells(comparison: Comparison) -> list[str]:
         statistic = f"U = {result.statistic:g}"
         effect = f"r = {result.rank_biserial:+.2f}"
         n = f"{result.n[0]} + {result.n[1]} runs"
-        detectable = f"|r| {comparison.detectable:.2f}"
+        detectable = f"r beyond ±{comparison.detectable:.2f}"
         needed = "—" if comparison.needed is None else f"{comparison.needed:.0f} runs per cell"
     return [comparison.label, n, statistic, f"{result.p_value:.3g}",
             f"{comparison.adjusted_p:.3g}", effect, detectable, needed]

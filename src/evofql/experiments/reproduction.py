@@ -3,7 +3,9 @@
 Files in the output directory: ``plan.json`` (the :class:`PlanSettings`), ``runs/`` (one
 training run per job, see :mod:`~evofql.experiments.jobs`), ``tables/tables.csv`` (every
 cell and statistic, long format), ``tables/tables.md`` (the tables beside the paper's values
-and the claims checked), and ``failures.txt`` (the jobs that failed, with their errors).
+and the claims tested), and ``failures.txt`` (the jobs that failed, with their errors).
+Table IV's distinct solutions are counted only when every finished run has its trajectories
+(runs seeded from exported results, :mod:`~evofql.experiments.export`, have none).
 """
 
 from __future__ import annotations
@@ -15,9 +17,9 @@ from pathlib import Path
 from evofql.experiments.claims import Claim, check_claims
 from evofql.experiments.csv_tables import tables_csv
 from evofql.experiments.executor import JobResult, make_executor, run_jobs
-from evofql.experiments.jobs import PlanSettings, plan_jobs
+from evofql.experiments.jobs import PlanSettings, is_finished, plan_jobs
 from evofql.experiments.markdown_tables import tables_markdown
-from evofql.experiments.tables import Table, build_tables
+from evofql.experiments.tables import Table, build_tables, has_trajectories
 from evofql.provenance import provenance
 from evofql.training.files import write_atomic
 
@@ -142,7 +144,8 @@ def reproduce(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
         write_atomic(failure_file, "".join(f"{r.job.key}: {r.error}\n" for r in failures))
     else:
         failure_file.unlink(missing_ok=True)
-    built = build_tables(settings, jobs)
+    built = build_tables(settings, jobs, distinct=all(
+        has_trajectories(job) for job in jobs if is_finished(job)))
     claims = check_claims(built)
     table_dir = out_dir / "tables"
     table_dir.mkdir(exist_ok=True)

@@ -69,6 +69,11 @@ def success_trajectories(run_dir: Path, rows: Sequence[dict[str, str]]) -> list[
     return [run.trajectory_xy(int(r["attempt"])) for r in rows if r["outcome"] == "success"]
 
 
+def has_trajectories(job: Job) -> bool:
+    """Whether ``job``'s run directory holds its trajectories (an exported copy has none)."""
+    return (Path(job.run_dir) / RunDir.TRAJECTORIES).is_dir()
+
+
 def attempts_cell(runs: Sequence[tuple[Job, list[dict[str, str]]]], budget: int
                   ) -> AttemptsCell:
     """Table III / V: attempts to the first success over the finished runs of a cell, each

@@ -98,3 +98,24 @@ def provenance_html(check: ProvenanceCheck) -> str:
         parts.append("</ul>")
     parts.append("<p>Runs are bit-for-bit reproducible only between equal versions of these.</p>")
     return "".join(parts)
+
+
+def provenance_markdown(check: ProvenanceCheck) -> str:
+    """The Markdown of :func:`provenance_html`: the versions, then agreement or the runs
+    that differ (``docs/results.md``, :mod:`evofql.experiments.results_doc`)."""
+    if check.plan is None:
+        lines = ["The plan records no provenance (made by an evofql that did not record it)."]
+    else:
+        lines = ["Started with: " + ", ".join(f"{LABELS.get(k, k)} {_shown(check.plan[k])}"
+                                             for k in _ordered(check.plan)) + "."]
+    if not check.differing:
+        lines.append(f"All {check.num_runs} finished runs were made with these versions.")
+    else:
+        count = sum(len(keys) for _, keys in check.differing)
+        lines.append(f"{count} of {check.num_runs} finished runs differ in provenance:")
+        for found, keys in check.differing:
+            named = ", ".join(keys[:MAX_KEYS_SHOWN]) + (", …" if len(keys) > MAX_KEYS_SHOWN
+                                                         else "")
+            runs = "1 run" if len(keys) == 1 else f"{len(keys)} runs"
+            lines.append(f"- {runs} ({named}): {_differences(found, check.plan)}")
+    return "\n".join(lines) + "\n"

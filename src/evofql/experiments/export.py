@@ -1,0 +1,212 @@
+"""Results as data: a reproduction's or an ablation's compact files, copied into the
+repository's ``results/<name>/``, and copied back to resume the experiment.
+
+An exported experiment holds its plan (``plan.json`` of ``evofql reproduce`` or
+``ablation.json`` of ``evofql ablate``, each with the provenance it was started with),
+``export.json`` (the provenance of the export and how many of the planned runs it holds),
+and per finished run (:data:`EXPORTED_FILES`, in the run's own directory, the layout of
+:class:`~evofql.training.run_dir.RunDir`): ``config.json``, ``attempts.csv``,
+``summary.json``, ``evolution.csv`` (where the run bred children), ``qtable.json`` (the final
+Q-table: Table V's runs start from it when the experiment is resumed from the export) and
+``finished.json``. Not the trajectories, the attempt starts, the checkpoints nor the
+evaluations: those make a run's directory megabytes, these a few kilobytes. Without the
+trajectories, Table IV's distinct solutions (:mod:`~evofql.experiments.frechet`) cannot be
+counted from an export: its tables show the solutions only.
+
+A Table V run's ``config.json`` names the Q-table it started from by an absolute path; the
+export writes it relative to the experiment's directory (no path of the exporting machine
+in the repository, :func:`portable_config`), and :func:`seed_from_results` writes the
+absolute path in the directory it seeds back, so that ``evofql reproduce`` there counts the
+run as finished and its Table V runs find their Q-tables.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from evofql.experiments.jobs import Job
+from evofql.training.files import write_atomic
+from evofql.training.run_dir import RunDir
+
+EXPORTED_FILES = (RunDir.ATTEMPTS, RunDir.SUMMARY, RunDir.EVOLUTION, RunDir.QTABLE)
+"""The files of a finished run an export copies as they are, beside its ``config.json``
+(rewritten, see the module) and, last, ``finished.json``."""
+EXPORT_FILE = "export.json"
+"""The provenance of the export and its counts of runs."""
+REPRODUCTION, ABLATION = "reproduction", "ablation"
+INIT_QTABLE = "init_qtable"
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A reproduction or an ablation directory, with its planned jobs."""
+
+    kind: str
+    """:data:`REPRODUCTION` or :data:`ABLATION`."""
+    root: Path
+    settings: Any
+    """:class:`~evofql.experiments.jobs.PlanSettings` or
+    :class:`~evofql.experiments.ablation.AblationSettings`."""
+    jobs: tuple[Job, ...]
+
+    @property
+    def plan_file(self) -> Path:
+        from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
+        from evofql.experiments.reproduction import PLAN_FILE
+
+        return self.root / (PLAN_FILE if self.kind == REPRODUCTION else ABLATION_PLAN)
+
+
+def open_experiment(root: Path) -> Experiment:
+    """The experiment in ``root``: a reproduction (``plan.json``) or an ablation
+    (``ablation.json``), with its jobs planned in ``root``.
+
+    Raises
+    ------
+    ValueError
+        One line naming ``root``: neither plan file is there, or both are.
+    """
+    from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
+    from evofql.experiments.ablation import load_ablation_plan, plan_ablation
+    from evofql.experiments.jobs import plan_jobs
+    from evofql.experiments.reproduction import PLAN_FILE, read_plan
+
+    root = Path(root)
+    found = [name for name in (PLAN_FILE, ABLATION_PLAN) if (root / name).is_file()]
+    if len(found) != 1:
+        raise ValueError(f"{root}: not an experiment directory: expected one of {PLAN_FILE} "
+                         f"(evofql reproduce) or {ABLATION_PLAN} (evofql ablate), found "
+                         f"{' and '.join(found) or 'neither'}")
+    if found[0] == PLAN_FILE:
+        settings = read_plan(root / PLAN_FILE)
+        return Experiment(REPRODUCTION, root, settings, tuple(plan_jobs(settings, root)))
+    settings = load_ablation_plan(root)
+    return Experiment(ABLATION, root, settings, tuple(plan_ablation(settings, root)))
+
+
+def portable_config(config: dict[str, Any], root: Path) -> dict[str, Any]:
+    """``config`` with its ``init_qtable`` relative to ``root`` (a path in ``root`` that
+    :func:`~evofql.experiments.jobs.plan_jobs` made absolute); other settings unchanged."""
+    start = config.get(INIT_QTABLE)
+    if start is None:
+        return config
+    path = Path(start)
+    if not path.is_absolute():
+        return config
+    try:
+        relative = path.relative_to(Path(root).resolve())
+    except ValueError:
+        raise ValueError(f"{INIT_QTABLE} {start} is outside the experiment directory {root}: "
+                         "cannot export it") from None
+    return {**config, INIT_QTABLE: relative.as_posix()}
+
+
+def is_exported_finished(job: Job, root: Path) -> bool:
+    """Whether the export in ``root`` holds ``job``'s finished run, with the job's settings
+    (its ``init_qtable`` compared relative to ``root``)."""
+    return RunDir(job.run_dir).is_finished(portable_config(job.config, root))
+
+
+def _copy_run(source: RunDir, target: RunDir, config: dict[str, Any]) -> None:
+    """Copy a finished run's compact files, ``config`` as its settings, the marker last."""
+    target.clear_finished()
+    target.path.mkdir(parents=True, exist_ok=True)
+    document = json.loads(source.file(RunDir.CONFIG).read_text())
+    target.write_config(config, document.get("provenance"))
+    for name in EXPORTED_FILES:
+        if source.file(name).exists():
+            shutil.copyfile(source.file(name), target.file(name))
+        else:
+            target.file(name).unlink(missing_ok=True)
+    shutil.copyfile(source.file(RunDir.FINISHED), target.file(RunDir.FINISHED))
+
+
+@dataclass(frozen=True)
+class ExportCounts:
+    """What :func:`export_experiment` or :func:`seed_from_results` did."""
+
+    copied: int
+    """Finished runs copied."""
+    finished: int
+    """Finished runs the target holds now."""
+    planned: int
+    """Runs the plan has."""
+
+
+def _count_finished(jobs: Sequence[Job], finished) -> int:
+    return sum(1 for job in jobs if finished(job))
+
+
+def export_experiment(source: Path, target: Path) -> ExportCounts:
+    """Copy the plan and every finished run of the experiment in ``source`` into ``target``
+    (created if need be; runs already there and not finished in ``source`` are kept).
+
+    Raises
+    ------
+    ValueError
+        ``source`` is not an experiment directory, or ``target`` holds another experiment.
+    """
+    from evofql.provenance import provenance
+
+    experiment = open_experiment(source)
+    target = Path(target)
+    if (target / experiment.plan_file.name).exists():
+        held = open_experiment(target)
+        if held.settings != experiment.settings:
+            raise ValueError(f"{target} holds an export of another {held.kind} "
+                             f"({held.plan_file}); export to another directory")
+    target.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(experiment.plan_file, target / experiment.plan_file.name)
+    copied = 0
+    for job in experiment.jobs:
+        run = RunDir(job.run_dir)
+        if run.is_finished(job.config):
+            _copy_run(run, RunDir(target / job.key), portable_config(job.config, source))
+            copied += 1
+    exported = open_experiment(target)
+    counts = ExportCounts(copied, _count_finished(
+        exported.jobs, lambda job: is_exported_finished(job, target)), len(exported.jobs))
+    write_atomic(target / EXPORT_FILE, json.dumps(
+        {"kind": experiment.kind, "num_finished": counts.finished,
+         "num_planned": counts.planned, "provenance": provenance()}, indent=2) + "\n")
+    return counts
+
+
+def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
+    """Copy the exported experiment in ``results`` into ``out_dir``: its plan (when
+    ``out_dir`` has none) and every finished run that ``out_dir`` does not hold finished,
+    so that ``evofql reproduce`` or ``evofql ablate --out out_dir`` counts them as done and
+    runs only the rest.
+
+    Raises
+    ------
+    ValueError
+        ``results`` is not an exported experiment, or ``out_dir`` holds another one.
+    """
+    exported = open_experiment(results)
+    out_dir = Path(out_dir)
+    if (out_dir / exported.plan_file.name).exists():
+        held = open_experiment(out_dir)
+        if held.settings != exported.settings:
+            raise ValueError(f"{out_dir} holds another {held.kind} ({held.plan_file}) than "
+                             f"{results}; use another --out")
+    else:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(exported.plan_file, out_dir / exported.plan_file.name)
+    seeded = open_experiment(out_dir)
+    by_key = {job.key: job for job in seeded.jobs}
+    copied = 0
+    for job in exported.jobs:
+        local = by_key[job.key]
+        if is_exported_finished(job, results) and not RunDir(local.run_dir).is_finished(
+                local.config):
+            _copy_run(RunDir(job.run_dir), RunDir(local.run_dir), local.config)
+            copied += 1
+    return ExportCounts(copied, _count_finished(
+        seeded.jobs, lambda job: RunDir(job.run_dir).is_finished(job.config)),
+        len(seeded.jobs))

@@ -1,0 +1,101 @@
+"""Results as data: the export of a reproduction, tables from the copy, resuming from it."""
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from evofql.experiments.csv_tables import tables_csv
+from evofql.experiments.export import (
+    EXPORT_FILE,
+    export_experiment,
+    is_exported_finished,
+    open_experiment,
+    portable_config,
+    seed_from_results,
+)
+from evofql.experiments.jobs import is_finished, plan_jobs
+from evofql.experiments.reproduction import reproduce
+from evofql.experiments.tables import build_tables
+
+RUN_FILES = {"config.json", "attempts.csv", "summary.json", "evolution.csv", "qtable.json",
+             "finished.json"}
+TRANSFER = "runs/tuned/transfer-curve-to-s-curve/r1-evo/seed-00"
+
+
+@pytest.fixture(scope="module")
+def exported(tiny_reproduction, tmp_path_factory):
+    out, _ = tiny_reproduction
+    target = tmp_path_factory.mktemp("results") / "tables"
+    return out, target, export_experiment(out, target)
+
+
+def test_export_copies_the_compact_files_of_every_finished_run(exported):
+    _, target, counts = exported
+    assert (counts.copied, counts.finished, counts.planned) == (10, 10, 10)
+    runs = {p.parent for p in target.rglob("finished.json")}
+    assert len(runs) == 10
+    for run in runs:
+        assert {p.name for p in run.iterdir()} <= RUN_FILES
+        assert {"config.json", "attempts.csv", "summary.json", "qtable.json"} <= {
+            p.name for p in run.iterdir()}
+    assert not list(target.rglob("trajectories")) and not list(target.rglob("starts"))
+    assert {p.name for p in target.iterdir()} == {"plan.json", "runs", EXPORT_FILE}
+    assert json.loads((target / EXPORT_FILE).read_text())["num_finished"] == 10
+
+
+def test_the_export_names_no_path_of_this_machine(exported):
+    out, target, _ = exported
+    for path in target.rglob("*"):
+        if path.is_file():
+            text = path.read_text()
+            assert str(out.resolve()) not in text and str(target.resolve()) not in text, path
+    config = json.loads((target / TRANSFER / "config.json").read_text())
+    assert config["init_qtable"] == "runs/tuned/curve/r1-evo/seed-00/qtable.json"
+
+
+def test_tables_from_the_export_equal_those_of_the_runs(exported, tiny_settings):
+    out, target, _ = exported
+    original = build_tables(tiny_settings, plan_jobs(tiny_settings, out), distinct=False)
+    copied = build_tables(tiny_settings, plan_jobs(tiny_settings, target), distinct=False,
+                          finished=lambda job: is_exported_finished(job, target))
+    assert tables_csv(copied) == tables_csv(original)
+    assert all(not is_finished(job) for job in plan_jobs(tiny_settings, target)
+               if job.depends_on)  # the absolute init_qtable differs: hence the predicate
+
+
+def test_reproduce_resumes_from_the_export(exported, tiny_settings, tmp_path):
+    _, target, _ = exported
+    partial = tmp_path / "partial"
+    shutil.copytree(target, partial)
+    shutil.rmtree(partial / TRANSFER)  # a Table V run not exported yet
+    out = tmp_path / "out"
+    seeded = seed_from_results(partial, out)
+    assert (seeded.copied, seeded.finished, seeded.planned) == (9, 9, 10)
+    again = reproduce(tiny_settings, out, workers=1)
+    assert {r.job.key: r.status for r in again.results if r.status != "skipped"} == {
+        TRANSFER: "done"}  # it started from the seeded source's Q-table
+    assert seed_from_results(partial, out).copied == 0  # nothing left to copy
+
+
+def test_export_refuses_mixing_experiments(exported, tmp_path):
+    out, target, _ = exported
+    other = tmp_path / "other"
+    other.mkdir()
+    plan = json.loads((out / "plan.json").read_text())
+    (other / "plan.json").write_text(json.dumps({**plan, "num_seeds": 3}))
+    with pytest.raises(ValueError, match="holds an export of another reproduction"):
+        export_experiment(other, target)
+    with pytest.raises(ValueError, match="holds another reproduction"):
+        seed_from_results(target, other)
+    with pytest.raises(ValueError, match=r"not an experiment directory: .* found neither"):
+        open_experiment(tmp_path / "nothing")
+
+
+def test_portable_config_refuses_a_start_outside_the_experiment(tmp_path):
+    assert portable_config({"init_qtable": None}, tmp_path) == {"init_qtable": None}
+    inside = str(tmp_path.resolve() / "runs" / "q.json")
+    assert portable_config({"init_qtable": inside}, tmp_path) == {"init_qtable": "runs/q.json"}
+    with pytest.raises(ValueError, match="outside the experiment directory"):
+        portable_config({"init_qtable": str(Path("/elsewhere/q.json"))}, tmp_path)
