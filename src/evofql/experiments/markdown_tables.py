@@ -55,8 +55,9 @@ def claims_markdown(claims: Sequence[Claim], *, heading: str = "###") -> str:
              "RMST, the difference of the mean attempts to the first success restricted to "
              "the budget (< 0: the first cell is faster); r, the rank-biserial correlation "
              "(> 0: the first cell has more successes). Detectable: the smallest effect found "
-             f"with {POWER:.0%} power at α/m (Schoenfeld for the log-rank test, Noether for "
-             "Mann–Whitney).", ""]
+             f"with {POWER:.0%} power at α/m, and the sample the observed effect would need "
+             "(the normal approximations of Schoenfeld for the log-rank test and of Noether "
+             "for Mann–Whitney: rough guides at a few runs a cell).", ""]
     for claim in claims:
         parts += [f"{heading} {claim.preset}: {claim.claim}: **{claim.verdict}**", "",
                   f"{claim.detail}.", ""]

@@ -142,7 +142,7 @@ def _reproduction_section(experiment: Experiment) -> list[str]:
              f"evofql export DIR results/{name}", COMMAND, "```", "",
              "Perception of each preset's finished runs:", ""]
     parts += _perception(finished) or ["- no finished run"]
-    parts += ["", _provenance(experiment, finished), "### Tables", "", CELL_LEGEND,
+    parts += ["", _provenance(experiment, finished), "### Tables", "", CELL_LEGEND, "",
               "Table IV shows the solutions only: the distinct ones need the trajectories, "
               "which results/ does not keep (`evofql reproduce` counts them in DIR).", ""]
     parts += [table_markdown(table).replace("### ", "#### ", 1) for table in tables]
@@ -163,7 +163,7 @@ def _ablation_section(experiment: Experiment) -> list[str]:
             "Produced and exported by:", "", "```",
             f"evofql ablate {_ablation_flags(settings)} --out DIR",
             f"evofql export DIR results/{name}", COMMAND, "```", "",
-            _provenance(experiment, finished), *body, ""]
+            _provenance(experiment, finished).rstrip("\n"), *body, ""]
 
 
 def results_markdown(results: Path) -> str:

@@ -1,0 +1,133 @@
+"""docs/results.md is generated from results/: from a fabricated results tree here, and the
+committed pair checked whenever the repository holds results/."""
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from evofql.cli import main
+from evofql.experiments.ablation import AblationSettings, plan_ablation, save_ablation_plan
+from evofql.experiments.export import export_experiment
+from evofql.experiments.jobs import PlanSettings, plan_jobs
+from evofql.experiments.reproduction import save_plan
+from evofql.experiments.results_doc import results_markdown
+from evofql.training.run_dir import ATTEMPT_FIELDS, RunDir
+
+REPOSITORY = Path(__file__).resolve().parents[2]
+PLAN = PlanSettings(presets=("tuned",), scenarios=("curve", "s-curve"), num_seeds=6,
+                    num_attempts=10, num_transfer_attempts=10)
+ABLATION = AblationSettings(scenarios=("curve",), num_seeds=2, num_attempts=4,
+                            ingredients=("safety",))
+
+
+def _fabricate(job, outcomes):
+    """A finished run of ``job`` whose attempts end as ``outcomes`` (no simulation)."""
+    rows = [{name: 0 for name in ATTEMPT_FIELDS} | {"attempt": i, "outcome": outcome,
+                                                    "num_steps": 100, "sim_time_s": 10.0}
+            for i, outcome in enumerate(outcomes, start=1)]
+    run = RunDir(job.run_dir)
+    run.write_config(job.config, {"evofql": "test"})
+    run.write_attempts(rows)
+    run.save_qtable(np.zeros((8, 4)))
+    successes = outcomes.count("success")
+    run.finish({"num_attempts": len(outcomes), "num_successes": successes, "spl": 0.1,
+                "num_children_bred": 1})
+
+
+def _outcomes(job, budget):
+    """R1 succeeds from its first attempt, with evolution often; R0 never."""
+    seed = int(job.key[-2:])
+    if "/r0-" in job.key:
+        return ["collision"] * budget
+    first = 1 + seed % 2
+    every = 1 if "-evo" in job.key else 3
+    return ["success" if i >= first and (i - first) % every == 0 else "collision"
+            for i in range(1, budget + 1)]
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    """results/ with an exported reproduction ("tables") and ablation ("ablation")."""
+    work = tmp_path_factory.mktemp("work")
+    save_plan(PLAN, work / "tables")
+    for job in plan_jobs(PLAN, work / "tables"):
+        _fabricate(job, _outcomes(job, job.num_attempts))
+    save_ablation_plan(ABLATION, work / "ablation")
+    for job in plan_ablation(ABLATION, work / "ablation"):
+        _fabricate(job, ["collision", "success", "success", "timeout"])
+    root = work / "results"
+    export_experiment(work / "tables", root / "tables")
+    export_experiment(work / "ablation", root / "ablation")
+    return root
+
+
+def test_the_document_covers_every_experiment_with_verdicts(results):
+    document = results_markdown(results)
+    assert document.startswith("# Results\n")
+    assert "## Ablation `ablation`" in document and "## Reproduction `tables`" in document
+    assert document.index("## Ablation") < document.index("## Reproduction")  # by name
+    assert "Runs finished: **60 of 60**." in document
+    assert "#### tuned: R1 needs fewer attempts than R0 (Table III): **agrees**" in document
+    assert "#### tuned: evolution finds more solutions (Table IV): **agrees**" in document
+    assert ("#### tuned: starting from the previous scenario's model does not help "
+            "(Table V): **not shown at this sample size**") in document
+    assert "Power: with 80% power" in document
+    # the paper's value beside ours; KM: S = 1/2 after attempt 1, so the median is 1
+    assert "| R1 evo | 1 [1, 2] 6/6 | not given | 1 [1, 2] 6/6 | 12 |" in document
+    assert "| R0 non evo | > 10 [> 10, > 10] 0/6 |" in document
+    assert "evofql reproduce --table all --seeds 6 --budget 10 --transfer-budget 10" in document
+    assert "evofql ablate --seeds 2 --budget 4 --scenarios curve --ingredients safety" in (
+        document)
+    assert "| full | 2/2 |" in document
+
+
+def test_the_document_does_not_depend_on_where_results_lie(results, tmp_path):
+    moved = tmp_path / "elsewhere" / "results"
+    shutil.copytree(results, moved)
+    document = results_markdown(moved)
+    assert document == results_markdown(results)
+    assert str(tmp_path) not in document and str(results) not in document
+
+
+def test_an_unfinished_experiment_says_so(results, tmp_path):
+    partial = tmp_path / "results"
+    shutil.copytree(results, partial)
+    shutil.rmtree(partial / "tables" / "runs" / "tuned" / "curve" / "r1-evo" / "seed-00")
+    document = results_markdown(partial)
+    assert "Runs finished: **59 of 60** (INCOMPLETE" in document
+    row = next(line for line in document.splitlines() if line.startswith("| R1 evo | "))
+    assert row.startswith("| R1 evo | 2 [") and "] 5/6 |" not in row and "] 5/5 |" in row
+
+
+def test_results_command_writes_and_checks_the_document(results, tmp_path, capsys):
+    doc = tmp_path / "docs" / "results.md"
+    assert main(["results", str(results), "--markdown", str(doc)]) == 0
+    assert doc.read_text() == results_markdown(results)
+    assert main(["results", str(results), "--markdown", str(doc), "--check"]) == 0
+    doc.write_text(doc.read_text() + "edited by hand\n")
+    assert main(["results", str(results), "--markdown", str(doc), "--check"]) == 1
+    assert "differs from what" in capsys.readouterr().err
+
+
+def test_a_directory_that_is_no_experiment_is_refused(tmp_path, capsys):
+    (tmp_path / "results" / "stray").mkdir(parents=True)
+    assert main(["results", str(tmp_path / "results"), "--markdown",
+                 str(tmp_path / "r.md")]) == 2
+    assert "stray: not an experiment directory" in capsys.readouterr().err
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert "No experiment has been committed" in results_markdown(empty)
+
+
+def test_the_committed_document_is_what_the_committed_results_generate():
+    committed = REPOSITORY / "results"
+    if not committed.is_dir():
+        pytest.skip("the repository holds no results/ yet")
+    assert (REPOSITORY / "docs" / "results.md").read_text(encoding="utf-8") == (
+        results_markdown(committed)), ("docs/results.md is stale: run evofql results results "
+                                       "--markdown docs/results.md")
+    for plan in committed.rglob("*.json"):
+        json.loads(plan.read_text())  # every committed JSON file is readable
