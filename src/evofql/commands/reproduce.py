@@ -2,8 +2,9 @@
 
 Example::
 
-    evofql reproduce --table all --seeds 5 --out results/      # the full default, ~3 h
-    evofql reproduce --quick --out results-quick/               # every cell, a few minutes
+    evofql reproduce --table all --seeds 5 --out runs/tables   # the full default, ~3 h
+    evofql reproduce --quick --out runs/quick                   # every cell, a few minutes
+    evofql export runs/tables results/tables                    # its results, as data
 
 Every table is produced for both presets (``paper`` and ``tuned``, DESIGN.md) and printed
 beside the paper's values; ``DIR/tables/tables.csv`` and ``tables.md`` hold them, and
@@ -129,7 +130,8 @@ def run(args) -> int:
         console.print(rich_table(table))
     console.print(CELL_LEGEND, markup=False)
     for claim in outcome.claims:
-        console.print(f"{claim.preset}: {claim.claim}: {claim.verdict} ({claim.detail})",
+        console.print(f"{claim.preset}: {claim.claim}: {claim.verdict} ({claim.detail})"
+                      + (f"; power: {claim.power_note}" if claim.power_note else ""),
                       markup=False)
     failed = [r for r in outcome.results if r.status == "failed"]
     counts = {s: sum(r.status == s for r in outcome.results) for s in ("done", "skipped")}
