@@ -131,3 +131,13 @@ def test_the_committed_document_is_what_the_committed_results_generate():
                                        "--markdown docs/results.md")
     for plan in committed.rglob("*.json"):
         json.loads(plan.read_text())  # every committed JSON file is readable
+
+
+def test_an_exported_ablation_seeds_a_fresh_directory(results, tmp_path):
+    from evofql.experiments.ablation_table import ablation_results
+    from evofql.experiments.export import seed_from_results
+
+    seeded = seed_from_results(results / "ablation", tmp_path / "ablation")
+    assert (seeded.copied, seeded.finished, seeded.planned) == (8, 8, 8)
+    rows = ablation_results(ABLATION, plan_ablation(ABLATION, tmp_path / "ablation"))
+    assert [row.num_finished for row in rows["curve"]] == [2, 2, 2, 2]
