@@ -59,6 +59,21 @@ def test_sonar_reads_a_wall_ahead_within_a_millimetre():
     backend.close()
 
 
+def test_sonars_read_the_pose_a_drive_ends_at():
+    # The sonars are skipped during the physics substeps and computed once at the end:
+    # after driving towards the wall they must read the new distance, not a stale one.
+    backend = make([{"from": [1.0, -2], "to": [1.0, 2]}])
+    backend.drive(WheelCommand(2.0, 2.0, 1.0))
+    pose = backend.pose()
+    assert pose.x > 0.15
+    heading = pose.yaw + math.radians(10)
+    sonar_x = pose.x + 0.166 * math.cos(pose.yaw) - 0.027 * math.sin(pose.yaw)
+    assert backend.sonar_ranges()[3] == pytest.approx((0.95 - sonar_x) / math.cos(heading),
+                                                      abs=1e-3)
+    assert backend.model.opt.disableflags == 0  # the sensors are on again for others
+    backend.close()
+
+
 def test_nothing_within_range_reads_999(open_floor):
     open_floor.reset()
     assert np.all(open_floor.sonar_ranges() == robot.NO_DETECTION)

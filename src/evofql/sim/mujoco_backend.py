@@ -23,6 +23,8 @@ from evofql.sim.mjcf import build_mjcf
 choose_gl()
 import mujoco  # noqa: E402  (MUJOCO_GL must be set before the import)
 
+_NO_SENSORS = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+
 
 class MujocoBackend:
     """A P3-DX in ``scenario``, simulated by MuJoCo; see :class:`~evofql.sim.backend.Backend`.
@@ -81,7 +83,16 @@ class MujocoBackend:
     def drive(self, command: WheelCommand) -> None:
         substeps = physics_steps(command.duration_s, self.model.opt.timestep)
         self.data.ctrl[:] = (command.left_rad_s, command.right_rad_s)
-        mujoco.mj_step(self.model, self.data, nstep=substeps)
+        # Nothing reads the sensors between substeps, and they do not act on the dynamics:
+        # skip the 16 sonar ray casts of every substep (a quarter of the physics time) and
+        # compute them once in the mj_forward below. The state is bit-identical either way.
+        options = self.model.opt
+        enabled = options.disableflags
+        options.disableflags = enabled | _NO_SENSORS
+        try:
+            mujoco.mj_step(self.model, self.data, nstep=substeps)
+        finally:
+            options.disableflags = enabled
         # mj_step leaves positions and sensors one substep behind the state; bring them up.
         mujoco.mj_forward(self.model, self.data)
 
