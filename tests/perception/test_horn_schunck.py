@@ -5,6 +5,7 @@ import pytest
 
 from evofql.bench.flow import endpoint_error, synthetic_pair, texture
 from evofql.perception import horn_schunck, to_gray
+from evofql.perception.horn_schunck import downsample, gray_downsampled
 
 INNER = slice(24, -24)
 
@@ -135,3 +136,31 @@ def test_rejects_bad_input():
         horn_schunck(frame, np.zeros((16, 8)))
     with pytest.raises(ValueError, match="NaN"):
         horn_schunck(frame, np.full((16, 16), np.nan))
+
+
+@pytest.mark.parametrize("factor", [1, 2, 3, 4])
+def test_block_mean_is_the_mean_of_each_block(factor):
+    rng = np.random.default_rng(factor)
+    image = rng.uniform(0, 255, (37, 50)).astype(np.float32)
+    h, w = 37 // factor, 50 // factor
+    blocks = image[: h * factor, : w * factor].reshape(h, factor, w, factor)
+    expected = blocks.astype(np.float64).mean(axis=(1, 3))
+    np.testing.assert_allclose(downsample(image, factor), expected, rtol=1e-6)
+
+
+@pytest.mark.parametrize("factor", [1, 2, 3, 4])
+def test_gray_downsampled_is_the_two_steps_bit_for_bit(factor):
+    rng = np.random.default_rng(factor)
+    frame = rng.integers(0, 256, (38, 51, 3), dtype=np.uint8)
+    fused = gray_downsampled(frame, factor)
+    assert fused.dtype == np.float32
+    np.testing.assert_array_equal(fused, downsample(to_gray(frame), factor))
+    gray = frame[..., 0]
+    np.testing.assert_array_equal(gray_downsampled(gray, factor), downsample(to_gray(gray), factor))
+
+
+def test_gray_downsampled_rejects_bad_frames():
+    with pytest.raises(ValueError, match="shape"):
+        gray_downsampled(np.zeros((8, 8, 4), np.uint8), 2)
+    with pytest.raises(ValueError, match="factor"):
+        gray_downsampled(np.zeros((8, 8, 3), np.uint8), 0)

@@ -77,6 +77,59 @@ def _rgb_to_gray(frame):
     return out
 
 
+def gray_downsampled(frame: np.ndarray, factor: int) -> np.ndarray:
+    """``downsample(to_gray(frame), factor)`` in one pass over the frame, bit for bit.
+
+    The gray value of every pixel is rounded to float32 and summed into its block in the
+    same order as the two steps do, without the full-resolution gray image in between.
+
+    Parameters
+    ----------
+    frame : ndarray, shape (H, W) or (H, W, 3)
+        As for :func:`to_gray`.
+    factor : int ≥ 1
+
+    Returns
+    -------
+    ndarray, float32, shape (H // factor, W // factor)
+    """
+    frame = np.asarray(frame)
+    if frame.ndim != 3 or factor == 1:
+        return downsample(to_gray(frame), factor)
+    if frame.shape[2] != 3:
+        raise ValueError(f"expected a frame of shape (H, W) or (H, W, 3), got {frame.shape}")
+    if factor < 1:
+        raise ValueError(f"downsample factor must be >= 1, got {factor}")
+    return _rgb_block_mean(np.ascontiguousarray(frame), factor)
+
+
+@njit(cache=True)
+def _rgb_block_mean(frame, factor):
+    h, w = frame.shape[0] // factor, frame.shape[1] // factor
+    out = np.empty((h, w), dtype=np.float32)
+    scale = np.float32(1.0 / (factor * factor))
+    gray = np.empty((factor, w * factor), dtype=np.float32)  # one band of gray rows
+    for i in range(h):
+        for a in range(factor):
+            row = frame[i * factor + a]
+            for b in range(w * factor):
+                gray[a, b] = (np.float32(0.299) * row[b, 0] + np.float32(0.587) * row[b, 1]
+                              + np.float32(0.114) * row[b, 2])
+        if factor == 2:  # the pipeline's factor, unrolled: the same sums, twice as fast
+            for j in range(w):
+                total = np.float32(0.0) + gray[0, 2 * j]
+                out[i, j] = (total + gray[0, 2 * j + 1] + gray[1, 2 * j] + gray[1, 2 * j + 1]
+                             ) * scale
+            continue
+        for j in range(w):
+            total = np.float32(0.0)
+            for a in range(factor):
+                for b in range(j * factor, (j + 1) * factor):
+                    total += gray[a, b]
+            out[i, j] = total * scale
+    return out
+
+
 def downsample(image: np.ndarray, factor: int) -> np.ndarray:
     """Block mean of ``factor`` × ``factor`` pixels (the remainder rows/columns are dropped).
 
@@ -100,6 +153,12 @@ def _block_mean(image, factor):
     out = np.empty((h, w), dtype=np.float32)
     scale = np.float32(1.0 / (factor * factor))
     for i in range(h):
+        if factor == 2:  # the pyramid's factor, unrolled: the same sums in the same order
+            top, bottom = image[2 * i], image[2 * i + 1]
+            for j in range(w):
+                total = np.float32(0.0) + top[2 * j]
+                out[i, j] = (total + top[2 * j + 1] + bottom[2 * j] + bottom[2 * j + 1]) * scale
+            continue
         for j in range(w):
             total = np.float32(0.0)
             for a in range(i * factor, (i + 1) * factor):
@@ -202,8 +261,15 @@ def _shrink_flow(flow: np.ndarray, shape: tuple[int, int], halvings: int) -> np.
     """The full-resolution flow at the coarsest level: block means, vectors / 2**halvings."""
     if halvings == 0:
         return flow
-    factor = 2**halvings
-    return np.stack([downsample(c, factor)[: shape[0], : shape[1]] / factor for c in flow])
+    return _shrunk(flow, shape[0], shape[1], 2**halvings)
+
+
+@njit(cache=True)
+def _shrunk(flow, h, w, factor):
+    out = np.empty((2, h, w), dtype=np.float32)
+    for c in range(2):
+        out[c] = _block_mean(flow[c], factor)[:h, :w] / np.float32(factor)
+    return out
 
 
 @njit(cache=True)
@@ -218,9 +284,10 @@ def _grow_flow(flow, shape):
     return out
 
 
-def _solve_level(prev, curr, flow, alpha, num_iter, tol, zero) -> np.ndarray:
+@njit(cache=True)
+def _solve_level(prev, curr, flow, alpha, num_iter, tol, zero):
     """Jacobi iterations on one level, linearised about (and started from) ``flow``."""
-    moving = bool(np.any(flow))
+    moving = np.any(flow)
     warped = _warp(curr, flow[0], flow[1]) if moving else curr
     ex, ey, et = _derivatives(prev, warped, zero)
     if moving:

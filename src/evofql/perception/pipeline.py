@@ -86,7 +86,7 @@ import numpy as np
 from evofql import robot
 from evofql.perception.egomotion import RotationalFlow, commanded_yaw_change
 from evofql.perception.fuzzy import THIN_FULL, THIN_ZERO, MembershipShape, TNorm, firing_strengths
-from evofql.perception.horn_schunck import downsample, horn_schunck, to_gray
+from evofql.perception.horn_schunck import downsample, gray_downsampled, horn_schunck
 from evofql.perception.regions import region_densities
 from evofql.robot import DriveSettings
 
@@ -304,7 +304,7 @@ class FlowPerception:
             known yaw change, "ego" is "pyramid" and translational densities are total ones.
         """
         s = self.settings
-        curr = downsample(to_gray(frame), s.flow_grid_factor)
+        curr = gray_downsampled(frame, s.flow_grid_factor)
         rotation = None
         if self._prev is None:
             flow = np.zeros((2, *curr.shape), dtype=np.float32)
