@@ -34,6 +34,18 @@ def test_rotational_flow_on_a_coarse_grid_is_that_of_the_full_frame():
     assert not np.any(RotationalFlow((128, 128), fov_deg=60.0, factor=2)(0.0))
 
 
+def test_kept_rotational_flows_are_those_computed_afresh_and_read_only():
+    kept = RotationalFlow((16, 24), fov_deg=60.0, factor=2)
+    yaws = [0.01 * k for k in range(-10, 11)] * 2  # more yaw changes than are kept, twice
+    for yaw in yaws:
+        flow = kept(yaw)
+        np.testing.assert_array_equal(flow, RotationalFlow((16, 24), fov_deg=60.0,
+                                                           factor=2)(yaw))
+        assert not flow.flags.writeable
+    assert kept(0.03) is kept(0.03)
+    assert not kept(0.0).any()
+
+
 def test_classic_is_the_existing_single_scale_horn_schunck():
     prev, curr, _ = synthetic_pair("shift", 1.0, size=256)
     perception = FlowPerception(PerceptionSettings(flow_method="classic"))

@@ -28,6 +28,9 @@ from evofql import robot
 from evofql.perception.groundtruth import focal_length_px, normalized_coordinates
 from evofql.robot import DriveSettings
 
+RECENT_YAW_CHANGES = 8
+"""How many yaw changes' flows :class:`RotationalFlow` keeps (more than the four actions')."""
+
 
 def commanded_yaw_change(action: int, drive: DriveSettings) -> float:
     """The yaw change (rad, counter-clockwise) that ``action`` commands over one period.
@@ -70,9 +73,14 @@ class RotationalFlow:
         self._f = focal_length_px(fov_deg, self.shape[0] * factor)
         self._x, self._y = x, y
         self._azimuth = np.arctan(x)
+        self._recent: dict[float, np.ndarray] = {}
 
     def __call__(self, yaw_change_rad: float) -> np.ndarray:
         """The rotational flow of a yaw change.
+
+        The flows of the last few yaw changes are kept: the commanded turns of the four
+        actions are four values, so from the second step on "ego" perception looks its start
+        up instead of computing it (0.04 ms of the 128² grid's trigonometry per step).
 
         Parameters
         ----------
@@ -81,9 +89,19 @@ class RotationalFlow:
 
         Returns
         -------
-        ndarray, float32, shape (2, rows, columns)
+        ndarray, float32, shape (2, rows, columns), read-only
             (u, v) in full-frame px per frame; exactly zero for a zero yaw change.
         """
+        yaw = float(yaw_change_rad)
+        flow = self._recent.get(yaw)
+        if flow is None:
+            if len(self._recent) >= RECENT_YAW_CHANGES:
+                self._recent.clear()
+            flow = self._recent[yaw] = self._compute(yaw)
+            flow.flags.writeable = False
+        return flow
+
+    def _compute(self, yaw_change_rad: float) -> np.ndarray:
         flow = np.zeros((2, *self.shape), dtype=np.float32)
         if yaw_change_rad == 0:
             return flow
