@@ -1,6 +1,7 @@
 """The MuJoCo backend against geometry worked out by hand."""
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -9,6 +10,7 @@ from evofql import robot
 from evofql.robot import DriveSettings, WheelCommand
 from evofql.scenario import load_scenario, parse_scenario
 from evofql.sim.backend import apply_action, physics_steps
+from evofql.sim.gl import choose_gl
 from evofql.sim.mujoco_backend import MujocoBackend
 
 
@@ -175,3 +177,13 @@ def test_a_scenario_name_is_data_not_xml():
     walls = [{"from": [10, -1], "to": [10, 1]}]
     odd = make(walls, name='x" extra="1')  # unescaped: an attribute MuJoCo refuses
     assert odd.model.nbody == make(walls).model.nbody
+
+
+def test_software_rendering_stays_in_the_calling_thread_unless_told(monkeypatch):
+    monkeypatch.setenv("MUJOCO_GL", "egl")
+    monkeypatch.delenv("LP_NUM_THREADS", raising=False)
+    choose_gl()
+    assert os.environ["LP_NUM_THREADS"] == "0"
+    monkeypatch.setenv("LP_NUM_THREADS", "3")
+    choose_gl()
+    assert os.environ["LP_NUM_THREADS"] == "3"

@@ -2,8 +2,11 @@
 
 MuJoCo reads ``MUJOCO_GL`` when it is first imported, so :func:`choose_gl` must run before
 ``import mujoco``. A user's own ``MUJOCO_GL`` is always respected. Mesa's software renderer
-(llvmpipe) is held to one thread (``LP_NUM_THREADS=1``) unless the user says otherwise, so
-that parallel training runs do not fight over the cores.
+(llvmpipe) rasterises in the calling thread (``LP_NUM_THREADS=0``) unless the user says
+otherwise, so that parallel training runs do not fight over the cores and a frame costs no
+hand-over to a rasteriser thread: with one such thread (``LP_NUM_THREADS=1``) a 256² frame
+took 2.2–5.2 ms of wall time for 1.3 ms of CPU on the shared 2-core machine under load, in
+the calling thread 1.2–1.4 ms for the same CPU time and the same pixels.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ INSTALL_HINT = (
 def choose_gl() -> str:
     """Set ``MUJOCO_GL`` to ``egl`` if libEGL is present, else ``osmesa`` if libOSMesa is;
     return the choice."""
-    os.environ.setdefault("LP_NUM_THREADS", "1")
+    os.environ.setdefault("LP_NUM_THREADS", "0")
     if "MUJOCO_GL" not in os.environ:
         have_egl = ctypes.util.find_library("EGL") is not None
         have_osmesa = ctypes.util.find_library("OSMesa") is not None
