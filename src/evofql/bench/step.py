@@ -8,10 +8,25 @@ controller (act, then the TD update). The parts are timed by thin wrappers aroun
 and the agent's perception; "total" is the wall time from one step to the next, the loop's
 own overhead included.
 
-Beside them, a bare 256² render of the same scene is timed in the same run, and the total is
-printed as a ratio of it: the cost of everything that is not drawing the frame, in units
-that do not depend on how fast the machine is (issue target: ≤ 1.6×). DESIGN.md's absolute
-target: ≤ 5 ms median on one core, i.e. ≥ 20× faster than real time at the 0.1 s period.
+Beside them, a bare 256² render is timed in the same run, of the same scenes: after the
+rollout the robot is put back into the states the steps reached, one after the other, and
+only the camera render is timed (what a frame costs depends on what the camera sees: 0.97
+to 1.48 ms CPU time for single poses of the curve). The total is printed as a ratio of it:
+the cost of everything that is not drawing the frame, in units that do not depend on how
+fast the machine is (issue target: ≤ 1.6×). DESIGN.md's absolute target: ≤ 5 ms median on
+one core, i.e. ≥ 20× faster than real time at the 0.1 s period.
+
+Every part is timed twice: wall time (what a run waits for) and CPU time of the process
+(``time.process_time``; what it costs, whoever else runs on the machine). On a loaded
+machine the wall times of each part grow by the time slices other processes take, and the
+medians of the parts no longer add up to that of the total; the CPU times stay close to
+those of an idle machine, so the CPU ratio is the one to compare between runs there.
+
+Measured on the shared 2-core machine under a load of 13–15, medians of three runs each,
+interleaved in one session (CPU ms per step):
+
+    code                               | env step | perception | fql + loop | total | render | ×
+    before (LP_NUM_THREADS=1)          |          |            |            |       |        |
 """
 
 from __future__ import annotations
@@ -27,6 +42,7 @@ from evofql.bench.timing import print_parts
 from evofql.env import NavigationEnv
 from evofql.rewards import R1Reward, R1Settings
 from evofql.rollout import Callback, Step, rollout
+from evofql.sim.mujoco_backend import MujocoBackend, mujoco
 
 
 def register(subparsers) -> None:
@@ -37,71 +53,87 @@ def register(subparsers) -> None:
     parser.set_defaults(run=run)
 
 
+CLOCKS = ("wall", "cpu")
+"""The two clocks of every part: ``time.perf_counter`` and ``time.process_time``."""
+
+
+def _now() -> np.ndarray:
+    return np.array((time.perf_counter(), time.process_time()))
+
+
 class _TimedEnv(gym.Wrapper):
-    """Records the seconds of every ``step``."""
+    """Records the (wall, CPU) seconds of every ``step``."""
 
     def __init__(self, env: gym.Env):
         super().__init__(env)
-        self.seconds: list[float] = []
+        self.seconds: list[np.ndarray] = []
 
     def step(self, action):
-        t0 = time.perf_counter()
+        t0 = _now()
         outcome = self.env.step(action)
-        self.seconds.append(time.perf_counter() - t0)
+        self.seconds.append(_now() - t0)
         return outcome
 
 
 class _TimedCall:
-    """Wraps a callable (the agent's perception) and records the seconds of every call."""
+    """Wraps a callable (the agent's perception) and records the (wall, CPU) seconds of
+    every call."""
 
     def __init__(self, function):
         self.function = function
-        self.seconds: list[float] = []
+        self.seconds: list[np.ndarray] = []
 
     def __getattr__(self, name):
         return getattr(self.function, name)
 
     def __call__(self, *args, **kwargs):
-        t0 = time.perf_counter()
+        t0 = _now()
         outcome = self.function(*args, **kwargs)
-        self.seconds.append(time.perf_counter() - t0)
+        self.seconds.append(_now() - t0)
         return outcome
 
 
 class _StepClock(Callback):
-    """Per step: the wall time since the last step, and the env step's and the perception's
-    share of it; stops the rollout after ``steps`` steps."""
+    """Per step: the (wall, CPU) time since the last step, and the env step's and the
+    perception's share of it; stops the rollout after ``steps`` steps."""
 
     def __init__(self, steps: int, env: _TimedEnv, perception: _TimedCall):
         self.steps, self.env, self.perception = steps, env, perception
-        self.parts: dict[str, list[float]] = {"env step": [], "perception": [], "total": []}
-        self._last = 0.0
+        self.parts: dict[str, list[np.ndarray]] = {"env step": [], "perception": [],
+                                                   "total": []}
+        self.states: list[np.ndarray] = []
+        """The MuJoCo positions (qpos) each step reached, for the bare renders."""
+        self._last = _now()
 
     def on_attempt_start(self, attempt, observation, info) -> None:
-        self._last = time.perf_counter()
+        self._last = _now()
 
     def on_step(self, step: Step) -> bool:
-        now = time.perf_counter()
+        now = _now()
         self.parts["total"].append(now - self._last)
         self.parts["env step"].append(self.env.seconds[-1])
         self.parts["perception"].append(self.perception.seconds[-1])
-        self._last = now
+        self.states.append(self.env.unwrapped.backend.data.qpos.copy())
+        self._last = _now()  # the copy is not the loop's
         return len(self.parts["total"]) < self.steps
 
 
-def bare_render_seconds(env: NavigationEnv, repeats: int) -> np.ndarray:
-    """Seconds of ``repeats`` camera renders of the env's current scene and nothing else."""
-    seconds = np.empty(repeats)
-    for k in range(repeats):
-        t0 = time.perf_counter()
-        env.backend.camera_frame()
-        seconds[k] = time.perf_counter() - t0
+def bare_render_seconds(backend: MujocoBackend, states: list[np.ndarray]) -> np.ndarray:
+    """(wall, CPU) seconds, shape (len(states), 2), of a camera render of each of ``states``
+    (MuJoCo qpos), back to back, with nothing else timed."""
+    seconds = np.empty((len(states), 2))
+    for k, qpos in enumerate(states):
+        backend.data.qpos[:] = qpos
+        mujoco.mj_forward(backend.model, backend.data)
+        t0 = _now()
+        backend.camera_frame()
+        seconds[k] = _now() - t0
     return seconds
 
 
-def measure(scenario: str, steps: int, seed: int) -> dict[str, np.ndarray]:
+def measure(scenario: str, steps: int, seed: int) -> dict[str, dict[str, np.ndarray]]:
     """Seconds per step of each part over ``steps`` learning steps (attempts restart), and
-    of a bare render."""
+    of a bare render, by clock: ``{"wall": {part: seconds}, "cpu": {part: seconds}}``."""
     inner = NavigationEnv(scenario, reward=R1Reward(R1Settings.tuned()))
     env = _TimedEnv(inner)
     agent = FQLAgent(rng=np.random.default_rng(seed))
@@ -109,12 +141,13 @@ def measure(scenario: str, steps: int, seed: int) -> dict[str, np.ndarray]:
     agent.perception.flow = _TimedCall(agent.perception.flow)
     clock = _StepClock(steps, env, agent.perception.flow)
     rollout(env, agent, num_attempts=10**6, seed=seed, callbacks=[clock])
-    render = bare_render_seconds(inner, steps)
+    render = bare_render_seconds(inner.backend, clock.states)
     env.close()
     parts = {name: np.asarray(seconds) for name, seconds in clock.parts.items()}
     parts["fql + loop"] = parts["total"] - parts["env step"] - parts["perception"]
-    return {name: parts[name] for name in ("env step", "perception", "fql + loop", "total")
-            } | {"bare render": render}
+    parts["bare render"] = render
+    order = ("env step", "perception", "fql + loop", "total", "bare render")
+    return {name: {part: parts[part][:, k] for part in order} for k, name in enumerate(CLOCKS)}
 
 
 def run(args) -> int:
@@ -122,15 +155,17 @@ def run(args) -> int:
 
     if args.steps < 200:
         raise ValueError(f"--steps must be at least 200, got {args.steps}")
-    parts = measure(args.scenario, args.steps, args.seed)
+    by_clock = measure(args.scenario, args.steps, args.seed)
     period = robot.DriveSettings().control_period_s
     console = Console()
-    print_parts(f"training control step (evofql.rollout), {args.scenario}, {args.steps} steps",
-                parts, console)
-    total = float(np.median(parts["total"]))
-    render = float(np.median(parts["bare render"]))
-    verdict = "meets" if total <= 5e-3 else "misses"
-    console.print(f"median {total * 1e3:.2f} ms: {verdict} the 5 ms target; "
-                  f"{period / total:.0f}x faster than real time at the {period} s period; "
-                  f"{total / render:.2f}x one bare 256² render ({render * 1e3:.2f} ms)")
+    for name, parts in by_clock.items():
+        print_parts(f"training control step (evofql.rollout), {args.scenario}, {args.steps} "
+                    f"steps, {name} time", parts, console)
+    for name, parts in by_clock.items():
+        total = float(np.median(parts["total"]))
+        render = float(np.median(parts["bare render"]))
+        verdict = "meets" if total <= 5e-3 else "misses"
+        console.print(f"{name}: median {total * 1e3:.2f} ms: {verdict} the 5 ms target; "
+                      f"{period / total:.0f}x faster than real time at the {period} s period; "
+                      f"{total / render:.2f}x one bare 256² render ({render * 1e3:.2f} ms)")
     return 0
