@@ -40,6 +40,7 @@ from evofql import robot
 from evofql.agents import FQLAgent
 from evofql.bench.timing import print_parts
 from evofql.env import NavigationEnv
+from evofql.perception.pipeline import PerceptionSettings
 from evofql.rewards import R1Reward, R1Settings
 from evofql.rollout import Callback, Step, rollout
 from evofql.sim.mujoco_backend import MujocoBackend, mujoco
@@ -50,6 +51,8 @@ def register(subparsers) -> None:
     parser.add_argument("--scenario", default="curve", help="scenario name or file")
     parser.add_argument("--steps", type=int, default=400, help="control steps (>= 200)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--downsample", type=int, default=PerceptionSettings().downsample,
+                        help="the perception's flow grid factor (default: the pipeline's)")
     parser.set_defaults(run=run)
 
 
@@ -131,12 +134,14 @@ def bare_render_seconds(backend: MujocoBackend, states: list[np.ndarray]) -> np.
     return seconds
 
 
-def measure(scenario: str, steps: int, seed: int) -> dict[str, dict[str, np.ndarray]]:
+def measure(scenario: str, steps: int, seed: int,
+            perception: PerceptionSettings | None = None) -> dict[str, dict[str, np.ndarray]]:
     """Seconds per step of each part over ``steps`` learning steps (attempts restart), and
-    of a bare render, by clock: ``{"wall": {part: seconds}, "cpu": {part: seconds}}``."""
+    of a bare render, by clock: ``{"wall": {part: seconds}, "cpu": {part: seconds}}``;
+    the agent perceives with ``perception`` (default: the pipeline's defaults)."""
     inner = NavigationEnv(scenario, reward=R1Reward(R1Settings.tuned()))
     env = _TimedEnv(inner)
-    agent = FQLAgent(rng=np.random.default_rng(seed))
+    agent = FQLAgent(perception=perception, rng=np.random.default_rng(seed))
     agent.reset(*inner.reset(seed=seed))  # compiles the flow kernels before timing
     agent.perception.flow = _TimedCall(agent.perception.flow)
     clock = _StepClock(steps, env, agent.perception.flow)
@@ -155,12 +160,13 @@ def run(args) -> int:
 
     if args.steps < 200:
         raise ValueError(f"--steps must be at least 200, got {args.steps}")
-    by_clock = measure(args.scenario, args.steps, args.seed)
+    perception = PerceptionSettings(downsample=args.downsample)
+    by_clock = measure(args.scenario, args.steps, args.seed, perception)
     period = robot.DriveSettings().control_period_s
     console = Console()
     for name, parts in by_clock.items():
         print_parts(f"training control step (evofql.rollout), {args.scenario}, {args.steps} "
-                    f"steps, {name} time", parts, console)
+                    f"steps, flow grid 1/{args.downsample}, {name} time", parts, console)
     for name, parts in by_clock.items():
         total = float(np.median(parts["total"]))
         render = float(np.median(parts["bare render"]))

@@ -336,9 +336,13 @@ def _pad_before(image, zero):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _jacobi(ex, ey, et, alpha2, flow, num_iter, tol, zero):
-    """Jacobi relaxation of HS from ``flow`` (2, H, W); the buffers carry a ghost border."""
+    """Jacobi relaxation of HS from ``flow`` (2, H, W); the buffers carry a ghost border.
+
+    The denominators α² + E_x² + E_y² are > 0 (α > 0), so numpy's error model (no check for
+    a zero divisor) gives the same quotients and lets their loop vectorise.
+    """
     h, w = ex.shape
     inv = np.empty((h, w), dtype=np.float32)
     u = np.zeros((h + 2, w + 2), dtype=np.float32)
