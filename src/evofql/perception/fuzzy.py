@@ -15,6 +15,7 @@ strength α_i of a rule is the t-norm (product by default, or min) of its member
 
 from __future__ import annotations
 
+import functools
 from typing import Literal
 
 import numpy as np
@@ -90,6 +91,14 @@ def rule_digits(num_regions: int) -> np.ndarray:
     return (rules >> np.arange(num_regions - 1, -1, -1)) & 1
 
 
+@functools.lru_cache(maxsize=8)
+def _dense_digits(num_regions: int) -> np.ndarray:
+    """``rule_digits(num_regions) == 1``, computed once per n: read-only."""
+    dense = rule_digits(num_regions) == 1
+    dense.flags.writeable = False
+    return dense
+
+
 def rule_labels(num_regions: int) -> list[str]:
     """Names of the rules in Table I order, e.g. ``["TTT", "TTD", …, "DDD"]``."""
     return ["".join("TD"[d] for d in row) for row in rule_digits(num_regions)]
@@ -114,9 +123,9 @@ def firing_strengths(
     ndarray, float64, shape (2**n,)
         Non-negative, summing to 1.
     """
-    table = memberships(densities, **membership)
-    num_regions = table.shape[0]
-    picked = table[np.arange(num_regions), rule_digits(num_regions)]
+    thin = thin_membership(np.asarray(densities, dtype=np.float64).reshape(-1), **membership)
+    # Rule i takes μ_D of the regions its digits mark D and μ_T of the others (memberships).
+    picked = np.where(_dense_digits(thin.shape[0]), 1.0 - thin, thin)
     if t_norm == "product":
         alpha = picked.prod(axis=1)
     elif t_norm == "min":

@@ -8,6 +8,8 @@ region has density 1. No motion at all (every mean 0) gives all-zero densities, 
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numba import njit
 
@@ -29,7 +31,15 @@ def strip_bounds(width: int, num_regions: int) -> np.ndarray:
     """
     if not 1 <= num_regions <= width:
         raise ValueError(f"need 1 <= num_regions <= width ({width}), got {num_regions}")
-    return np.linspace(0, width, num_regions + 1).round().astype(int)
+    return _strip_bounds(int(width), int(num_regions))
+
+
+@functools.lru_cache(maxsize=16)
+def _strip_bounds(width: int, num_regions: int) -> np.ndarray:
+    """:func:`strip_bounds`, computed once per (width, n): read-only."""
+    bounds = np.linspace(0, width, num_regions + 1).round().astype(int)
+    bounds.flags.writeable = False
+    return bounds
 
 
 def region_means(flow: np.ndarray, num_regions: int = 3) -> np.ndarray:
@@ -54,14 +64,23 @@ def region_means(flow: np.ndarray, num_regions: int = 3) -> np.ndarray:
 
 @njit(cache=True)
 def _strip_means(flow, bounds):
+    # Row by row through memory, one running total per strip: each total adds its pixels in
+    # the same order as strip by strip would (rows, then columns), so the same sums.
     num_regions = bounds.shape[0] - 1
-    means = np.zeros(num_regions)
-    for k in range(num_regions):
-        total = 0.0
-        for i in range(flow.shape[1]):
+    totals = np.zeros(num_regions)
+    magnitude = np.empty(flow.shape[2])
+    for i in range(flow.shape[1]):
+        u, v = flow[0, i], flow[1, i]
+        for j in range(flow.shape[2]):
+            magnitude[j] = np.sqrt(np.float64(u[j]) ** 2 + np.float64(v[j]) ** 2)
+        for k in range(num_regions):
+            total = totals[k]
             for j in range(bounds[k], bounds[k + 1]):
-                total += np.sqrt(np.float64(flow[0, i, j]) ** 2 + np.float64(flow[1, i, j]) ** 2)
-        means[k] = total / (flow.shape[1] * (bounds[k + 1] - bounds[k]))
+                total += magnitude[j]
+            totals[k] = total
+    means = np.empty(num_regions)
+    for k in range(num_regions):
+        means[k] = totals[k] / (flow.shape[1] * (bounds[k + 1] - bounds[k]))
     return means
 
 
