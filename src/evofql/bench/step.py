@@ -22,11 +22,27 @@ machine the wall times of each part grow by the time slices other processes take
 medians of the parts no longer add up to that of the total; the CPU times stay close to
 those of an idle machine, so the CPU ratio is the one to compare between runs there.
 
-Measured on the shared 2-core machine under a load of 13–15, medians of three runs each,
-interleaved in one session (CPU ms per step):
+Measured on the shared 2-core machine under a load of 7–11 (issue 12), CPU ms per step,
+medians of three runs of each code interleaved in one session, two sessions (the bench
+itself the same for all; "before" is the code of the branch point with its
+``LP_NUM_THREADS=1``):
 
-    code                               | env step | perception | fql + loop | total | render | ×
-    before (LP_NUM_THREADS=1)          |          |            |            |       |        |
+    code                          | env step  | perception | total     | bare render | ×
+    before                        | 1.87 2.15 | 1.05 1.27  | 3.08 3.61 | 1.15 1.64   | 2.68 2.20
+    before, LP_NUM_THREADS=0      | 1.79 2.17 | 1.04 1.38  | 3.01 3.73 | 1.13 1.21   | 2.67 2.73
+    now                           | 1.76 1.88 | 0.78 0.81  | 2.70 2.88 | 1.20 1.36   | 2.26 2.29
+    now, --downsample 4           | 1.86 2.06 | 0.43 0.47  | 2.44 2.70 | 1.40 1.50   | 1.75 1.80
+
+(With one rasteriser thread the bare render's CPU time includes the hand-over, which flatters
+the "before" ratio of the noisier second session.) The env step alone is 1.4–1.55× a bare
+render: physics 0.22 ms, sonars, contacts and reward 0.1 ms, and the render in the loop
+costs 0.12–0.16 ms more than back to back, because the perception between two frames evicts
+the renderer's data from the caches (0.00–0.05 ms more without it). With the FQL update and
+the loop (0.13 ms) that leaves about 0.1 of a render, 0.12 ms, for the perception under
+1.6×: a quarter of what even the 1/4 flow grid costs. The physics step is not a way out: at
+0.01 s instead of 0.005 s it costs 0.15 ms instead of 0.28, but a fixed sequence of 200
+actions on the curve then drifts 5 mm and 0.7° from the current trajectory within 10 steps
+and 32 mm and 7° within 50.
 """
 
 from __future__ import annotations
