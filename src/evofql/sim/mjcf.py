@@ -18,7 +18,10 @@ from evofql import robot
 from evofql.scenario import Scenario
 
 PHYSICS_TIMESTEP_S = 0.005
-"""MuJoCo integration step; one 0.1 s control period is 20 of them."""
+"""MuJoCo integration step; one 0.1 s control period is 20 of them. Twice as long would
+halve the physics of a period (0.28 → 0.15 ms CPU, issue 12) but not keep the motion: a
+fixed sequence of actions on the curve drifts 5 mm and 0.7° from this step's trajectory
+within 10 periods, 32 mm and 7° within 50."""
 WHEEL_WIDTH_M = 0.04
 WHEEL_MASS_KG = 0.5
 CASTER_RADIUS_M = 0.04
