@@ -1,6 +1,7 @@
 """The MuJoCo backend against geometry worked out by hand."""
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -9,6 +10,7 @@ from evofql import robot
 from evofql.robot import DriveSettings, WheelCommand
 from evofql.scenario import load_scenario, parse_scenario
 from evofql.sim.backend import apply_action, physics_steps
+from evofql.sim.gl import choose_gl
 from evofql.sim.mujoco_backend import MujocoBackend
 
 
@@ -56,6 +58,21 @@ def test_sonar_reads_a_wall_ahead_within_a_millimetre():
     assert ranges[4] == pytest.approx(expected, abs=1e-3)
     # Sonar 2 at (0.148, 0.078), 30° left: (0.95 - 0.148) / cos 30°.
     assert ranges[2] == pytest.approx((0.95 - 0.148) / math.cos(math.radians(30)), abs=1e-3)
+    backend.close()
+
+
+def test_sonars_read_the_pose_a_drive_ends_at():
+    # The sonars are skipped during the physics substeps and computed once at the end:
+    # after driving towards the wall they must read the new distance, not a stale one.
+    backend = make([{"from": [1.0, -2], "to": [1.0, 2]}])
+    backend.drive(WheelCommand(2.0, 2.0, 1.0))
+    pose = backend.pose()
+    assert pose.x > 0.15
+    heading = pose.yaw + math.radians(10)
+    sonar_x = pose.x + 0.166 * math.cos(pose.yaw) - 0.027 * math.sin(pose.yaw)
+    assert backend.sonar_ranges()[3] == pytest.approx((0.95 - sonar_x) / math.cos(heading),
+                                                      abs=1e-3)
+    assert backend.model.opt.disableflags == 0  # the sensors are on again for others
     backend.close()
 
 
@@ -160,3 +177,13 @@ def test_a_scenario_name_is_data_not_xml():
     walls = [{"from": [10, -1], "to": [10, 1]}]
     odd = make(walls, name='x" extra="1')  # unescaped: an attribute MuJoCo refuses
     assert odd.model.nbody == make(walls).model.nbody
+
+
+def test_software_rendering_stays_in_the_calling_thread_unless_told(monkeypatch):
+    monkeypatch.setenv("MUJOCO_GL", "egl")
+    monkeypatch.delenv("LP_NUM_THREADS", raising=False)
+    choose_gl()
+    assert os.environ["LP_NUM_THREADS"] == "0"
+    monkeypatch.setenv("LP_NUM_THREADS", "3")
+    choose_gl()
+    assert os.environ["LP_NUM_THREADS"] == "3"
