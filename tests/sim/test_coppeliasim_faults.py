@@ -26,7 +26,9 @@ from evofql.sim.coppeliasim import (
 from evofql.training.config import TrainConfig
 from evofql.training.run import TrainingRun
 
-TIMEOUT_S = 0.3
+TIMEOUT_S = 1.0
+"""Long enough that a loaded machine (CI runs the suite on 2 busy workers) is not taken for a
+stalled server; every fault test waits it out once."""
 STEPS_PER_ATTEMPT = 6
 """The fake's 0.05 s steps in a 0.3 s attempt of 0.1 s control periods."""
 

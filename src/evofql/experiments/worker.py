@@ -24,9 +24,10 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-SINGLE_THREAD_ENV = {"OMP_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1", "LP_NUM_THREADS": "1",
+SINGLE_THREAD_ENV = {"OMP_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1", "LP_NUM_THREADS": "0",
                      "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
-"""One job per core: every library that could start threads is held to one."""
+"""One job per core: every library that could start threads is held to one; Mesa's
+llvmpipe draws in the calling thread (``LP_NUM_THREADS=0``, :mod:`evofql.sim.gl`)."""
 ERROR_FILE = "error.txt"
 """Written into the run directory, with the traceback, when a job fails."""
 LOCK_FILE = ".lock"
