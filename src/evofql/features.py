@@ -1,6 +1,6 @@
 """Flow features as a Gymnasium observation, for other learners (Section V's proposal of
 "the optical flow as input for another machine learning model such as [proximal] policy
-optimization").
+optimization"), and the downsampled camera image that an image-based learner sees instead.
 
 :class:`FlowFeatures` wraps a :class:`~evofql.env.NavigationEnv` so that each observation
 is the vector the FQL controller sees, plus the central sonars: the region densities of
@@ -24,8 +24,55 @@ from gymnasium import spaces
 
 from evofql import robot
 from evofql.agents.perceiving import AgentPerception
+from evofql.perception.horn_schunck import to_gray
 from evofql.perception.pipeline import PerceptionSettings
 from evofql.rollout import Transition
+
+
+def flow_feature_vector(densities: np.ndarray, sonar: np.ndarray) -> np.ndarray:
+    """The features of one observation: the region densities, then the central sonars.
+
+    Parameters
+    ----------
+    densities : ndarray, shape (num_regions,)
+        Eq. (3)'s densities, left to right, in [0, 1].
+    sonar : ndarray, shape (8,)
+        All sonar ranges in metres (:data:`evofql.robot.CENTRAL_SONARS` are taken).
+
+    Returns
+    -------
+    ndarray, float32, shape (num_regions + 4,)
+        The densities followed by ``min(range, SONAR_RANGE_M) / SONAR_RANGE_M`` of each
+        central sonar (1 = nothing within range).
+    """
+    central = np.asarray(sonar)[list(robot.CENTRAL_SONARS)]
+    near = np.minimum(central, robot.SONAR_RANGE_M) / robot.SONAR_RANGE_M
+    return np.concatenate((np.asarray(densities), near)).astype(np.float32)
+
+
+def downsampled_gray(image: np.ndarray, size: int) -> np.ndarray:
+    """The camera frame as a small gray image, channel first, for a CNN policy.
+
+    Parameters
+    ----------
+    image : ndarray, shape (H, W, 3) or (H, W)
+        The camera frame (uint8); H and W must be multiples of ``size``.
+    size : int
+        Side of the result; each output pixel is the mean of an (H/size) × (W/size) block
+        of the BT.601 gray image (:func:`~evofql.perception.horn_schunck.to_gray`).
+
+    Returns
+    -------
+    ndarray, uint8, shape (1, size, size)
+        Rounded block means, 0–255.
+    """
+    gray = to_gray(image)
+    height, width = gray.shape
+    if size < 1 or height % size or width % size:
+        raise ValueError(f"image size {size} must divide the camera frame's "
+                         f"{height} × {width} pixels")
+    blocks = gray.reshape(size, height // size, size, width // size).mean(axis=(1, 3))
+    return np.clip(np.rint(blocks), 0, 255).astype(np.uint8)[None]
 
 
 class FlowFeatures(gym.Wrapper):
@@ -47,10 +94,7 @@ class FlowFeatures(gym.Wrapper):
         self.observation_space = spaces.Box(0.0, 1.0, (size,), np.float32)
 
     def _features(self, observation: dict[str, np.ndarray]) -> np.ndarray:
-        densities = self.perception.seen.densities
-        sonar = observation["sonar"][list(robot.CENTRAL_SONARS)]
-        near = np.minimum(sonar, robot.SONAR_RANGE_M) / robot.SONAR_RANGE_M
-        return np.concatenate((densities, near)).astype(np.float32)
+        return flow_feature_vector(self.perception.seen.densities, observation["sonar"])
 
     def reset(self, **kwargs):
         observation, info = self.env.reset(**kwargs)

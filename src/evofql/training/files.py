@@ -48,14 +48,16 @@ class CheckpointError(ValueError):
     """A checkpoint or Q-table file that cannot be used; the message says why."""
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """Replace ``path`` with ``text`` in one step (never a half-written file)."""
+def write_atomic(path: Path, text: str | bytes) -> None:
+    """Replace ``path`` with ``text`` (or bytes) in one step (never a half-written file)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     try:
         os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
-        with os.fdopen(handle, "w", newline="") as file:
+        opened = (os.fdopen(handle, "wb") if isinstance(text, bytes)
+                  else os.fdopen(handle, "w", newline=""))
+        with opened as file:
             file.write(text)
             file.flush()
             os.fsync(file.fileno())
