@@ -1,4 +1,5 @@
-"""``evofql evaluate RUN_DIR``: the run's final Q-table, frozen and greedy, from jittered starts.
+"""``evofql evaluate RUN_DIR``: the run's final Q-table (or a PPO run's model), frozen and
+greedy, from jittered starts.
 
 Example::
 
@@ -40,6 +41,7 @@ def run(args) -> int:
     from evofql import robot
     from evofql.agents import FQLAgent
     from evofql.evaluation import evaluate_policy, evaluation_scenario, write_evaluation
+    from evofql.learners.ppo_config import is_ppo_settings
     from evofql.scenario import StartJitter
     from evofql.sim.factory import backend_from_args
     from evofql.training.config import TrainConfig
@@ -50,9 +52,22 @@ def run(args) -> int:
     settings = run_dir.read_settings()
     if settings is None:
         raise ValueError(f"{args.run_dir}: no config.json; is it the --out of 'evofql train'?")
-    config = TrainConfig.from_dict(settings)
-    num_rules = 2 ** config.perception.num_regions
-    q = run_dir.load_qtable(num_rules=num_rules, num_actions=robot.NUM_ACTIONS)
+    if is_ppo_settings(settings):
+        from evofql.learners.ppo_config import PPOConfig
+        from evofql.learners.ppo_run import greedy_ppo_agent
+
+        ppo_config = PPOConfig.from_dict(settings)
+        config, agent = ppo_config.env_config(), greedy_ppo_agent(run_dir, ppo_config)
+        label = f"ppo-{ppo_config.observation}-greedy"
+    else:
+        config = TrainConfig.from_dict(settings)
+        num_rules = 2 ** config.perception.num_regions
+        q = run_dir.load_qtable(num_rules=num_rules, num_actions=robot.NUM_ACTIONS)
+        agent = FQLAgent(perception=config.perception, fql=config.fql,
+                         rng=np.random.default_rng(args.seed), q=q,
+                         safety_distance_m=config.safety_distance_m, greedy=True,
+                         drive=config.drive, camera_fov_deg=config.camera_fov_deg)
+        label = "fql-greedy"
     jitter = None
     if args.jitter_xy is not None or args.jitter_yaw is not None:
         base = evaluation_scenario(training_scenario(config)).jitter
@@ -60,10 +75,6 @@ def run(args) -> int:
             xy_m=args.jitter_xy if args.jitter_xy is not None else base.xy_m,
             yaw_deg=args.jitter_yaw if args.jitter_yaw is not None else base.yaw_deg)
     scenario = evaluation_scenario(training_scenario(config), jitter)
-    agent = FQLAgent(perception=config.perception, fql=config.fql,
-                     rng=np.random.default_rng(args.seed), q=q,
-                     safety_distance_m=config.safety_distance_m, greedy=True,
-                     drive=config.drive, camera_fov_deg=config.camera_fov_deg)
     backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
     env = make_env(config, backend, scenario=scenario)
     try:
@@ -71,7 +82,7 @@ def run(args) -> int:
     finally:
         env.close()
     out = args.out or run_dir.file(RunDir.EVALUATION)
-    write_evaluation(out, rows, summary, {"policy": "fql-greedy",
+    write_evaluation(out, rows, summary, {"policy": label,
                                           "run_dir": str(args.run_dir),
                                           "scenario": config.scenario})
     time = ("no success" if summary.median_time_to_target_s is None

@@ -23,6 +23,14 @@ def register(subparsers) -> None:
     parser.add_argument("--resume", action="store_true",
                         help="continue the run in --out from its checkpoint")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    learner = parser.add_argument_group("the learner (PPO needs: pip install 'evofql[rl]')")
+    learner.add_argument("--learner", choices=("fql", "ppo"), default="fql",
+                         help="the paper's evolutionary FQL (default) or Stable-Baselines3 "
+                              "PPO, with the same attempts, reward and files")
+    learner.add_argument("--ppo-observation", choices=("features", "image"),
+                         default="features",
+                         help="PPO's input: flow densities + central sonars (MLP, default) "
+                              "or the gray camera frame at 64² (CNN)")
     add_backend_arguments(parser)
     parser.set_defaults(run=run)
 
@@ -100,6 +108,10 @@ def config_from_args(args):
 
 
 def run(args) -> int:
+    if args.learner == "ppo":
+        from evofql.learners.ppo_cli import run_ppo
+
+        return run_ppo(args, config_from_args(args))
     from evofql.plots.training import plot_learning_curve, plot_trajectories
     from evofql.sim.factory import backend_from_args
     from evofql.training.progress import attempt_progress

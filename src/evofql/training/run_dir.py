@@ -8,6 +8,7 @@ Layout (every file written atomically, :func:`evofql.training.files.write_atomic
     evolution.csv        one row per child bred (EVOLUTION_FIELDS)
     trajectories/attempt-NNNN.csv   every step of attempt NNNN (STEP_FIELDS)
     qtable.json          the Q-table after the last attempt
+    ppo-model.zip        instead of the Q-table, a PPO run's model (SB3's ``save``)
     checkpoint.json      the state to resume from, written after each attempt's other files
     summary.json         what the run achieved, when it is finished
     finished.json        written last, atomically: the run is finished
@@ -67,6 +68,7 @@ class RunDir:
     EVOLUTION = "evolution.csv"
     TRAJECTORIES = "trajectories"
     QTABLE = "qtable.json"
+    PPO_MODEL = "ppo-model.zip"
     CHECKPOINT = "checkpoint.json"
     SUMMARY = "summary.json"
     FINISHED = "finished.json"
@@ -148,6 +150,16 @@ class RunDir:
     def load_qtable(self, *, num_rules: int, num_actions: int) -> np.ndarray:
         return files.load_qtable(self.file(self.QTABLE), num_rules=num_rules,
                                  num_actions=num_actions)
+
+    def save_ppo_model(self, model: bytes) -> None:
+        """A PPO run's model, as :meth:`evofql.agents.ppo.PPOAgent.save_model` gives it."""
+        files.write_atomic(self.file(self.PPO_MODEL), model)
+
+    def load_ppo_model(self) -> bytes:
+        path = self.file(self.PPO_MODEL)
+        if not path.exists():
+            raise FileNotFoundError(f"{path}: no PPO model; has the run finished an attempt?")
+        return path.read_bytes()
 
     def save_checkpoint(self, state: dict[str, Any]) -> None:
         files.save_checkpoint(self.file(self.CHECKPOINT), state)

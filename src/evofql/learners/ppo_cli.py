@@ -1,0 +1,59 @@
+"""``evofql train --learner ppo``: a PPO run with the same scenario, reward, preset, seed and
+attempt budget as the FQL run the other flags describe.
+
+Example::
+
+    evofql train --learner ppo --ppo-observation features --scenario curve --seed 0 \\
+        --attempts 50 --out runs/ppo-curve
+    evofql evaluate runs/ppo-curve --episodes 20
+"""
+
+from __future__ import annotations
+
+FQL_ONLY_FLAGS = {"init_qtable": "--init-qtable", "learning_rate": "--learning-rate",
+                  "discount": "--discount", "exploration": "--exploration",
+                  "patience": "--patience", "safety_distance": "--safety-distance",
+                  "resume": "--resume"}
+"""Flags of ``evofql train`` that a PPO run cannot honour (PPO runs are not resumable)."""
+
+
+def run_ppo(args, train_config) -> int:
+    """Run PPO on the environment of ``train_config`` (built from ``args`` by
+    :func:`evofql.commands.train.config_from_args`); print what it achieved."""
+    given = [flag for name, flag in FQL_ONLY_FLAGS.items() if getattr(args, name)]
+    if given:
+        raise ValueError(f"{', '.join(given)}: not for --learner ppo (FQL settings, or a "
+                         "resume, which PPO runs do not support)")
+    from evofql.learners.ppo_config import PPOConfig
+    from evofql.learners.ppo_run import PPOTrainingRun
+    from evofql.plots.training import plot_learning_curve, plot_trajectories
+    from evofql.sim.factory import backend_from_args
+    from evofql.training.progress import attempt_progress
+    from evofql.training.run import training_scenario
+
+    config = PPOConfig.from_train_config(train_config, observation=args.ppo_observation)
+    scenario = training_scenario(train_config)
+    training = PPOTrainingRun(config, args.out, backend=backend_from_args(
+        args, scenario, camera_fov_deg=config.camera_fov_deg))
+    label = f"{scenario.name} {config.reward} ppo-{config.observation} {config.preset} " \
+            f"seed {config.seed}"
+    try:
+        with attempt_progress(label, config.num_attempts, [], disable=args.quiet) as progress:
+            summary = training.run([progress])
+    except KeyboardInterrupt:
+        print(f"\nstopped after attempt {training.num_attempts_done}; PPO runs cannot be "
+              f"resumed: {args.out} holds the attempts so far and the last model")
+        return 130
+    figures = [
+        plot_trajectories(scenario, args.out, args.out / "trajectories.png"),
+        plot_learning_curve(args.out, args.out / "learning-curve.png"),
+    ]
+    first = summary.first_success if summary.first_success is not None else "none"
+    print(f"{summary.num_attempts} attempts: {summary.num_successes} successes, first "
+          f"success at attempt {first}, closest approach {summary.best_distance_m:.2f} m, "
+          f"SPL {summary.spl:.2f} (shortest path {summary.shortest_path_m:.2f} m), "
+          f"{training.agent.num_updates} PPO updates")
+    print(f"results in {args.out}: attempts.csv, summary.json, ppo-model.zip, trajectories/, "
+          f"config.json; figures: {', '.join(str(f) for f in figures)}")
+    print(f"evaluate the final model greedily with: evofql evaluate {args.out}")
+    return 0
