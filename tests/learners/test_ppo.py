@@ -1,0 +1,141 @@
+"""PPO through the project's loop: it learns as it drives, writes a run directory that
+``evofql evaluate`` reads, and is reproducible bit for bit."""
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3", reason="PPO needs the optional extra: "
+                    "pip install 'evofql[rl]' (stable-baselines3, torch)")
+
+import torch
+
+from evofql.agents.ppo import PPOAgent
+from evofql.cli import main
+from evofql.learners.ppo_config import PPOConfig, PPOSettings
+from evofql.learners.ppo_run import PPOTrainingRun
+from evofql.rollout import Callback, rollout
+from evofql.training.config import preset_config
+from evofql.training.run import make_env
+from evofql.training.run_dir import RunDir
+
+TINY_PPO = PPOSettings(n_steps=16, batch_size=8, n_epochs=2)
+
+
+def tiny_config(observation="features", *, seed=5, time_limit_s=2.5, num_attempts=3):
+    """Short attempts in the curve (at most 25 steps each), an update every 16 steps."""
+    environment = preset_config("tuned", scenario="curve", seed=seed,
+                                num_attempts=num_attempts, time_limit_s=time_limit_s)
+    return PPOConfig.from_train_config(environment, observation=observation, ppo=TINY_PPO)
+
+
+class Rewards(Callback):
+    def __init__(self):
+        self.rewards = []
+
+    def on_step(self, step):
+        self.rewards.append(step.transition.reward)
+
+
+def parameters(agent):
+    return torch.cat([p.detach().flatten().clone() for p in agent.model.policy.parameters()])
+
+
+def test_ppo_updates_every_n_steps_within_the_rollout_loop():
+    config = tiny_config()
+    agent = PPOAgent(config)
+    before = parameters(agent)
+    env = make_env(config.env_config())
+    results = rollout(env, agent, num_attempts=3, seed=config.seed)
+    env.close()
+    num_steps = sum(r.num_steps for r in results)
+    assert num_steps > 16
+    assert agent.num_updates == num_steps // 16
+    assert agent.buffer.pos == num_steps % 16
+    assert agent.model.num_timesteps == num_steps
+    assert not torch.equal(before, parameters(agent))
+
+
+def test_a_step_cut_by_the_time_limit_is_bootstrapped_by_gamma_times_its_value():
+    config = tiny_config(time_limit_s=0.3)  # three 0.1 s steps, then the time limit
+    agent = PPOAgent(config)
+    env = make_env(config.env_config())
+    rewards = Rewards()
+    results = rollout(env, agent, num_attempts=1, seed=config.seed, callbacks=[rewards])
+    env.close()
+    assert results[0].outcome == "timeout" and results[0].num_steps == 3
+    stored = agent.buffer.rewards[:3, 0]
+    np.testing.assert_allclose(stored[:2], rewards.rewards[:2], rtol=1e-6)
+    # No update yet, so the value network is the one the step was stored with.
+    expected = rewards.rewards[2] + 0.99 * agent.value(agent._obs)
+    assert stored[2] == pytest.approx(expected, rel=1e-5)
+    assert list(agent.buffer.episode_starts[:3]) == [1.0, 0.0, 0.0]
+
+
+@pytest.fixture(scope="module")
+def finished_ppo_run(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("ppo-run")
+    summary = PPOTrainingRun(tiny_config(), directory).run()
+    return directory, summary
+
+
+def test_a_ppo_run_writes_the_files_of_a_run(finished_ppo_run):
+    directory, summary = finished_ppo_run
+    run_dir = RunDir(directory)
+    assert run_dir.is_finished()
+    settings = run_dir.read_settings()
+    assert settings["learner"] == "ppo" and settings["ppo"]["n_steps"] == 16
+    assert PPOConfig.from_dict(settings) == tiny_config()
+    assert "stable-baselines3" in run_dir.read_provenance()
+    rows = run_dir.read_attempts()
+    assert [int(r["attempt"]) for r in rows] == [1, 2, 3] and summary.num_attempts == 3
+    assert len(run_dir.read_trajectory(3)) == int(rows[2]["num_steps"])
+    assert run_dir.read_trajectory(1)[0]["densities"].count(" ") == 2  # 3 regions
+    assert json.loads(run_dir.file(RunDir.SUMMARY).read_text())["num_children_bred"] == 0
+    assert run_dir.file(RunDir.PPO_MODEL).stat().st_size > 0
+
+
+def test_evaluate_drives_a_ppo_run_s_model_greedily(finished_ppo_run, tmp_path):
+    directory, _ = finished_ppo_run
+    assert main(["evaluate", str(directory), "--episodes", "2", "--out", str(tmp_path)]) == 0
+    evaluation = json.loads((tmp_path / "evaluation.json").read_text())
+    assert evaluation["policy"] == "ppo-features-greedy"
+    assert evaluation["num_episodes"] == 2
+    assert len((tmp_path / "episodes.csv").read_text().splitlines()) == 1 + 2
+
+
+def test_a_ppo_run_is_reproducible_bit_for_bit(finished_ppo_run, tmp_path):
+    directory, _ = finished_ppo_run
+    PPOTrainingRun(tiny_config(), tmp_path / "again").run()
+    PPOTrainingRun(tiny_config(seed=6), tmp_path / "other").run()
+    for name in ("attempts.csv", "trajectories/attempt-0003.csv"):
+        assert (tmp_path / "again" / name).read_bytes() == (directory / name).read_bytes()
+    other = (tmp_path / "other" / "trajectories/attempt-0003.csv").read_bytes()
+    assert other != (directory / "trajectories/attempt-0003.csv").read_bytes()
+
+
+def test_a_ppo_run_refuses_a_directory_that_holds_a_run(finished_ppo_run):
+    directory, _ = finished_ppo_run
+    with pytest.raises(FileExistsError, match="cannot be resumed"):
+        PPOTrainingRun(tiny_config(), directory)
+
+
+def test_the_image_observation_trains_a_cnn_on_the_downsampled_frame():
+    config = tiny_config("image", num_attempts=1)
+    agent = PPOAgent(config)
+    assert agent.model.observation_space.shape == (1, 64, 64)
+    assert type(agent.model.policy.features_extractor).__name__ == "NatureCNN"
+    env = make_env(config.env_config())
+    results = rollout(env, agent, num_attempts=1, seed=config.seed)
+    env.close()
+    assert agent.num_updates == results[0].num_steps // 16 >= 1
+    assert agent.buffer.observations.shape[1:] == (1, 1, 64, 64)
+
+
+def test_a_saved_model_is_refused_for_another_observation():
+    features = PPOAgent(tiny_config())
+    config = dataclasses.replace(tiny_config("image"))
+    with pytest.raises(ValueError, match="saved PPO model observes"):
+        PPOAgent(config, greedy=True, model=features.save_model())
