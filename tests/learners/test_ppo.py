@@ -139,3 +139,13 @@ def test_a_saved_model_is_refused_for_another_observation():
     config = dataclasses.replace(tiny_config("image"))
     with pytest.raises(ValueError, match="saved PPO model observes"):
         PPOAgent(config, greedy=True, model=features.save_model())
+
+
+def test_the_learners_bench_times_every_learner_on_the_same_number_of_steps():
+    from evofql.bench.learners import LEARNERS, measure
+
+    seconds = measure("curve", 2, 12, seed=0)
+    assert tuple(seconds) == LEARNERS
+    for parts in seconds.values():
+        assert parts["step"].shape == parts["env step"].shape == (24,)
+        assert np.all(parts["step"] >= parts["env step"])  # a step holds its env step

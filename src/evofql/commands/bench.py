@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import importlib
 
-BENCH_MODULES = ("env", "flow", "perception", "step", "sweep")
+BENCH_MODULES = ("env", "flow", "learners", "perception", "step", "sweep")
 """Modules of :mod:`evofql.bench`; each has ``register(subparsers)`` like a command."""
 
 
