@@ -7,7 +7,8 @@ from evofql.features import downsampled_gray, flow_feature_vector
 
 
 def test_flow_feature_vector_is_the_densities_then_the_central_sonars_over_the_range():
-    sonar = np.array([0.1, 0.2, 0.25, 5.0, 1.0, 0.5, 0.3, 0.4])  # sonars 2..5 are central
+    sonar = np.full(16, 0.9)
+    sonar[2:6] = [0.25, 5.0, 1.0, 0.5]  # sonars 2..5 are the central ones
     features = flow_feature_vector(np.array([0.0, 1.0, 0.5]), sonar)
     assert features.dtype == np.float32
     # 0.25 m of a 1 m range; 5 m is beyond the range: 1.

@@ -36,7 +36,7 @@ def flow_feature_vector(densities: np.ndarray, sonar: np.ndarray) -> np.ndarray:
     ----------
     densities : ndarray, shape (num_regions,)
         Eq. (3)'s densities, left to right, in [0, 1].
-    sonar : ndarray, shape (8,)
+    sonar : ndarray, shape (16,)
         All sonar ranges in metres (:data:`evofql.robot.CENTRAL_SONARS` are taken).
 
     Returns
