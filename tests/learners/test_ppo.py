@@ -60,6 +60,7 @@ def test_ppo_updates_every_n_steps_within_the_rollout_loop():
 
 def test_a_step_cut_by_the_time_limit_is_bootstrapped_by_gamma_times_its_value():
     config = tiny_config(time_limit_s=0.3)  # three 0.1 s steps, then the time limit
+    config = dataclasses.replace(config, ppo=dataclasses.replace(config.ppo, reward_scale=1e5))
     agent = PPOAgent(config)
     env = make_env(config.env_config())
     rewards = Rewards()
@@ -67,9 +68,10 @@ def test_a_step_cut_by_the_time_limit_is_bootstrapped_by_gamma_times_its_value()
     env.close()
     assert results[0].outcome == "timeout" and results[0].num_steps == 3
     stored = agent.buffer.rewards[:3, 0]
-    np.testing.assert_allclose(stored[:2], rewards.rewards[:2], rtol=1e-6)
+    # PPO learns from reward x 1e5 (the rows of the run keep R1's own values).
+    np.testing.assert_allclose(stored[:2], np.multiply(rewards.rewards[:2], 1e5), rtol=1e-6)
     # No update yet, so the value network is the one the step was stored with.
-    expected = rewards.rewards[2] + 0.99 * agent.value(agent._obs)
+    expected = rewards.rewards[2] * 1e5 + 0.99 * agent.value(agent._obs)
     assert stored[2] == pytest.approx(expected, rel=1e-5)
     assert list(agent.buffer.episode_starts[:3]) == [1.0, 0.0, 0.0]
 

@@ -21,6 +21,7 @@ def test_a_ppo_config_keeps_the_environment_of_the_train_config_it_came_from():
     ({"image_size": 16}, "image_size must be >= 36"),
     ({"ppo": {"n_steps": 100, "batch_size": 64}}, "must be a multiple of its batch_size"),
     ({"learner": "fql"}, "learner must be 'ppo'"),
+    ({"ppo": {"reward_scale": 0.0}}, "reward_scale must be > 0"),
     ({"num_attempts": 0}, "num_attempts must be >= 1"),
 ])
 def test_bad_ppo_settings_are_refused_with_the_reason(settings, message):

@@ -9,8 +9,8 @@ step for step:
 - :meth:`PPOAgent.act`: the policy network's sampled action, its value and log-probability
   for the current observation (in greedy mode: the most probable action, nothing stored);
 - :meth:`PPOAgent.observe`: the step goes into SB3's rollout buffer (observation, action,
-  reward, episode start, value, log-probability); a step cut by the time limit has its
-  reward bootstrapped by γ V(s') as SB3 does (its issue #633); when the buffer holds
+  reward × ``reward_scale``, episode start, value, log-probability); a step cut by the time
+  limit has its reward bootstrapped by γ V(s') as SB3 does (its issue #633); when the buffer holds
   ``n_steps`` steps, the returns and GAE advantages are computed with the value of the
   observation reached, PPO's update (``model.train()``: ``n_epochs`` epochs of clipped
   surrogate minibatches) runs, and the buffer starts again. An update may fall within an
@@ -178,7 +178,7 @@ class PPOAgent:
 
     def _store(self, transition: Transition, reached: np.ndarray) -> None:
         actions, values, log_probs = self._pending
-        reward = transition.reward
+        reward = transition.reward * self.config.ppo.reward_scale
         if transition.truncated and not transition.terminated:
             reward += self.model.gamma * self.value(reached)
         self.buffer.add(self._obs[None], actions, np.array([reward], np.float32),

@@ -31,6 +31,8 @@ def register(subparsers) -> None:
                          default="features",
                          help="PPO's input: flow densities + central sonars (MLP, default) "
                               "or the gray camera frame at 64² (CNN)")
+    learner.add_argument("--ppo-reward-scale", type=float, default=1.0, metavar="FACTOR",
+                         help="PPO learns from reward x FACTOR (default 1; 1e5 = units of α)")
     add_backend_arguments(parser)
     parser.set_defaults(run=run)
 

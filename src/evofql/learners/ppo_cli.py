@@ -24,14 +24,16 @@ def run_ppo(args, train_config) -> int:
     if given:
         raise ValueError(f"{', '.join(given)}: not for --learner ppo (FQL settings, or a "
                          "resume, which PPO runs do not support)")
-    from evofql.learners.ppo_config import PPOConfig
+    from evofql.learners.ppo_config import PPOConfig, PPOSettings
     from evofql.learners.ppo_run import PPOTrainingRun
     from evofql.plots.training import plot_learning_curve, plot_trajectories
     from evofql.sim.factory import backend_from_args
     from evofql.training.progress import attempt_progress
     from evofql.training.run import training_scenario
 
-    config = PPOConfig.from_train_config(train_config, observation=args.ppo_observation)
+    config = PPOConfig.from_train_config(
+        train_config, observation=args.ppo_observation,
+        ppo=PPOSettings(reward_scale=args.ppo_reward_scale))
     scenario = training_scenario(train_config)
     training = PPOTrainingRun(config, args.out, backend=backend_from_args(
         args, scenario, camera_fov_deg=config.camera_fov_deg))

@@ -59,6 +59,10 @@ class PPOSettings:
     max_grad_norm: float = 0.5
     num_threads: int = 1
     """Torch threads (results are bit-for-bit reproducible for the same number)."""
+    reward_scale: float = 1.0
+    """Factor on every reward before PPO learns from it (not on the rewards recorded).
+    R1's unit α is 1e-5 (Table II), so its returns are far below the value network's
+    initial error; 1e5 puts them in units of α, as SB3's advice to normalise rewards would."""
 
     def __post_init__(self) -> None:
         if self.n_steps < 2 or self.batch_size < 2:
@@ -67,12 +71,16 @@ class PPOSettings:
         if self.n_steps % self.batch_size:
             raise ValueError(f"PPO's n_steps ({self.n_steps}) must be a multiple of its "
                              f"batch_size ({self.batch_size})")
+        if not self.reward_scale > 0:
+            raise ValueError(f"PPO's reward_scale must be > 0, got {self.reward_scale}")
         if self.num_threads < 1:
             raise ValueError(f"PPO's num_threads must be >= 1, got {self.num_threads}")
 
     def model_kwargs(self) -> dict[str, Any]:
-        """The keyword arguments of ``stable_baselines3.PPO`` (all but ``num_threads``)."""
-        return {k: v for k, v in dataclasses.asdict(self).items() if k != "num_threads"}
+        """The keyword arguments of ``stable_baselines3.PPO`` (all but ``num_threads`` and
+        ``reward_scale``, which the agent applies)."""
+        return {k: v for k, v in dataclasses.asdict(self).items()
+                if k not in ("num_threads", "reward_scale")}
 
 
 @dataclass(frozen=True)
