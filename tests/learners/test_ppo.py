@@ -151,3 +151,17 @@ def test_the_learners_bench_times_every_learner_on_the_same_number_of_steps():
     for parts in seconds.values():
         assert parts["step"].shape == parts["env step"].shape == (24,)
         assert np.all(parts["step"] >= parts["env step"])  # a step holds its env step
+
+
+def test_train_learner_ppo_runs_from_the_command_line(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["train", "--learner", "ppo", "--ppo-observation", "image",
+                 "--ppo-reward-scale", "1e5", "--scenario", "curve", "--preset", "paper",
+                 "--seed", "2", "--attempts", "2", "--time-limit", "1", "--out", str(out),
+                 "--quiet"]) == 0
+    assert "2 attempts" in capsys.readouterr().out
+    config = PPOConfig.from_dict(RunDir(out).read_settings())
+    assert (config.observation, config.ppo.reward_scale, config.preset) == ("image", 1e5,
+                                                                           "paper")
+    assert config.r1 == preset_config("paper").r1 and config.time_limit_s == 1.0
+    assert (out / "learning-curve.png").exists() and RunDir(out).is_finished()
