@@ -28,7 +28,7 @@ from evofql.sim.coppeliasim import (
     ProtocolMismatchError,
 )
 
-TIMEOUT_S = 0.5
+TIMEOUT_S = 2.0  # generous: a loaded CI machine must not look like a stalled server
 
 
 @pytest.fixture

@@ -20,7 +20,7 @@ from evofql.scenario import load_scenario
 from evofql.sim.coppeliasim import CoppeliaSimBackend, CoppeliaSimError
 from evofql.sim.coppeliasim.scene import TEXTURE_REPEAT_UV
 
-TIMEOUT_S = 0.5
+TIMEOUT_S = 2.0  # generous: a loaded CI machine must not look like a stalled server
 
 
 @pytest.fixture

@@ -2,8 +2,8 @@
 
 Two forms:
 
-- ``evofql evaluate RUN_DIR``: the run's final Q-table, greedy (no learning), in the run's
-  scenario, drive and camera;
+- ``evofql evaluate RUN_DIR``: the run's final Q-table (or a PPO run's saved model), greedy
+  (no learning), in the run's scenario, drive and camera;
 - ``evofql evaluate --policy NAME --scenario S``: a baseline that needs no learning
   (:data:`evofql.agents.baselines.BASELINES`: ``flow-balance``, ``braitenberg``, ``random``,
   ``forward``) in scenario S (a shipped name or a file), with the default drive and camera.
@@ -88,25 +88,36 @@ def _trained_run(args):
     from evofql import robot
     from evofql.agents import FQLAgent
     from evofql.evaluation import evaluation_scenario
+    from evofql.learners.ppo_config import is_ppo_settings
     from evofql.sim.factory import backend_from_args
     from evofql.training.run import make_env, training_scenario
     from evofql.training.run_dir import RunDir
 
     run_dir = RunDir(args.run_dir)
-    config = run_dir.read_config()
-    if config is None:
+    settings = run_dir.read_settings()
+    if settings is None:
         raise ValueError(f"{args.run_dir}: no config.json; is it the --out of 'evofql train'?")
-    num_rules = 2 ** config.perception.num_regions
-    q = run_dir.load_qtable(num_rules=num_rules, num_actions=robot.NUM_ACTIONS)
+    if is_ppo_settings(settings):
+        from evofql.learners.ppo_config import PPOConfig
+        from evofql.learners.ppo_run import greedy_ppo_agent
+
+        ppo_config = PPOConfig.from_dict(settings)
+        config, agent = ppo_config.env_config(), greedy_ppo_agent(run_dir, ppo_config)
+        label = f"ppo-{ppo_config.observation}-greedy"
+    else:
+        config = run_dir.read_config()
+        num_rules = 2 ** config.perception.num_regions
+        q = run_dir.load_qtable(num_rules=num_rules, num_actions=robot.NUM_ACTIONS)
+        agent = FQLAgent(perception=config.perception, fql=config.fql,
+                         rng=np.random.default_rng(args.seed), q=q,
+                         safety_distance_m=config.safety_distance_m, greedy=True,
+                         drive=config.drive, camera_fov_deg=config.camera_fov_deg)
+        label = "fql-greedy"
     own = training_scenario(config)
     scenario = evaluation_scenario(own, _jitter(args, own))
-    agent = FQLAgent(perception=config.perception, fql=config.fql,
-                     rng=np.random.default_rng(args.seed), q=q,
-                     safety_distance_m=config.safety_distance_m, greedy=True,
-                     drive=config.drive, camera_fov_deg=config.camera_fov_deg)
     backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
     env = make_env(config, backend, scenario=scenario)
-    about = {"policy": "fql-greedy", "run_dir": str(args.run_dir),
+    about = {"policy": label, "run_dir": str(args.run_dir),
              "scenario": config.scenario}
     return env, agent, args.out or run_dir.file(RunDir.EVALUATION), about
 

@@ -34,6 +34,16 @@ def register(subparsers) -> None:
                         help="keep DIR/live.png a picture of the current attempt")
     parser.add_argument("--live-every", type=float, default=5.0, metavar="SECONDS",
                         help="refresh --live's picture at most this often (default: 5)")
+    learner = parser.add_argument_group("the learner (PPO needs: pip install 'evofql[rl]')")
+    learner.add_argument("--learner", choices=("fql", "ppo"), default="fql",
+                         help="the paper's evolutionary FQL (default) or Stable-Baselines3 "
+                              "PPO, with the same attempts, reward and files")
+    learner.add_argument("--ppo-observation", choices=("features", "image"),
+                         default="features",
+                         help="PPO's input: flow densities + central sonars (MLP, default) "
+                              "or the gray camera frame at 64² (CNN)")
+    learner.add_argument("--ppo-reward-scale", type=float, default=1.0, metavar="FACTOR",
+                         help="PPO learns from reward x FACTOR (default 1; 1e5 = units of α)")
     add_backend_arguments(parser)
     parser.set_defaults(run=run)
 
@@ -129,6 +139,10 @@ def config_from_args(args):
 
 
 def run(args) -> int:
+    if args.learner == "ppo":
+        from evofql.learners.ppo_cli import run_ppo
+
+        return run_ppo(args, config_from_args(args))
     from evofql.plots.training import plot_learning_curve, plot_trajectories
     from evofql.sim.factory import backend_from_args
     from evofql.training.progress import attempt_progress

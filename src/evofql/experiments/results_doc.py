@@ -43,10 +43,33 @@ def experiment_dirs(results: Path) -> list[Path]:
     results = Path(results)
     if not results.is_dir():
         raise ValueError(f"{results}: not a directory of exported results (evofql export)")
-    found = sorted(path for path in results.iterdir() if path.is_dir())
+    found = sorted(path for path in results.iterdir()
+                   if path.is_dir() and not _is_other_data(path))
     for path in found:
         open_experiment(path)  # a one-line error for a directory that is none
     return found
+
+
+def _is_other_data(path: Path) -> bool:
+    """A directory of runs that no plan made (e.g. ``results/ppo``): it has a README.md
+    saying what it holds, and neither plan file."""
+    from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
+    from evofql.experiments.reproduction import PLAN_FILE
+
+    return ((path / "README.md").is_file() and not (path / PLAN_FILE).exists()
+            and not (path / ABLATION_PLAN).exists())
+
+
+def _other_data_section(results: Path) -> list[str]:
+    """One line per directory of other data: its name and its README's first line."""
+    others = sorted(p for p in results.iterdir() if p.is_dir() and _is_other_data(p))
+    if not others:
+        return []
+    lines = ["## Other committed data", ""]
+    for path in others:
+        first = (path / "README.md").read_text(encoding="utf-8").strip().splitlines()[0]
+        lines.append(f"- `results/{path.name}/`: {first.lstrip('# ').strip()}")
+    return [*lines, ""]
 
 
 def _finished(experiment: Experiment) -> list:
@@ -184,4 +207,5 @@ def results_markdown(results: Path) -> str:
         experiment = open_experiment(path)
         parts += (_ablation_section(experiment) if experiment.kind == ABLATION
                   else _reproduction_section(experiment))
+    parts += _other_data_section(Path(results))
     return "\n".join(parts).rstrip("\n") + "\n"

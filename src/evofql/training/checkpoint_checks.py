@@ -57,7 +57,7 @@ class _Part:
 
     def number(self, value: Any, key: str) -> float:
         if isinstance(value, bool) or not isinstance(value, int | float) or not (
-                math.isfinite(value) and abs(value) <= 1e300):
+                abs(value) <= 1e300 and math.isfinite(value)):  # a huge int: no float
             raise self.fail(key, f"expected a finite number, got {type(value).__name__}")
         return float(value)
 

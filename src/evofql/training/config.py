@@ -175,8 +175,9 @@ def _checked_value(key: str, value: Any, annotation: Any) -> Any:
             if isinstance(value, int) and not isinstance(value, bool):
                 return _in_range(key, value)
         elif option is float and isinstance(value, int | float) and not isinstance(value, bool):
-            if not math.isfinite(value):
-                raise ValueError(f"{key}: must be finite, got {value!r}")
+            if not (abs(value) <= 1e300 and math.isfinite(value)):  # a huge int: no float
+                shown = repr(value) if len(repr(value)) <= 40 else repr(value)[:37] + "..."
+                raise ValueError(f"{key}: must be a finite number, got {shown}")
             return _in_range(key, float(value))
     shown = repr(value) if len(repr(value)) <= 40 else repr(value)[:37] + "..."
     raise ValueError(f"{key}: expected {_describe(options)}, got {shown}")

@@ -64,8 +64,8 @@ PARTIAL_PREFIX = "."
 """Temporary files of :func:`write_atomic` are ``.NAME.<random>`` beside ``NAME``."""
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """Replace ``path`` with ``text`` in one step (never a half-written file).
+def write_atomic(path: Path, text: str | bytes) -> None:
+    """Replace ``path`` with ``text`` (UTF-8) or bytes in one step (never a half-written file).
 
     Raises
     ------
@@ -82,7 +82,7 @@ def write_atomic(path: Path, text: str) -> None:
         raise _write_error(path, error) from error
     try:
         os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
-        data = memoryview(text.encode("utf-8"))
+        data = memoryview(text if isinstance(text, bytes) else text.encode("utf-8"))
         while data:
             data = data[os.write(handle, data):]
         os.fsync(handle)
