@@ -229,3 +229,24 @@ def test_perception_flags_reach_the_config():
             perception.num_regions) == ("classic", "translational", "commanded", 5)
     default = config_from_args(build_parser().parse_args(["train", "--out", "x"])).perception
     assert default.flow_method == "ego" and default.densities == "total"
+
+
+def test_a_refused_directory_releases_the_simulator(finished_run, monkeypatch, capsys):
+    """`train` into a directory that holds a run exits 2 and closes the backend it opened
+    (a CoppeliaSim connection would otherwise stay open)."""
+    import evofql.sim.factory as factory
+
+    directory, _ = finished_run
+    opened = []
+    real = factory.backend_from_args
+
+    def tracked(*args, **kwargs):
+        backend = real(*args, **kwargs)
+        close = backend.close
+        backend.close = lambda: (opened.append("closed"), close())
+        return backend
+
+    monkeypatch.setattr(factory, "backend_from_args", tracked)
+    assert main(["train", "--out", str(directory), "--attempts", "4", "--quiet"]) == 2
+    assert "already holds a training run" in capsys.readouterr().err
+    assert opened == ["closed"]

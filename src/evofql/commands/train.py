@@ -150,11 +150,14 @@ def run(args) -> int:
 
     config = config_from_args(args)
     scenario = training_scenario(config)
-    training = TrainingRun(config, args.out, resume=args.resume,
-                           backend=backend_from_args(args, scenario,
-                                                     camera_fov_deg=config.camera_fov_deg))
-    label = f"{scenario.name} {config.reward} {'evo' if args.evo else 'non-evo'} " \
-            f"{config.preset} seed {config.seed}"
+    backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
+    try:
+        training = TrainingRun(config, args.out, resume=args.resume, backend=backend)
+    except BaseException:  # a refused directory or checkpoint: release the simulator
+        backend.close()
+        raise
+    label = f"{scenario.name} {config.reward} " \
+            f"{'evo' if config.evolution.enabled else 'non-evo'} {config.preset} seed {config.seed}"
     watchers = []
     if args.live is not None:
         from evofql.training.live import LiveView
