@@ -16,7 +16,7 @@ from evofql.experiments.export import (
     seed_from_results,
 )
 from evofql.experiments.jobs import is_finished, plan_jobs
-from evofql.experiments.reproduction import reproduce
+from evofql.experiments.reproduction import read_plan, reproduce
 from evofql.experiments.tables import build_tables
 
 RUN_FILES = {"config.json", "attempts.csv", "summary.json", "evolution.csv", "qtable.json",
@@ -99,3 +99,15 @@ def test_portable_config_refuses_a_start_outside_the_experiment(tmp_path):
     assert portable_config({"init_qtable": inside}, tmp_path) == {"init_qtable": "runs/q.json"}
     with pytest.raises(ValueError, match="outside the experiment directory"):
         portable_config({"init_qtable": str(Path("/elsewhere/q.json"))}, tmp_path)
+
+
+def test_the_report_is_written_from_an_exported_copy(exported):
+    from evofql.report.page import write_report
+
+    out, target, _ = exported
+    page = write_report(target, max_videos=0).read_text(encoding="utf-8")
+    planned = len(plan_jobs(read_plan(out / "plan.json"), out))
+    # Every run counts as finished in the copy, Table V's included (their start is relative).
+    assert f"{planned} of {planned} runs finished" in page
+    assert "an exported copy" in page and "Table III" in page
+    assert "<h2>Successful attempts (Fig. 8)</h2>" not in page

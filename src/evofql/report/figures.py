@@ -6,7 +6,7 @@ canvas directly (no pyplot state), except where an existing plot function is reu
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -34,20 +34,21 @@ def _save(figure: Figure, path: Path) -> Path:
 
 
 def _finished(jobs: dict[str, Job], preset: str, scenario: str, reward: str, evolution: bool,
-              seeds: int) -> list[Job]:
+              seeds: int, finished: Callable[[Job], bool] = is_finished) -> list[Job]:
     keys = [run_key(preset, scenario, reward, evolution, s) for s in range(seeds)]
-    return [jobs[k] for k in keys if k in jobs and is_finished(jobs[k])]
+    return [jobs[k] for k in keys if k in jobs and finished(jobs[k])]
 
 
 def plot_learning_curves(jobs: dict[str, Job], preset: str, scenarios: Sequence[str],
-                         seeds: int, path: Path) -> Path:
+                         seeds: int, path: Path, *,
+                         finished: Callable[[Job], bool] = is_finished) -> Path:
     """Closest approach to the target so far, per attempt: median over seeds and the band
     from the 25th to the 75th percentile, one line per model, one panel per scenario."""
     figure = Figure(figsize=(5 * len(scenarios), 3.6), layout="constrained")
     axes = figure.subplots(1, len(scenarios), squeeze=False)[0]
     for ax, scenario in zip(axes, scenarios, strict=True):
         for reward, evolution in MODELS:
-            runs = _finished(jobs, preset, scenario, reward, evolution, seeds)
+            runs = _finished(jobs, preset, scenario, reward, evolution, seeds, finished)
             curves = [np.minimum.accumulate([float(r["min_target_distance_m"])
                                              for r in RunDir(j.run_dir).read_attempts()])
                       for j in runs]

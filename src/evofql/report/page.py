@@ -12,10 +12,11 @@ from collections.abc import Callable
 from pathlib import Path
 
 from evofql.experiments.claims import check_claims
+from evofql.experiments.export import EXPORT_FILE, is_exported_finished
 from evofql.experiments.failure_modes import OVERSHOOT, SIDE_SCRAPE, find_failure_examples
 from evofql.experiments.jobs import PlanSettings, is_finished, jobs_by_key, plan_jobs
 from evofql.experiments.reproduction import PLAN_FILE
-from evofql.experiments.tables import CELL_LEGEND, Table, build_tables
+from evofql.experiments.tables import CELL_LEGEND, Table, build_tables, has_trajectories
 from evofql.experiments.worker import ERROR_FILE
 from evofql.report import figures
 from evofql.report.provenance import check_provenance, provenance_html
@@ -33,13 +34,17 @@ img { max-width: 100%; border: 1px solid #ddd; margin: 0.3em 0; }
 """
 
 
-def read_plan(out_dir: Path) -> dict:
-    """The ``plan.json`` document of the reproduction in ``out_dir``: the
-    :class:`PlanSettings` and the ``provenance`` of the last ``evofql reproduce`` there."""
+def read_plan(out_dir: Path) -> tuple[PlanSettings, dict]:
+    """The :class:`PlanSettings` of the reproduction in ``out_dir`` (checked strictly,
+    :func:`evofql.experiments.reproduction.read_plan`) and its ``plan.json`` document (for
+    the ``provenance`` the reproduction was started with)."""
+    from evofql.experiments.reproduction import read_plan as read_plan_settings
+
     path = Path(out_dir) / PLAN_FILE
     if not path.exists():
         raise OSError(f"{path} not found: is {out_dir} the --out of 'evofql reproduce'?")
-    return json.loads(path.read_text())
+    settings = read_plan_settings(path)
+    return settings, json.loads(path.read_text())
 
 
 def _image(path: Path | None, caption: str) -> str:
@@ -78,21 +83,21 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
     on_video : callable, optional
         Called with each video made, as it is made (progress).
     """
-    from evofql.perception.pipeline import PerceptionSettings
-    from evofql.plots.perception import plot_memberships
-    from evofql.plots.rewards import write_reward_plots
-    from evofql.rewards import R1Settings
-
     out_dir = Path(out_dir)
-    plan = read_plan(out_dir)
-    settings = PlanSettings.from_dict(plan)
+    settings, plan = read_plan(out_dir)
     jobs = plan_jobs(settings, out_dir)
     by_key = jobs_by_key(jobs)
     report = out_dir / "report"
     report.mkdir(parents=True, exist_ok=True)
-    tables = build_tables(settings, jobs)
+    if (out_dir / EXPORT_FILE).exists():  # an exported copy (results/NAME): no trajectories
+        def finished_of(job):
+            return is_exported_finished(job, out_dir)
+    else:
+        finished_of = is_finished
+    finished = [j for j in jobs if finished_of(j)]
+    with_trajectories = bool(finished) and all(has_trajectories(j) for j in finished)
+    tables = build_tables(settings, jobs, distinct=with_trajectories, finished=finished_of)
     claims = check_claims(tables)
-    finished = [j for j in jobs if is_finished(j)]
     failed = [j for j in jobs if (Path(j.run_dir) / ERROR_FILE).exists()]
     body = [f"<h1>evofql: Tables III–V reproduced</h1><p>{len(finished)} of {len(jobs)} runs "
             f"finished; {len(failed)} failed. Seeds: {settings.num_seeds}; budget "
@@ -117,9 +122,16 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
     body.append("<h2>Learning curves</h2>")
     for preset in settings.presets:
         path = figures.plot_learning_curves(by_key, preset, settings.scenarios, settings.num_seeds,
-                                            report / f"learning-{preset}.png")
+                                            report / f"learning-{preset}.png",
+                                            finished=finished_of)
         body.append(_image(path, f"closest approach so far, median and 25–75 % band over "
                                  f"seeds, preset '{preset}'"))
+    if not with_trajectories:
+        body.append("<p><em>These runs carry no trajectories (an exported copy, "
+                    "<code>evofql export</code>): Table IV's distinct solutions, the successful "
+                    "attempts (Fig. 8), the videos and the failure modes (Fig. 9) are left "
+                    "out.</em></p>")
+        return _write_page(report, body + _fixed_figures(report))
     body.append("<h2>Successful attempts (Fig. 8)</h2>")
     for preset in settings.presets:
         path = figures.plot_successes(by_key, preset, settings.scenarios, settings.num_seeds,
@@ -133,6 +145,17 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
     for number, kind in enumerate((OVERSHOOT, SIDE_SCRAPE)):
         body.append(_image(figures.plot_failures(examples, kind,
                                                  report / f"failure-{'ab'[number]}.png"), kind))
+    return _write_page(report, body + _fixed_figures(report))
+
+
+def _fixed_figures(report: Path) -> list[str]:
+    """The figures that depend on no run: R1's responses, the memberships, a flow field."""
+    from evofql.perception.pipeline import PerceptionSettings
+    from evofql.plots.perception import plot_memberships
+    from evofql.plots.rewards import write_reward_plots
+    from evofql.rewards import R1Settings
+
+    body = []
     body.append("<h2>Reward responses of R1 (Figs. 5–6)</h2>")
     for preset in ("paper", "tuned"):
         r1 = R1Settings.paper() if preset == "paper" else R1Settings.tuned()
@@ -146,7 +169,12 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
                                         shape=perception.membership_shape),
                        "thin and dense memberships"))
     body.append(_image(figures.plot_flow_field(report / "flow-field.png"),
-                       "optical flow after three steps of a2 (left) in scenario 1"))
+                       "estimated and true optical flow after three steps of a2 (left) in "
+                       "scenario 1"))
+    return body
+
+
+def _write_page(report: Path, body: list[str]) -> Path:
     page = report / "index.html"
     page.write_text("<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
                     f"<title>evofql report</title><style>{STYLE}</style></head><body>"
