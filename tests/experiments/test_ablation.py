@@ -130,3 +130,11 @@ def test_the_command_runs_resumes_and_writes_the_table(tmp_path, capsys, monkeyp
     other = [("fov-90" if arg == "safety" else arg) for arg in argv]
     assert main(other) == 2
     assert "other settings" in capsys.readouterr().err
+    # Exported, then seeded into a fresh directory: nothing is run again there.
+    assert main(["export", str(out), str(tmp_path / "results" / "ablation")]) == 0
+    fresh = tmp_path / "fresh"
+    seeded = [("--out" if a == "--out" else str(fresh) if a == str(out) else a) for a in argv]
+    capsys.readouterr()
+    assert main([*seeded, "--from-results", str(tmp_path / "results" / "ablation")]) == 0
+    assert "copied 4 finished runs" in capsys.readouterr().out
+    assert not (fresh / "runs/curve/base/seed-00/trajectories").exists()  # not rerun
