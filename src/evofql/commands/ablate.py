@@ -19,6 +19,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from evofql.commands.reproduce import add_from_results_argument, seed_from_args
 from evofql.experiments.ablation import ABLATION_SCENARIOS, AblationSettings
 
 
@@ -46,10 +47,7 @@ def register(subparsers) -> None:
     parser.add_argument("--table-only", action="store_true",
                         help="run nothing: write and print the table of the finished runs "
                              "(the settings are read from DIR/ablation.json)")
-    parser.add_argument("--from-results", type=Path, default=None, metavar="RESULTS",
-                        help="first copy the finished runs of an exported ablation "
-                             "(evofql export; e.g. results/ablation) into --out, so that only "
-                             "the others run; export --out there again afterwards")
+    add_from_results_argument(parser, "ablation", "results/ablation")
     parser.add_argument("--quiet", action="store_true", help="no progress display")
     parser.set_defaults(run=run)
 
@@ -65,13 +63,8 @@ def run(args) -> int:
     from evofql.experiments.ablation_table import ablation_markdown, ablation_results
 
     console = Console()
-    if args.from_results is not None and not args.table_only:
-        from evofql.experiments.export import seed_from_results
-
-        seeded = seed_from_results(args.from_results, args.out)
-        console.print(f"copied {seeded.copied} finished runs from {args.from_results}; "
-                      f"{seeded.finished} of {seeded.planned} planned runs finished in "
-                      f"{args.out}", markup=False)
+    if not args.table_only:
+        seed_from_args(args, console)
     if args.table_only:
         settings = load_ablation_plan(args.out)
     else:

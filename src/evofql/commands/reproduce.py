@@ -82,12 +82,29 @@ def register(subparsers) -> None:
                         help="local worker processes (default: one per core)")
     parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                         help="run on this Dask scheduler instead of a local pool")
-    parser.add_argument("--from-results", type=Path, default=None, metavar="RESULTS",
-                        help="first copy the finished runs of an exported reproduction "
-                             "(evofql export; e.g. results/tables) into --out, so that only "
-                             "the others run; export --out there again afterwards")
+    add_from_results_argument(parser, "reproduction", "results/tables")
     parser.add_argument("--quiet", action="store_true", help="no progress display")
     parser.set_defaults(run=run)
+
+
+def add_from_results_argument(parser, what: str, example: str) -> None:
+    """``--from-results``, shared by ``reproduce`` and ``ablate``."""
+    parser.add_argument("--from-results", type=Path, default=None, metavar="RESULTS",
+                        help=f"first copy the finished runs of an exported {what} "
+                             f"(evofql export; e.g. {example}) into --out, so that only "
+                             "the others run; export --out there again afterwards")
+
+
+def seed_from_args(args, console) -> None:
+    """With ``--from-results``, copy its finished runs into ``--out`` and say how many."""
+    if args.from_results is None:
+        return
+    from evofql.experiments.export import seed_from_results
+
+    seeded = seed_from_results(args.from_results, args.out)
+    console.print(f"copied {seeded.copied} finished runs from {args.from_results}; "
+                  f"{seeded.finished} of {seeded.planned} planned runs finished in "
+                  f"{args.out}", markup=False)
 
 
 def settings_from_args(args) -> PlanSettings:
@@ -111,13 +128,7 @@ def run(args) -> int:
 
     settings = settings_from_args(args)
     console = Console()
-    if args.from_results is not None:
-        from evofql.experiments.export import seed_from_results
-
-        seeded = seed_from_results(args.from_results, args.out)
-        console.print(f"copied {seeded.copied} finished runs from {args.from_results}; "
-                      f"{seeded.finished} of {seeded.planned} planned runs finished in "
-                      f"{args.out}", markup=False)
+    seed_from_args(args, console)
     try:
         with job_progress(console, disable=args.quiet) as on_change:
             outcome = reproduce(settings, args.out, workers=args.workers,

@@ -138,12 +138,26 @@ def config_from_args(args):
     )
 
 
+def report_finished_run(scenario, out: Path, summary, *, learned: str, files: str) -> None:
+    """Draw a finished run's figures and print its summary and where its files are
+    (``learned``: what the learner did, e.g. children bred; ``files``: its own files)."""
+    from evofql.plots.training import plot_learning_curve, plot_trajectories
+
+    figures = [plot_trajectories(scenario, out, out / "trajectories.png"),
+               plot_learning_curve(out, out / "learning-curve.png")]
+    first = summary.first_success if summary.first_success is not None else "none"
+    print(f"{summary.num_attempts} attempts: {summary.num_successes} successes, first "
+          f"success at attempt {first}, closest approach {summary.best_distance_m:.2f} m, "
+          f"SPL {summary.spl:.2f} (shortest path {summary.shortest_path_m:.2f} m), {learned}")
+    print(f"results in {out}: attempts.csv, summary.json, {files}, trajectories/, "
+          f"config.json; figures: {', '.join(str(f) for f in figures)}")
+
+
 def run(args) -> int:
     if args.learner == "ppo":
         from evofql.learners.ppo_cli import run_ppo
 
         return run_ppo(args, config_from_args(args))
-    from evofql.plots.training import plot_learning_curve, plot_trajectories
     from evofql.sim.factory import backend_from_args
     from evofql.training.progress import attempt_progress
     from evofql.training.run import TrainingRun, training_scenario
@@ -179,16 +193,8 @@ def run(args) -> int:
     finally:
         for watcher in watchers:
             watcher.close()
-    figures = [
-        plot_trajectories(scenario, args.out, args.out / "trajectories.png"),
-        plot_learning_curve(args.out, args.out / "learning-curve.png"),
-    ]
-    first = summary.first_success if summary.first_success is not None else "none"
-    print(f"{summary.num_attempts} attempts: {summary.num_successes} successes, first "
-          f"success at attempt {first}, closest approach {summary.best_distance_m:.2f} m, "
-          f"SPL {summary.spl:.2f} (shortest path {summary.shortest_path_m:.2f} m), "
-          f"{summary.num_children_bred} children bred")
-    print(f"results in {args.out}: attempts.csv, summary.json, evolution.csv, qtable.json, "
-          f"trajectories/, config.json; figures: {', '.join(str(f) for f in figures)}")
+    report_finished_run(scenario, args.out, summary,
+                        learned=f"{summary.num_children_bred} children bred",
+                        files="evolution.csv, qtable.json")
     print(f"evaluate the final table greedily with: evofql evaluate {args.out}")
     return 0

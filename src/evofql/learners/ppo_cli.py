@@ -24,9 +24,9 @@ def run_ppo(args, train_config) -> int:
     if given:
         raise ValueError(f"{', '.join(given)}: not for --learner ppo (FQL settings, or a "
                          "resume, which PPO runs do not support)")
+    from evofql.commands.train import report_finished_run
     from evofql.learners.ppo_config import PPOConfig, PPOSettings
     from evofql.learners.ppo_run import PPOTrainingRun
-    from evofql.plots.training import plot_learning_curve, plot_trajectories
     from evofql.sim.factory import backend_from_args
     from evofql.training.progress import attempt_progress
     from evofql.training.run import training_scenario
@@ -46,16 +46,8 @@ def run_ppo(args, train_config) -> int:
         print(f"\nstopped after attempt {training.num_attempts_done}; PPO runs cannot be "
               f"resumed: {args.out} holds the attempts so far and the last model")
         return 130
-    figures = [
-        plot_trajectories(scenario, args.out, args.out / "trajectories.png"),
-        plot_learning_curve(args.out, args.out / "learning-curve.png"),
-    ]
-    first = summary.first_success if summary.first_success is not None else "none"
-    print(f"{summary.num_attempts} attempts: {summary.num_successes} successes, first "
-          f"success at attempt {first}, closest approach {summary.best_distance_m:.2f} m, "
-          f"SPL {summary.spl:.2f} (shortest path {summary.shortest_path_m:.2f} m), "
-          f"{training.agent.num_updates} PPO updates")
-    print(f"results in {args.out}: attempts.csv, summary.json, ppo-model.zip, trajectories/, "
-          f"config.json; figures: {', '.join(str(f) for f in figures)}")
+    report_finished_run(scenario, args.out, summary,
+                        learned=f"{training.agent.num_updates} PPO updates",
+                        files="ppo-model.zip")
     print(f"evaluate the final model greedily with: evofql evaluate {args.out}")
     return 0
