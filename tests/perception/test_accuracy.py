@@ -5,12 +5,13 @@ import numpy as np
 import pytest
 
 from evofql.bench.perception import PipelineRow
-from evofql.bench.scripted_drive import drive_with_truth
+from evofql.bench.scripted_drive import WEAVE, drive_with_truth, steer
 from evofql.perception.accuracy import score_step, spearman, summarize
 from evofql.perception.pipeline import PerceptionSettings
 
-STEPS = 33
-"""Frames of the recorded drive: four weaves of a1, a2, a1, a3."""
+STEPS = 31
+"""Frames of the recorded drive: three weaves of a1, a2, a1, a3, a1, a4 (two steps each of
+the first four)."""
 
 
 def mirrored(flow):
@@ -50,6 +51,18 @@ def test_the_default_perception_meets_the_targets_and_a_broken_one_would_not(rec
     assert passes(summarize(scores["as is"]))
     for broken in ("mirrored", "sign flipped", "sides swapped"):
         assert not passes(summarize(scores[broken])), broken
+
+
+def test_the_drive_takes_every_action_and_a4_before_a_wall_ahead(recorded):
+    assert {step.action for step in recorded} >= {0, 1, 2, 3}
+    clear = np.full(16, 5.0)
+    ahead = clear.copy()
+    ahead[3] = 0.3
+    left = clear.copy()
+    left[1] = 0.3
+    assert steer(ahead, 0) == 3
+    assert steer(left, 0) == 2
+    assert [steer(clear, k) for k in range(len(WEAVE))] == list(WEAVE)
 
 
 def test_the_previous_pipeline_misses_them(recorded):

@@ -1,7 +1,7 @@
 """``evofql bench perception``: each flow method scored against the true image motion.
 
 For every scenario asked for, the scripted drive of :mod:`evofql.bench.scripted_drive` (a
-fixed mix of a1, a2, a3) is driven once in MuJoCo; at each step every method perceives the
+fixed mix of a1–a4) is driven once in MuJoCo; at each step every method perceives the
 same frame and is scored against the ground truth from the depth buffer and the camera
 poses (:mod:`evofql.perception.accuracy`: relative EPE on textured pixels, sign agreement of
 the regions' mean u, correlation of region ‖flow‖, left/right order, and how well total and

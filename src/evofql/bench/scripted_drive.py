@@ -1,8 +1,11 @@
 """A fixed, deterministic drive through a scenario, with the true image motion of each step.
 
-The robot weaves down the corridor on a script of a1, a2 and a3 (forward, left, right) and
-turns away from a wall its side sonars see too near, so one script drives every shipped
-scenario for hundreds of steps; it is started again at the start pose if it touches a wall.
+The robot weaves down the corridor on a script of a1–a4 (forward, left, right, back then
+turn right: a4 is in the script because its commanded turn is the one that differs most from
+the turn the robot makes, so an ego-motion flow must be judged on it too), turns away from a
+wall its side sonars see too near and takes a4 when one is too near ahead, so one script
+drives every shipped scenario for hundreds of steps; it is started again at the start pose
+if it touches a wall.
 At each step it yields the camera frame, the action applied since the last frame, the
 measured yaw change (what encoders or odometry report) and the ground truth of
 :mod:`evofql.perception.groundtruth` between the last frame and this one.
@@ -22,10 +25,12 @@ from evofql.robot import DriveSettings
 from evofql.scenario import load_scenario
 from evofql.sim.backend import apply_action
 
-WEAVE = (0, 0, 1, 1, 0, 0, 2, 2)
-"""The script when no wall is near: two steps each of a1, a2, a1, a3."""
+WEAVE = (0, 0, 1, 1, 0, 0, 2, 2, 0, 3)
+"""The script when no wall is near: two steps each of a1, a2, a1, a3, then a1 and a4."""
 SIDE_SONARS = ((0, 1, 2), (5, 6, 7))
 """Sonars that watch the left and the right (``robot.SONAR_LAYOUT``: ±90°, ±50°, ±30°)."""
+FRONT_SONARS = (3, 4)
+"""Sonars that watch ahead (±10°)."""
 NEAR_M = 0.45
 """A side whose nearest sonar reading is below this is too near: turn away from it."""
 
@@ -46,7 +51,10 @@ class DriveStep:
 
 
 def steer(sonars: np.ndarray, step: int) -> int:
-    """The scripted action at ``step``: turn away from a near side wall, else weave."""
+    """The scripted action at ``step``: a4 before a near wall ahead, turn away from a near
+    side wall, else weave."""
+    if min(sonars[i] for i in FRONT_SONARS) < NEAR_M:
+        return 3
     left, right = (min(sonars[i] for i in side) for side in SIDE_SONARS)
     if min(left, right) < NEAR_M:
         return 2 if left < right else 1

@@ -14,33 +14,34 @@ only finds the residual. Densities (``densities``): "total", eq. (3) over the fl
 flow grows with speed / depth).
 
 Measured against the true image motion from MuJoCo's depth buffer and the camera poses
-(``evofql bench perception``: 240 steps of a scripted mix of a1, a2, a3; one core of the
-shared 2-core machine under heavy load from other work, so ms are rough and the ratio to the
-pyramid in the same run is the figure to compare). rel EPE = median over steps of mean
-endpoint error / mean true flow on textured wall pixels; sign = share of region-steps
+(``evofql bench perception``: 240 steps of a scripted mix of a1–a4, a4 also before a wall
+ahead; one core of the shared 2-core machine with other work on it, so ms are rough and the
+ratio to the pyramid in the same run is the figure to compare). rel EPE = median over steps
+of mean endpoint error / mean true flow on textured wall pixels; sign = share of region-steps
 whose mean u has the true sign; r = correlation of region ‖flow‖ with the truth's; near ρ
 = Spearman of a region's density with 1 / its nearest wall depth, total / translational
 densities. Scenarios curve, s-curve, maze (the open maze); with the wheel torque limit of
 :data:`evofql.sim.mjcf.WHEEL_TORQUE_LIMIT_NM`:
 
     method          | rel EPE        | sign u, %   | r              | near ρ, curve | ms   × pyr
-    classic 256²    | 1.15 1.13 1.10 |  83  90  71 | 0.94 0.95 0.86 | 0.42 / 0.22   | 18.6 13.2
-    pyramid         | 0.22 0.20 0.27 |  92  97  98 | 0.91 0.94 0.84 | 0.45 / −0.17  | 1.41  1
-    ego, commanded  | 0.05 0.05 0.08 | 100 100 100 | 1.00 1.00 1.00 | 0.13 / 0.25   | 1.41  1.00
-    ego, measured   | 0.04 0.04 0.04 | 100 100 100 | 1.00 1.00 1.00 | 0.03 / 0.34   | 1.32  0.94
-    cv2 DIS medium  | 0.03 0.02 0.02 |  98 100 100 | 0.99 1.00 1.00 | 0.22 / −0.05  | 14.3 10.2
-    cv2 Farnebäck   | 0.07 0.08 0.04 | 100 100 100 | 0.99 0.97 1.00 | 0.31 / −0.07  | 27.9 19.8
-    truth           |                |             |                | 0.31 / 0.33   |
+    classic 256²    | 1.17 1.12 1.12 |  84  93  78 | 0.92 0.95 0.81 | 0.28 / 0.16   | 8.86 8.69
+    pyramid         | 0.20 0.18 0.24 |  92  98  99 | 0.91 0.95 0.81 | 0.31 / −0.13  | 1.02  1
+    ego, commanded  | 0.08 0.06 0.14 | 100  99 100 | 0.95 0.97 0.93 | 0.03 / 0.14   | 0.92  0.91
+    ego, measured   | 0.04 0.04 0.07 | 100 100 100 | 1.00 1.00 1.00 | 0.01 / 0.18   | 0.97  0.95
+    cv2 DIS medium  | 0.02 0.02 0.01 |  99  99 100 | 0.99 1.00 1.00 | 0.15 / −0.02  | 6.48  6.35
+    cv2 Farnebäck   | 0.07 0.08 0.04 | 100 100 100 | 0.99 0.98 1.00 | 0.23 / −0.04  | 12.3  12.1
+    truth           |                |             |                | 0.27 / 0.21   |
 
 Classic single-scale HS sees the image motion of a turn as a fraction of it: its rel EPE is
-about 1 and it gets the sign of a region's mean u wrong in 10–29 % of the region-steps; the
+about 1 and it gets the sign of a region's mean u wrong in 7–22 % of the region-steps; the
 pyramid cuts the error to a fifth but still errs in the sign in 2–8 %. The warm start from
-the robot's own turn meets issue 10's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2,
-≤ 1.5 ms) at the pyramid's cost, from the measured turn (the default, ``ego_motion=
-"measured"``: the yaw change the environment reports, as the wheel encoders see it) or from
-the commanded one (the kinematics of the action); the maze's 1.56 ms for "commanded" was
-0.88× the pyramid in the same run. The bench's drive has no a4, whose commanded turn is
-wrong by up to 3× (see ``PerceptionSettings.ego_motion``). Before the wheel torque limit, the body
+the robot's own turn meets issue 10's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2, ≤ 1.5
+ms) at the pyramid's cost, from the measured turn (the default, ``ego_motion= "measured"``:
+the yaw change the environment reports, as the wheel encoders see it) or from the commanded
+one (the kinematics of the action). With a4 in the drive, whose commanded turn is wrong by
+up to 3× (see ``PerceptionSettings.ego_motion``), the commanded turn's error doubles on the
+maze (rel EPE 0.14 against 0.08 without a4 in an earlier drive) while the measured one stays
+at 0.04–0.07: the reason "measured" is the default. Before the wheel torque limit, the body
 skidded at the start of a turn (0.145 rad of yaw where the wheels gave 0.036) and the
 commanded turn missed the targets (rel EPE 0.20–0.34). r is dominated by the robot's
 rotation (the rotation alone scores 0.98–0.99), so it cannot tell apart methods that know
@@ -126,7 +127,7 @@ class PerceptionSettings:
     change passed to each call (the env's pose difference, which agrees with the wheel
     encoders' odometry to 0.004 rad a step now that the body does not skid); "commanded",
     the kinematics of the action applied (``DriveSettings``). Both meet the accuracy
-    targets on the bench's drive of a1–a3 (module docstring), but the commanded turn of a4
+    targets on the bench's drive of a1–a4 (module docstring), but the commanded turn of a4
     (back 0.05 s, then spin right 0.05 s) is −0.059 rad where the wheel servos' lag leaves
     −0.020 to −0.066 rad, so "commanded" misjudges every escape step."""
     densities: DensityFlow = "total"
