@@ -69,6 +69,12 @@ class NavigationEnv(gym.Env):
         ``"rgb_array"`` makes :meth:`render` return the camera frame.
     host, port : str, int
         Address of CoppeliaSim's ZMQ remote API, for ``backend="coppeliasim"``.
+    coppeliasim_timeout_s : float
+        Give up, with an error naming ``host:port``, on a CoppeliaSim that does not answer
+        within this time (``backend="coppeliasim"``).
+    use_open_scene : bool
+        ``backend="coppeliasim"``: use the walls, target and robot of the scene already open
+        instead of building ``scenario`` in an empty scene.
     camera_fov_deg : float
         The camera's field of view (60° in the paper; Section V proposes a wider one).
     """
@@ -86,6 +92,8 @@ class NavigationEnv(gym.Env):
         render_mode: str | None = None,
         host: str = "localhost",
         port: int = 23000,
+        coppeliasim_timeout_s: float = 5.0,
+        use_open_scene: bool = False,
         camera_fov_deg: float = robot.CAMERA_FOV_DEG,
     ):
         if render_mode not in (None, "rgb_array"):
@@ -94,6 +102,7 @@ class NavigationEnv(gym.Env):
         self.reward_fn = make_reward(reward) if isinstance(reward, str) else reward
         self.backend = (
             make_backend(backend, self.scenario, host=host, port=port,
+                         timeout_s=coppeliasim_timeout_s, use_open_scene=use_open_scene,
                          camera_fov_deg=camera_fov_deg)
             if isinstance(backend, str) else backend
         )

@@ -27,6 +27,7 @@ import numpy as np
 from evofql.agents.fql import FQLAgent
 from evofql.rollout import AttemptResult, Callback, Step, rollout
 from evofql.scenario import Scenario
+from evofql.sim.backend import Backend
 from evofql.training import files
 from evofql.training.config import TrainConfig
 from evofql.training.run import TrainingRun, make_env, training_scenario
@@ -157,13 +158,18 @@ class AttemptReplay:
     def scenario(self) -> Scenario:
         return training_scenario(self.config)
 
-    def run(self, callbacks: Sequence[Callback] = ()) -> AttemptResult:
+    def run(self, callbacks: Sequence[Callback] = (), *, backend: Backend | None = None
+            ) -> AttemptResult:
         """Rerun the attempt once, checked step by step against its record.
 
         Parameters
         ----------
         callbacks : sequence of Callback
             Watch the replay (e.g. draw its frames); they see each step after it was checked.
+        backend : Backend, optional
+            The simulator to rerun it in (e.g. a CoppeliaSim at another address); default:
+            the run's own backend, built as training builds it. It must be the kind the run
+            was made in: another simulator does not repeat its steps.
 
         Raises
         ------
@@ -171,7 +177,7 @@ class AttemptReplay:
             At the first step that differs from the recording.
         """
         check = TrajectoryCheck(self.recorded, self.trajectory_file)
-        env = make_env(self.config)
+        env = make_env(self.config, backend)
         try:
             results = rollout(env, self.agent, num_attempts=1, first_attempt=self.attempt,
                               seed=self.config.seed, callbacks=[check, *callbacks])

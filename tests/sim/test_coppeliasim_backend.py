@@ -261,3 +261,15 @@ def test_reset_with_a_new_scenario_rebuilds_the_world(scenario):
         assert names.index("sim.createPrimitiveShape") < names.index("sim.startSimulation")
         assert backend.scenario is maze
         backend.close()
+
+
+def test_the_gym_env_passes_its_timeout_to_coppeliasim(scenario):
+    from evofql.env import NavigationEnv
+
+    port = free_port()
+    start = time.monotonic()
+    with pytest.raises(CoppeliaSimTimeoutError) as error:
+        NavigationEnv(scenario, backend="coppeliasim", host="127.0.0.1", port=port,
+                      coppeliasim_timeout_s=TIMEOUT_S)
+    assert time.monotonic() - start < 3 * TIMEOUT_S
+    assert f"within {TIMEOUT_S:g} s" in str(error.value)

@@ -106,3 +106,18 @@ def test_a_server_cannot_make_the_client_run_a_function(monkeypatch):
         assert f"127.0.0.1:{server.port}" in str(error.value)
         assert ran == []  # the official client alone would have called it
         backend.close()
+
+
+def test_a_coppeliasim_run_replays_on_the_server_it_is_told_of(tmp_path, capsys):
+    run = tmp_path / "run"
+    train(run)
+    video = tmp_path / "attempt-2.gif"
+    with FakeCoppeliaSim(World()) as server:
+        status = main(["replay", str(run), "--attempt", "2", "--out", str(video),
+                       "--backend", "coppeliasim", "--host", "127.0.0.1",
+                       "--port", str(server.port), "--coppeliasim-timeout", str(TIMEOUT_S)])
+    assert status == 0, capsys.readouterr().err
+    assert "matches trajectories/attempt-0002.csv" in capsys.readouterr().out
+    assert video.stat().st_size > 0
+    assert main(["replay", str(run), "--attempt", "2", "--out", str(video)]) == 2
+    assert "trained in coppeliasim: replay it there" in capsys.readouterr().err

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from evofql.sim.factory import add_backend_arguments
+
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("replay", help="replay an attempt of a run as a video")
@@ -30,11 +32,15 @@ def register(subparsers) -> None:
     parser.add_argument("--width", type=int, default=None, metavar="PIXELS",
                         help="scale the video to this even width (default: 960 for .mp4 "
                              "and .webm, 480 for .gif)")
+    add_backend_arguments(parser)
     parser.set_defaults(run=run)
 
 
 def run(args) -> int:
     from evofql.plots.attempt_video import write_attempt_video
+    from evofql.replay import run_config
+    from evofql.sim.factory import backend_from_args
+    from evofql.training.run import training_scenario
     from evofql.training.run_dir import RunDir
 
     run_dir = RunDir(args.run_dir)
@@ -44,9 +50,16 @@ def run(args) -> int:
         if not rows:
             raise ValueError(f"{run_dir.path}: no attempt recorded yet")
         attempt = int(rows[-1]["attempt"])
+    config = run_config(run_dir)
+    if args.backend != config.backend:
+        raise ValueError(f"{run_dir.path} was trained in {config.backend}: replay it there "
+                         f"(--backend {config.backend}); another simulator does not repeat "
+                         "its steps")
+    backend = backend_from_args(args, training_scenario(config),
+                                camera_fov_deg=config.camera_fov_deg)
     out = args.out or run_dir.path / "replays" / f"attempt-{attempt:04d}.mp4"
     video = write_attempt_video(run_dir.path, attempt, out, fps=args.fps, every=args.every,
-                                width_px=args.width)
+                                width_px=args.width, backend=backend)
     result = video.result
     print(f"attempt {attempt}: {result.outcome} after {result.num_steps} steps; the replay "
           f"matches trajectories/attempt-{attempt:04d}.csv step for step")

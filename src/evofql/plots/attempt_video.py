@@ -13,6 +13,7 @@ from evofql.plots.replay import FrameState, FrameView
 from evofql.plots.video import VideoWriter
 from evofql.replay import AttemptReplay
 from evofql.rollout import AttemptResult
+from evofql.sim.backend import Backend
 
 
 @dataclass(frozen=True)
@@ -30,7 +31,8 @@ class AttemptVideo:
 
 
 def write_attempt_video(run_path: Path, attempt: int, out: Path, *, fps: float | None = None,
-                        every: int = 1, width_px: int | None = None) -> AttemptVideo:
+                        every: int = 1, width_px: int | None = None,
+                        backend: Backend | None = None) -> AttemptVideo:
     """Replay ``attempt`` of the run in ``run_path`` and write it to ``out`` (.mp4, .webm or .gif).
 
     Parameters
@@ -46,6 +48,8 @@ def write_attempt_video(run_path: Path, attempt: int, out: Path, *, fps: float |
     every : int
         Draw every ``every``-th frame (and always the last): a shorter, smaller video, played
         ``every`` times faster at the default fps.
+    backend : Backend, optional
+        The simulator to rerun the attempt in (:meth:`evofql.replay.AttemptReplay.run`).
 
     Raises
     ------
@@ -73,7 +77,7 @@ def write_attempt_video(run_path: Path, attempt: int, out: Path, *, fps: float |
 
             frames = AttemptFrames(replay.agent, add, caption=caption,
                                    due=lambda: next(frame_numbers) % every == 0)
-            result = replay.run([frames])
+            result = replay.run([frames], backend=backend)
     finally:
         view.close()
     return AttemptVideo(path=Path(out), result=result, num_frames=video.num_frames, fps=fps,
