@@ -1,6 +1,16 @@
-"""The plan of runs behind the tables."""
+"""The plan of runs behind the tables, and the order they run in."""
 
-from evofql.experiments.jobs import PlanSettings, plan_jobs
+import concurrent.futures as cf
+import json
+from dataclasses import replace
+
+import pytest
+
+from evofql.cli import build_parser
+from evofql.commands.reproduce import settings_from_args
+from evofql.experiments.executor import run_jobs
+from evofql.experiments.jobs import PlanSettings, fidelity_by_default, plan_jobs, run_key
+from evofql.experiments.reproduction import PLAN_FILE
 
 
 def test_both_presets_share_the_r0_runs(tmp_path):
@@ -35,3 +45,83 @@ def test_the_evofql_preset_has_its_own_r0_runs(tmp_path):
     assert r0["runs/evofql/curve/r0-evo/seed-00"]["preset"] == "evofql"
     assert r0["runs/evofql/curve/r0-evo/seed-00"]["perception"]["densities"] == "translational"
     assert r0["runs/r0/curve/r0-evo/seed-00"]["perception"]["densities"] == "total"
+
+
+FIDELITY_PLAN = PlanSettings(presets=("paper", "tuned"), scenarios=("curve", "s-curve"),
+                             num_seeds=2, fidelity=True)
+
+
+def test_the_fidelity_runs_are_paper_r1_runs_with_the_classic_flow(tmp_path):
+    jobs = plan_jobs(FIDELITY_PLAN, tmp_path)
+    by_key = {job.key: job for job in jobs}
+    fidelity = [job for job in jobs if job.fidelity]
+    assert len(fidelity) == 2 * 2 * 2  # scenarios × evo and non evo × seeds
+    assert {job.key for job in fidelity} == {
+        run_key("paper", scenario, "r1", evolution, seed, "classic")
+        for scenario in ("curve", "s-curve") for evolution in (False, True) for seed in (0, 1)}
+    assert "runs/paper/curve/r1-evo-classic-flow/seed-01" in by_key
+    for job in fidelity:
+        main = by_key[run_key("paper", job.config["scenario"], "r1",
+                              job.config["evolution"]["enabled"], job.seed)]
+        assert job.config["perception"]["flow_method"] == "classic"
+        assert main.config["perception"]["flow_method"] == "ego"
+        assert job.config == main.config | {
+            "perception": main.config["perception"] | {"flow_method": "classic"}}
+        assert job.run_dir != main.run_dir and job.depends_on is None
+    assert not any(job.fidelity for job in plan_jobs(replace(FIDELITY_PLAN, fidelity=False),
+                                                       tmp_path))
+
+
+def test_fidelity_runs_only_for_the_paper_preset_and_tables_three_and_four(tmp_path):
+    assert not any(job.fidelity for job in plan_jobs(replace(FIDELITY_PLAN, tables=(5,)),
+                                                       tmp_path))
+    with pytest.raises(ValueError, match="fidelity rows are preset paper's"):
+        PlanSettings(presets=("tuned",), fidelity=True)
+    assert fidelity_by_default(("tuned", "paper"))  # paper runs the ego-motion pyramid
+    assert not fidelity_by_default(("tuned", "evofql"))
+
+
+def _reproduce_settings(*flags):
+    return settings_from_args(build_parser().parse_args(["reproduce", *flags]))
+
+
+def test_reproduce_adds_the_fidelity_rows_unless_told_or_resuming_a_plan_without(tmp_path):
+    out = ["--out", str(tmp_path)]
+    assert _reproduce_settings(*out).fidelity
+    assert _reproduce_settings(*out, "--quick").fidelity
+    assert not _reproduce_settings(*out, "--no-fidelity").fidelity
+    assert not _reproduce_settings(*out, "--presets", "tuned").fidelity
+    old = PlanSettings().to_dict()
+    del old["fidelity"]  # a plan.json made before the fidelity rows
+    (tmp_path / PLAN_FILE).write_text(json.dumps(old))
+    assert not _reproduce_settings(*out).fidelity
+    assert _reproduce_settings(*out, "--fidelity").fidelity
+
+
+def test_jobs_run_seed_major_with_the_fidelity_runs_last(tmp_path):
+    jobs = plan_jobs(FIDELITY_PLAN, tmp_path)
+    executor = RecordingExecutor()
+    results = run_jobs(jobs, executor, 1)
+    assert [r.status for r in results] == ["done"] * len(jobs)
+    by_dir = {job.run_dir: job for job in jobs}
+    order = [by_dir[run_dir] for run_dir in executor.run_dirs]
+    assert sorted(order, key=lambda job: job.key) == sorted(jobs, key=lambda job: job.key)
+    main = [job for job in order if not job.fidelity]
+    assert order[len(main):] == [job for job in order if job.fidelity]
+    assert [job.seed for job in main] == sorted(job.seed for job in main)
+    assert [job.seed for job in order[len(main):]] == [0] * 4 + [1] * 4
+    position = {job.key: n for n, job in enumerate(order)}
+    assert all(position[job.depends_on] < position[job.key] for job in jobs if job.depends_on)
+
+
+class RecordingExecutor(cf.Executor):
+    """Runs nothing: records the run directory of each job submitted, which is then done."""
+
+    def __init__(self):
+        self.run_dirs = []
+
+    def submit(self, fn, /, config, run_dir):
+        self.run_dirs.append(run_dir)
+        future = cf.Future()
+        future.set_result({"status": "done"})
+        return future

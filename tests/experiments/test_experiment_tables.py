@@ -3,6 +3,7 @@ import io
 
 import pytest
 
+from evofql.commands.reproduce import rich_table
 from evofql.experiments.cells import ModelRow, ScenarioColumn, TransferColumn
 from evofql.experiments.claims import NOT_SHOWN, check_claims
 from evofql.experiments.csv_tables import tables_csv
@@ -16,6 +17,8 @@ from evofql.experiments.statistics import (
     first_success,
 )
 from evofql.experiments.tables import Table, build_tables
+from evofql.report.page import table_html
+from evofql.training.run_dir import ATTEMPT_FIELDS, RunDir
 
 S1 = ScenarioColumn("curve")
 R0, R1, R0_EVO, R1_EVO = (ModelRow("r0", False), ModelRow("r1", False), ModelRow("r0", True),
@@ -188,3 +191,47 @@ def test_claims_markdown_gives_each_verdict_its_tests():
     text = claims_markdown(check_claims([table3]))
     assert "### tuned: R1 needs fewer attempts than R0 (Table III): **agrees**" in text
     assert "| Scenario 1 (curve), non evo: R1 against R0 | 8 + 8 runs, 9 successes | z = " in text
+
+
+def _finish(job, outcomes):
+    """A finished run of ``job`` whose attempts end as ``outcomes`` (no simulation)."""
+    run = RunDir(job.run_dir)
+    run.write_config(job.config, {})
+    run.write_attempts([dict.fromkeys(ATTEMPT_FIELDS, 0) | {"attempt": i, "outcome": outcome}
+                        for i, outcome in enumerate(outcomes, start=1)])
+    run.finish({"num_attempts": len(outcomes)})
+
+
+def test_fidelity_rows_are_paper_only_beside_the_paper_values_and_out_of_the_claims(tmp_path):
+    settings = PlanSettings(presets=("paper", "tuned"), scenarios=("curve", "s-curve"),
+                            tables=(3, 4), num_seeds=2, num_attempts=3, fidelity=True)
+    jobs = plan_jobs(settings, tmp_path)
+    for job in jobs:  # the fidelity runs succeed at once, the others never
+        _finish(job, ["success"] * 3 if job.fidelity else ["collision"] * 3)
+    tables = build_tables(settings, jobs, distinct=False)
+    classic = (ModelRow("r1", False, flow_method="classic"),
+               ModelRow("r1", True, flow_method="classic"))
+    assert [(t.number, t.preset) for t in tables] == [(3, "paper"), (4, "paper"),
+                                                      (3, "tuned"), (4, "tuned")]
+    for table in tables:
+        assert table.rows == ((R0, R1, R0_EVO, R1_EVO) + (classic if table.preset == "paper"
+                                                          else ()))
+    paper3 = tables[0]
+    s2 = ScenarioColumn("s-curve")
+    assert classic[1].label == "R1 evo, classic HS flow (the paper's perception)"
+    assert paper3.ours(classic[1], s2) == "1 [1, 1] 2/2"
+    assert paper3.ours(R1_EVO, s2).startswith("> 3")
+    assert paper3.paper(classic[1], s2) == paper3.paper(R1_EVO, s2) == "12"
+    markdown = table_markdown(paper3)
+    assert "| R1 evo, classic HS flow (the paper's perception) | 1 [1, 1] 2/2 | not given |" \
+        in markdown
+    assert "classic" not in table_markdown(tables[2])
+    models = {r["model"] for r in csv.DictReader(io.StringIO(tables_csv(tables)))
+              if r["preset"] == "paper"}
+    assert "R1 non evo, classic HS flow (the paper's perception)" in models
+    assert "classic HS flow" in table_html(paper3) and "classic" not in table_html(tables[2])
+    assert rich_table(paper3).row_count == 6 and rich_table(tables[2]).row_count == 4
+    for claim in check_claims(tables):  # the main rows only: nothing succeeded there
+        assert claim.verdict == NOT_SHOWN
+        assert not any("classic" in c.label for c in claim.comparisons)
+        assert len(claim.comparisons) == 2 * 2

@@ -34,6 +34,22 @@ def read_or_refuse(path):
 def test_a_saved_plan_is_read_back(tmp_path):
     save_plan(PLAN, tmp_path)
     assert read_plan(tmp_path / PLAN_FILE) == PLAN
+    with_fidelity = PlanSettings(presets=("paper",), fidelity=True)
+    save_plan(with_fidelity, tmp_path / "fidelity")
+    assert json.loads((tmp_path / "fidelity" / PLAN_FILE).read_text())["fidelity"] is True
+    assert read_plan(tmp_path / "fidelity" / PLAN_FILE) == with_fidelity
+
+
+def test_a_plan_made_before_the_fidelity_rows_has_none(tmp_path):
+    path = tmp_path / PLAN_FILE
+    old = PlanSettings(presets=("paper", "tuned")).to_dict()
+    del old["fidelity"]
+    path.write_text(json.dumps(old | {"provenance": {}}))
+    assert read_plan(path) == PlanSettings(presets=("paper", "tuned"), fidelity=False)
+    path.write_text(json.dumps(old | {"fidelity": 1}))
+    assert "fidelity: wrong type int" in read_or_refuse(path)
+    path.write_text(json.dumps(old | {"num_seeds": True}))
+    assert "num_seeds: wrong type bool" in read_or_refuse(path)
 
 
 @FAST

@@ -141,3 +141,21 @@ def test_an_exported_ablation_seeds_a_fresh_directory(results, tmp_path):
     assert (seeded.copied, seeded.finished, seeded.planned) == (8, 8, 8)
     rows = ablation_results(ABLATION, plan_ablation(ABLATION, tmp_path / "ablation"))
     assert [row.num_finished for row in rows["curve"]] == [2, 2, 2, 2]
+
+
+def test_an_exported_reproduction_with_fidelity_rows_shows_them_apart(tmp_path):
+    plan = PlanSettings(presets=("paper",), scenarios=("curve",), tables=(3, 4), num_seeds=2,
+                        num_attempts=4, fidelity=True)
+    save_plan(plan, tmp_path / "work")
+    for job in plan_jobs(plan, tmp_path / "work"):
+        _fabricate(job, _outcomes(job, job.num_attempts))
+    export_experiment(tmp_path / "work", tmp_path / "results" / "fidelity")
+    document = results_markdown(tmp_path / "results")
+    assert "Runs finished: **12 of 12**." in document  # 4 R0, 4 R1 and 4 fidelity runs
+    assert "evofql reproduce --table 3 / 4 --seeds 2 --budget 4 --presets paper " \
+           "--scenarios curve --fidelity --out DIR" in document
+    assert "- `paper`: flow_method `ego`" in document
+    assert "- `paper`, fidelity rows (the paper's perception): flow_method `classic`" in document
+    assert "| R1 evo, classic HS flow (the paper's perception) | 1 [1, 2] 2/2 | not given |" \
+        in document
+    assert "classic" not in document.split("### The paper's claims")[1]

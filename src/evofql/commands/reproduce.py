@@ -13,6 +13,16 @@ the first success and solutions within the budget come from the same attempts); 
 runs start from the final Q-table of the R1 run, same preset, seed and evolution variant, on
 the previous scenario, and are scheduled once that run has finished.
 
+Preset ``paper`` runs the ego-motion-compensated HS pyramid where the paper ran classic
+single-scale Horn–Schunck on the full 256² frame (Section III-A). So that a reader sees
+what the paper's own perception gives, its Tables III and IV get two fidelity rows, R1 with
+and without evolution with ``flow_method="classic"`` and every other setting the preset's,
+beside the paper's values of the same models (``--fidelity``, the default where ``paper``
+is among the presets; ``--no-fidelity`` leaves them out; a resumed reproduction keeps its
+plan's choice). The claims are tested on the main rows only. Runs go seed-major, every
+cell's seed 0 first, then seed 1…, the fidelity runs last, so that a reproduction stopped
+early has the same seeds in every cell.
+
 ``evofql export DIR results/NAME`` copies the finished runs' compact files into the
 repository (:mod:`evofql.experiments.export`); ``--from-results results/NAME`` copies them
 back into a fresh ``--out`` so that a reproduction resumes from the committed data.
@@ -39,19 +49,25 @@ both presets share) × 5 seeds × 50 attempts = 6500 attempts. A measured smalle
 seeds × 20 attempts, 96 runs before the R0 runs were shared, 1920 attempts) took 32.5 min
 on 2 workers, 1.6 core-seconds per attempt, which puts the default at 1.5–2.5 hours on 2
 cores (the longer runs have more of the long, successful attempts). ``--budget 100``
-(DESIGN.md's Table IV budget) doubles that.
+(DESIGN.md's Table IV budget) doubles that. The fidelity rows add 6 sets (3 scenarios × 2
+R1 models) × 5 seeds × 50 attempts = 1500 attempts whose steps cost about twice the others'
+(classic HS on 256²: 300 steps of ``paper`` R1 on ``curve`` took 19–20 s against 10–12 s
+with the default flow, process start included, on the loaded 2-core machine): some half as
+much time again as the default.
 ``--quick`` (2 seeds, 5 attempts of at most 60 s, 52 runs) took 3 min 17 s on 2 workers;
-curve cells reach the target within it, the others mostly do not.
+curve cells reach the target within it, the others mostly do not (measured without the
+fidelity rows, which add 12 runs).
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 from pathlib import Path
 
 from evofql.commands.train import PRESETS
-from evofql.experiments.jobs import QUICK, SCENARIOS, PlanSettings
+from evofql.experiments.jobs import QUICK, SCENARIOS, PlanSettings, fidelity_by_default
 
 DEFAULTS = PlanSettings()
 
@@ -74,6 +90,11 @@ def register(subparsers) -> None:
                         help="presets (default: paper and tuned)")
     parser.add_argument("--scenarios", nargs="+", choices=SCENARIOS, default=None,
                         help="scenarios (default: all three)")
+    parser.add_argument("--fidelity", action=argparse.BooleanOptionalAction, default=None,
+                        help="add the fidelity rows to Tables III-IV of preset paper: its R1 "
+                             "runs with the paper's own flow, classic single-scale HS "
+                             "(default: the resumed plan's; a new one: on when paper is "
+                             "among the presets and runs another flow)")
     parser.add_argument("--quick", action="store_true",
                         help=f"{QUICK.num_seeds} seeds, {QUICK.num_attempts} attempts of at "
                              f"most {QUICK.time_limit_s:g} s: every cell in a few minutes "
@@ -116,7 +137,22 @@ def settings_from_args(args) -> PlanSettings:
             "presets": tuple(args.presets) if args.presets else None,
             "scenarios": tuple(args.scenarios) if args.scenarios else None}
     values = {k: v if v is not None else getattr(base, k) for k, v in pick.items()}
-    return PlanSettings(tables=tables, **values)
+    return PlanSettings(tables=tables, fidelity=fidelity_from_args(args, values["presets"]),
+                        **values)
+
+
+def fidelity_from_args(args, presets) -> bool:
+    """``--fidelity`` or ``--no-fidelity``; neither: the plan's of the reproduction resumed
+    (``--out``'s, else that of ``--from-results``), or for a new one
+    :func:`~evofql.experiments.jobs.fidelity_by_default`."""
+    from evofql.experiments.reproduction import PLAN_FILE, read_plan
+
+    if args.fidelity is not None:
+        return args.fidelity
+    for root in (args.out, args.from_results):
+        if root is not None and (root / PLAN_FILE).is_file():
+            return read_plan(root / PLAN_FILE).fidelity
+    return fidelity_by_default(presets)
 
 
 def run(args) -> int:

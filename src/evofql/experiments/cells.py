@@ -1,17 +1,18 @@
 """The typed rows and columns of Tables III–V (Section IV): what a cell is, apart from how it
 is shown.
 
-A table cell is keyed by a :class:`ModelRow` (reward, evolution, and whether it is our
-from-scratch baseline beside a transfer) and a column, either a :class:`ScenarioColumn`
-(Tables III–IV) or a :class:`TransferColumn` (Table V). Each has a ``label`` for display;
-nothing reads a label back: lookups (the paper's values, the claims) use the typed keys.
+A table cell is keyed by a :class:`ModelRow` (reward, evolution, whether it is our
+from-scratch baseline beside a transfer, and the flow of a fidelity row) and a column,
+either a :class:`ScenarioColumn` (Tables III–IV) or a :class:`TransferColumn` (Table V).
+Each has a ``label`` for display; nothing reads a label back: lookups (the paper's values,
+the claims) use the typed keys.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from evofql.experiments.jobs import SCENARIOS
+from evofql.experiments.jobs import PAPER_FLOW_METHOD, SCENARIOS
 
 
 def scenario_number(scenario: str) -> int:
@@ -30,7 +31,8 @@ def scenario_name(scenario: str) -> str:
 
 @dataclass(frozen=True)
 class ModelRow:
-    """A row: one model of Table III, or in Table V our from-scratch baseline of one."""
+    """A row: one model of Table III, or in Table V our from-scratch baseline of one, or in
+    Tables III–IV a fidelity row: the preset's model with another flow method."""
 
     reward: str
     """``r0`` or ``r1`` (Section III-C)."""
@@ -39,12 +41,22 @@ class ModelRow:
     scratch_baseline: bool = False
     """A Table V row of runs from scratch on the target scenario (Table III's runs), beside
     the transferred ones: ours, the paper's Table V has no such rows."""
+    flow_method: str | None = None
+    """The flow method of a fidelity row's runs (``classic``: the paper's own perception,
+    Section III-A); None: the preset's own."""
 
     @property
     def label(self) -> str:
-        """``R1 evo``, ``R0 non evo``, ``R1 evo, from scratch (ours)``."""
+        """``R1 evo``, ``R0 non evo``, ``R1 evo, from scratch (ours)``, ``R1 evo, classic HS
+        flow (the paper's perception)``."""
         label = f"{self.reward.upper()} {'evo' if self.evolution else 'non evo'}"
-        return label + ", from scratch (ours)" if self.scratch_baseline else label
+        if self.scratch_baseline:
+            label += ", from scratch (ours)"
+        if self.flow_method is not None:
+            label += f", {self.flow_method} HS flow"
+            if self.flow_method == PAPER_FLOW_METHOD:
+                label += " (the paper's perception)"
+        return label
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,9 @@
 Every test is two-sided at :data:`SIGNIFICANCE`, its p-values Holm-adjusted over the
 comparisons of one claim for one preset (the chance of any false "significant" among them is
 at most :data:`SIGNIFICANCE`; claims and presets are not adjusted for each other). A
-comparison where a cell has no finished run is listed and not tested.
+comparison where a cell has no finished run is listed and not tested. The fidelity rows of
+Tables III–IV (preset ``paper`` with the paper's own flow) are shown, not tested: each claim
+compares the main rows only.
 
 The verdict of a claim for a preset, from its comparisons significant after the adjustment:
 **agrees** when at least one goes the claim's way and none against it; **disagrees** the

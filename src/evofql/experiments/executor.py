@@ -6,8 +6,11 @@ and ``fork`` do not mix) and ``distributed.Client(address).get_executor()`` are
 futures. At most ``slots`` jobs are in flight (one per worker core), so "running" is exact
 and a Table V job is submitted only once its source run has finished.
 
-Finished runs (:func:`~evofql.experiments.jobs.is_finished`) are skipped; a job that fails
-(its worker returns "failed", or the worker process dies) is reported with its error, its
+Jobs are submitted seed-major (every job of seed 0, then of seed 1…, a Table V job once its
+source has finished; the fidelity rows' runs after all of them), so that whatever has
+finished when a long reproduction is stopped covers every cell with the same seeds. Finished
+runs (:func:`~evofql.experiments.jobs.is_finished`) are skipped; a job that fails (its
+worker returns "failed", or the worker process dies) is reported with its error, its
 dependants are not started, and every other job goes on.
 
 On Dask, every job runs in a fresh process of its own (:class:`ProcessPerJob`), so a worker
@@ -231,9 +234,11 @@ def run_jobs(jobs: Sequence[Job], executor: cf.Executor, slots: int, *,
             counts.skipped += 1
         else:
             waiting.append(job)
-    # Sources of Table V first, so that their dependants can start early.
+    # Seed-major, so that a reproduction stopped early has every cell's same seeds finished;
+    # within a seed, Table V's sources first (their dependants start early); the fidelity
+    # rows' runs last, after every seed of the main rows.
     needed = {job.depends_on for job in waiting if job.depends_on}
-    waiting.sort(key=lambda job: job.key not in needed)
+    waiting.sort(key=lambda job: (job.fidelity, job.seed, job.key not in needed))
     in_flight: dict[cf.Future, tuple[Job, float]] = {}
 
     def notify(result: JobResult | None) -> None:

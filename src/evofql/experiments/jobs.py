@@ -12,6 +12,13 @@
   the same preset, seed and variant's R1 run on scenario k (1 → 2, 2 → 3), of
   ``num_transfer_attempts`` attempts, in ``runs/<preset>/transfer-<from>-to-<to>/r1-<evo>/seed-NN``.
   Such a job depends on its source run and is scheduled after that one has finished.
+- Fidelity rows of Tables III and IV (:attr:`PlanSettings.fidelity`; ``reproduce``'s
+  default where the ``paper`` preset's perception is not the paper's: it runs the
+  ego-motion-compensated pyramid, the paper the classic single-scale Horn–Schunck on the
+  full 256² frame, Section III-A): R1 with and without evolution of preset ``paper`` on
+  every scenario and seed with ``flow_method`` :data:`PAPER_FLOW_METHOD` and every other
+  setting the preset's, in ``runs/paper/<scenario>/r1-<evo|noevo>-classic-flow/seed-NN``;
+  not in Table V.
 
 A job carries its :class:`~evofql.training.config.TrainConfig` as a plain dict, so that it
 can be sent to any worker (process pool or Dask) without importing the training code here.
@@ -30,11 +37,18 @@ TRANSFERS = (("curve", "s-curve"), ("s-curve", "maze"))
 """Table V's transfers: scenario 1 → 2 and 2 → 3."""
 MODELS = (("r0", False), ("r1", False), ("r0", True), ("r1", True))
 """Table III's rows, in the paper's order: (reward, evolution)."""
+FIDELITY_PRESET = "paper"
+"""The preset whose Tables III and IV get the fidelity rows (:attr:`PlanSettings.fidelity`)."""
+PAPER_FLOW_METHOD = "classic"
+"""The flow the paper ran (Section III-A): single-scale Horn–Schunck on the full 256² frame
+(:attr:`evofql.perception.pipeline.PerceptionSettings.flow_method`)."""
 
 
-def variant_name(reward: str, evolution: bool) -> str:
-    """Directory name of a variant: ``r1-evo``, ``r0-noevo``…"""
-    return f"{reward}-{'evo' if evolution else 'noevo'}"
+def variant_name(reward: str, evolution: bool, flow_method: str | None = None) -> str:
+    """Directory name of a variant: ``r1-evo``, ``r0-noevo``…; with ``flow_method`` (a
+    fidelity row, the preset's perception with another flow), ``r1-evo-classic-flow``."""
+    name = f"{reward}-{'evo' if evolution else 'noevo'}"
+    return name if flow_method is None else f"{name}-{flow_method}-flow"
 
 
 @dataclass(frozen=True)
@@ -49,10 +63,17 @@ class Job:
     """Absolute run directory."""
     depends_on: str | None = None
     """Key of the job whose final Q-table this one starts from (Table V), or None."""
+    fidelity: bool = False
+    """A run of a fidelity row (:attr:`PlanSettings.fidelity`): scheduled after the others."""
 
     @property
     def num_attempts(self) -> int:
         return int(self.config["num_attempts"])
+
+    @property
+    def seed(self) -> int:
+        """The run's root seed."""
+        return int(self.config["seed"])
 
 
 @dataclass(frozen=True)
@@ -69,6 +90,11 @@ class PlanSettings:
     """Attempts per run for Table V."""
     time_limit_s: float | None = None
     """Simulated seconds per attempt; None: the scenario's (120 s)."""
+    fidelity: bool = False
+    """Add Tables III and IV's fidelity rows to preset ``paper`` (needs it among
+    :attr:`presets`): its R1 runs with the paper's own flow, :data:`PAPER_FLOW_METHOD`.
+    ``reproduce`` turns it on by default where that flow is not the preset's
+    (:func:`fidelity_by_default`); a ``plan.json`` made before it existed has none."""
 
     def __post_init__(self) -> None:
         if min(self.num_seeds, self.num_attempts, self.num_transfer_attempts) < 1:
@@ -80,6 +106,9 @@ class PlanSettings:
                              f"the paper's are {', '.join(SCENARIOS)}")
         if set(self.tables) - {3, 4, 5}:
             raise ValueError(f"tables must be among 3, 4, 5, got {self.tables}")
+        if self.fidelity and FIDELITY_PRESET not in self.presets:
+            raise ValueError(f"the fidelity rows are preset {FIDELITY_PRESET}'s, which is not "
+                             f"among the presets {', '.join(self.presets)}")
 
     def transfers(self) -> list[tuple[str, str]]:
         """Table V's transfers whose two scenarios are both among :attr:`scenarios`."""
@@ -92,11 +121,12 @@ class PlanSettings:
                 "scenarios": list(self.scenarios), "num_seeds": self.num_seeds,
                 "num_attempts": self.num_attempts,
                 "num_transfer_attempts": self.num_transfer_attempts,
-                "time_limit_s": self.time_limit_s}
+                "time_limit_s": self.time_limit_s, "fidelity": self.fidelity}
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PlanSettings:
-        """The settings of a ``plan.json`` document (its ``provenance`` key is ignored)."""
+        """The settings of a ``plan.json`` document (its ``provenance`` key is ignored; a
+        missing ``fidelity``, an older plan's, is False)."""
         return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()
                       if k != "provenance"})
 
@@ -105,17 +135,30 @@ QUICK = PlanSettings(num_seeds=2, num_attempts=5, num_transfer_attempts=5, time_
 """``reproduce --quick``: every cell of every table, two seeds, five attempts of at most 60 s
 each: long enough for the easier cells to reach the target, short enough for a few minutes."""
 
+
+def fidelity_by_default(presets: Sequence[str]) -> bool:
+    """Whether ``reproduce`` adds the fidelity rows unless told: when preset
+    :data:`FIDELITY_PRESET` is among ``presets`` and its flow is not the paper's."""
+    from evofql.training.config import preset_config
+
+    return (FIDELITY_PRESET in presets
+            and preset_config(FIDELITY_PRESET).perception.flow_method != PAPER_FLOW_METHOD)
+
+
 R0_PRESET = "paper"
 """The preset recorded for the R0 runs that the presets of :data:`R0_SHARED_PRESETS` share."""
 R0_SHARED_PRESETS = ("paper", "tuned")
 """The presets that differ only in R1's settings, so that their R0 runs are the same."""
 
 
-def run_key(preset: str, group: str, reward: str, evolution: bool, seed: int) -> str:
-    """``runs/<preset>/<scenario or transfer>/<variant>/seed-NN``; R0 runs of the presets of
-    :data:`R0_SHARED_PRESETS` under ``runs/r0/`` (they are the same runs)."""
+def run_key(preset: str, group: str, reward: str, evolution: bool, seed: int,
+            flow_method: str | None = None) -> str:
+    """``runs/<preset>/<scenario or transfer>/<variant>/seed-NN`` (:func:`variant_name`); R0
+    runs of the presets of :data:`R0_SHARED_PRESETS` under ``runs/r0/`` (they are the same
+    runs)."""
     owner = "r0" if reward == "r0" and preset in R0_SHARED_PRESETS else preset
-    return f"runs/{owner}/{group}/{variant_name(reward, evolution)}/seed-{seed:02d}"
+    return (f"runs/{owner}/{group}/{variant_name(reward, evolution, flow_method)}"
+            f"/seed-{seed:02d}")
 
 
 def transfer_group(source: str, target: str) -> str:
@@ -124,8 +167,9 @@ def transfer_group(source: str, target: str) -> str:
 
 def job_config(preset: str, scenario: str, reward: str, evolution: bool, seed: int,
             num_attempts: int, time_limit_s: float | None,
-            init_qtable: str | None = None) -> dict[str, Any]:
-    """The :class:`~evofql.training.config.TrainConfig` dict of one run of a table."""
+            init_qtable: str | None = None, flow_method: str | None = None) -> dict[str, Any]:
+    """The :class:`~evofql.training.config.TrainConfig` dict of one run of a table;
+    ``flow_method`` replaces the preset's (a fidelity row)."""
     import dataclasses
 
     from evofql.training.config import preset_config
@@ -137,11 +181,15 @@ def job_config(preset: str, scenario: str, reward: str, evolution: bool, seed: i
                            init_qtable=init_qtable)
     config = dataclasses.replace(
         config, evolution=dataclasses.replace(config.evolution, enabled=evolution))
+    if flow_method is not None:
+        config = dataclasses.replace(
+            config, perception=dataclasses.replace(config.perception, flow_method=flow_method))
     return config.to_dict()
 
 
 def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
-    """Every job of ``settings``, sources before the Table V jobs that start from them.
+    """Every job of ``settings``, sources before the Table V jobs that start from them;
+    preset ``paper``'s fidelity runs after its others.
 
     Table V's source runs (R1 on the earlier scenario) are planned even when only Table V
     is asked for: they are the same runs as Table III's.
@@ -149,8 +197,9 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
     out_dir = Path(out_dir).resolve()
     jobs: dict[str, Job] = {}
 
-    def add(key: str, config: dict[str, Any], depends_on: str | None = None) -> None:
-        jobs.setdefault(key, Job(key, config, str(out_dir / key), depends_on))
+    def add(key: str, config: dict[str, Any], depends_on: str | None = None,
+            fidelity: bool = False) -> None:
+        jobs.setdefault(key, Job(key, config, str(out_dir / key), depends_on, fidelity))
 
     transfers = settings.transfers()
     seeds = range(settings.num_seeds)
@@ -175,6 +224,15 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
                         job_config(preset, target, "r1", evolution, seed,
                                 settings.num_transfer_attempts, settings.time_limit_s, qtable),
                         depends_on=source_key)
+        if settings.fidelity and preset == FIDELITY_PRESET and {3, 4} & set(settings.tables):
+            for scenario in settings.scenarios:
+                for evolution in (False, True):
+                    for seed in seeds:
+                        add(run_key(preset, scenario, "r1", evolution, seed, PAPER_FLOW_METHOD),
+                            job_config(preset, scenario, "r1", evolution, seed,
+                                       settings.num_attempts, settings.time_limit_s,
+                                       flow_method=PAPER_FLOW_METHOD),
+                            fidelity=True)
     return list(jobs.values())
 
 

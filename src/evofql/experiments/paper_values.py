@@ -5,9 +5,13 @@ scenario 2; all of Table IV; R1 non evo 1 → 2 in Table V): those are :data:`NO
 guessed. The text says that only R0 evo came within 10 % in scenario 3, that the evolutionary
 models found more solutions, and that transfer took more attempts on scenario 2 and none
 reached scenario 3. "N/A" is the paper's own notation for a cell where no run succeeded.
+Beside a fidelity row (R1 with the paper's own perception) stands the paper's value of the
+same reward and evolution: it is the paper's own run of that model.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 from evofql.experiments.cells import Column, ModelRow, ScenarioColumn, TransferColumn
 
@@ -35,7 +39,9 @@ PAPER_VALUES: dict[int, dict[tuple[ModelRow, Column], str]] = {
 
 def paper_value(number: int, row: ModelRow, column: Column) -> str:
     """The paper's value of one cell of Table ``number``: :data:`NOT_GIVEN` where its text
-    lacks it, :data:`NOT_IN_TABLE_V` for our from-scratch baseline rows."""
+    lacks it, :data:`NOT_IN_TABLE_V` for our from-scratch baseline rows; a fidelity row
+    gets its model's."""
     if row.scratch_baseline:
         return NOT_IN_TABLE_V
-    return PAPER_VALUES[number].get((row, column), NOT_GIVEN)
+    model = dataclasses.replace(row, flow_method=None)
+    return PAPER_VALUES[number].get((model, column), NOT_GIVEN)

@@ -37,9 +37,11 @@ class Reproduction:
 
 _PLAN_TYPES = {"tables": list, "presets": list, "scenarios": list, "num_seeds": int,
                "num_attempts": int, "num_transfer_attempts": int,
-               "time_limit_s": (int, float, type(None))}
+               "time_limit_s": (int, float, type(None)), "fidelity": bool}
 """The JSON type of each field of ``plan.json`` (beside them, ``provenance``: the versions
 the reproduction was started with, :mod:`evofql.provenance`)."""
+_ADDED_PLAN_KEYS = {"fidelity"}
+"""Fields that a ``plan.json`` of an older evofql lacks: it gets their default."""
 PROVENANCE_KEY = "provenance"
 _PLAN_ITEM_TYPES = {"tables": int, "presets": str, "scenarios": str}
 
@@ -51,8 +53,9 @@ def read_plan(path: Path) -> PlanSettings:
     ------
     ValueError
         One line naming ``path`` and the reason: not a readable file, not UTF-8 JSON, not an
-        object, an unknown or missing key, a value of the wrong type, an unknown preset (they
-        name directories and files), or settings that :class:`PlanSettings` refuses.
+        object, an unknown or missing key (those of :data:`_ADDED_PLAN_KEYS` may be
+        missing), a value of the wrong type, an unknown preset (they name directories and
+        files), or settings that :class:`PlanSettings` refuses.
     """
     def fail(reason: str) -> ValueError:
         return ValueError(f"{path}: not a plan of evofql reproduce: {reason}")
@@ -69,13 +72,15 @@ def read_plan(path: Path) -> PlanSettings:
         raise fail(f"expected a JSON object, got {type(data).__name__}")
     if not isinstance(data.pop(PROVENANCE_KEY, {}), dict):
         raise fail(f"{PROVENANCE_KEY}: expected a JSON object")
-    if set(data) != set(_PLAN_TYPES):
-        unknown = sorted(set(data) - set(_PLAN_TYPES))
-        missing = sorted(set(_PLAN_TYPES) - set(data))
+    unknown = sorted(set(data) - set(_PLAN_TYPES))
+    missing = sorted(set(_PLAN_TYPES) - set(data) - _ADDED_PLAN_KEYS)
+    if unknown or missing:
         raise fail(f"unknown keys {unknown}" if unknown else f"missing keys {missing}")
     for key, kind in _PLAN_TYPES.items():
+        if key not in data:
+            continue
         value = data[key]
-        if isinstance(value, bool) or not isinstance(value, kind):
+        if isinstance(value, bool) != (kind is bool) or not isinstance(value, kind):
             raise fail(f"{key}: wrong type {type(value).__name__}")
         items = _PLAN_ITEM_TYPES.get(key)
         if items and any(isinstance(v, bool) or not isinstance(v, items) for v in value):

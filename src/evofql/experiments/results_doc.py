@@ -23,6 +23,7 @@ from evofql.experiments.export import (
     is_exported_finished,
     open_experiment,
 )
+from evofql.experiments.jobs import FIDELITY_PRESET
 
 COMMAND = "evofql results results --markdown docs/results.md"
 """The command that writes the committed document (from the repository's root)."""
@@ -92,18 +93,24 @@ def _totals(experiment: Experiment, finished) -> str:
 
 def _perception(finished) -> list[str]:
     """One line per directory of runs (a preset, or ``r0``: the R0 runs that the presets of
-    :data:`~evofql.experiments.jobs.R0_SHARED_PRESETS` share): the perception its finished
-    runs recorded."""
+    :data:`~evofql.experiments.jobs.R0_SHARED_PRESETS` share), its fidelity rows' runs apart:
+    the perception its finished runs recorded."""
     from evofql.experiments.jobs import R0_SHARED_PRESETS
     from evofql.training.run_dir import RunDir
 
-    seen: dict[str, set[str]] = {}
+    seen: dict[tuple[str, bool], set[str]] = {}
     for job in finished:
         perception = RunDir(job.run_dir).read_settings().get("perception", {})
         shown = ", ".join(f"{name} `{perception.get(name)}`" for name in PERCEPTION_SHOWN)
-        seen.setdefault(job.key.split("/")[1], set()).add(shown)
+        seen.setdefault((job.key.split("/")[1], job.fidelity), set()).add(shown)
     shared = f"R0 runs shared by {' and '.join(R0_SHARED_PRESETS)}"
-    return [f"- {shared if owner == 'r0' else f'`{owner}`'}: {'; '.join(sorted(lines))}"
+
+    def label(owner: str, fidelity: bool) -> str:
+        if owner == "r0":
+            return shared
+        return f"`{owner}`" + (", fidelity rows (the paper's perception)" if fidelity else "")
+
+    return [f"- {label(*owner)}: {'; '.join(sorted(lines))}"
             for owner, lines in sorted(seen.items())]
 
 
@@ -132,6 +139,8 @@ def _reproduce_flags(settings) -> str:
         flags.append(f"--time-limit {settings.time_limit_s:g}")
     flags += ["--presets " + " ".join(settings.presets),
               "--scenarios " + " ".join(settings.scenarios)]
+    if FIDELITY_PRESET in settings.presets:
+        flags.append("--fidelity" if settings.fidelity else "--no-fidelity")
     return " ".join(flags)
 
 

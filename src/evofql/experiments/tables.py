@@ -14,6 +14,9 @@ Per cell, over the seeds whose run finished (:mod:`~evofql.experiments.statistic
   Distinct solutions need the runs' trajectories; tables built without them
   (``distinct=False``: the exported results, :mod:`~evofql.experiments.export`) show the
   solutions only.
+- Fidelity rows of Tables III and IV, preset ``paper`` (``PlanSettings.fidelity``): its R1
+  models run with the paper's own perception, classic single-scale HS, beside the paper's
+  value of the same model; the claims read the main rows only.
 - Table V (transfer, R1): as Table III, on runs started from the previous scenario's final
   Q-table; beside them, for comparison, R1 from scratch on the same scenario (Table III's
   runs, marked as ours: the paper's Table V has no such rows).
@@ -36,7 +39,9 @@ import numpy as np
 from evofql.experiments.cells import Column, ModelRow, ScenarioColumn, TransferColumn
 from evofql.experiments.frechet import count_distinct
 from evofql.experiments.jobs import (
+    FIDELITY_PRESET,
     MODELS,
+    PAPER_FLOW_METHOD,
     Job,
     PlanSettings,
     is_finished,
@@ -159,10 +164,13 @@ def build_tables(settings: PlanSettings, jobs: Sequence[Job], *, distinct: bool 
     tables = []
     for preset in settings.presets:
         def runs(group: str, row: ModelRow, preset: str = preset):
-            return _finished_runs(by_key, [run_key(preset, group, row.reward, row.evolution, s)
-                                           for s in seeds], finished)
+            return _finished_runs(by_key, [run_key(preset, group, row.reward, row.evolution, s,
+                                                   row.flow_method) for s in seeds], finished)
 
         rows = tuple(ModelRow(reward, evolution) for reward, evolution in MODELS)
+        if settings.fidelity and preset == FIDELITY_PRESET:
+            rows += tuple(ModelRow("r1", evolution, flow_method=PAPER_FLOW_METHOD)
+                          for evolution in (False, True))
         columns = tuple(ScenarioColumn(s) for s in settings.scenarios)
         for number in (3, 4):
             if number not in settings.tables:
