@@ -98,7 +98,7 @@ def test_reproduce_adds_the_fidelity_rows_unless_told_or_resuming_a_plan_without
     assert _reproduce_settings(*out, "--fidelity").fidelity
 
 
-def test_jobs_run_seed_major_with_the_fidelity_runs_last(tmp_path):
+def test_jobs_run_main_model_first_then_seed_major_with_the_fidelity_runs_last(tmp_path):
     jobs = plan_jobs(FIDELITY_PLAN, tmp_path)
     executor = RecordingExecutor()
     results = run_jobs(jobs, executor, 1)
@@ -108,7 +108,15 @@ def test_jobs_run_seed_major_with_the_fidelity_runs_last(tmp_path):
     assert sorted(order, key=lambda job: job.key) == sorted(jobs, key=lambda job: job.key)
     main = [job for job in order if not job.fidelity]
     assert order[len(main):] == [job for job in order if job.fidelity]
-    assert [job.seed for job in main] == sorted(job.seed for job in main)
+    first = [job for job in main if job.is_main_model]
+    assert first and main[:len(first)] == first
+    assert all(job.config["reward"] == "r1" and job.config["evolution"]["enabled"]
+               and job.config["init_qtable"] is None for job in first)
+    others = main[len(first):]
+    assert any(job.config["reward"] == "r1" and job.config["evolution"]["enabled"]
+               for job in others)  # Table V's evo runs are not the main model's
+    for group in (first, others):
+        assert [job.seed for job in group] == sorted(job.seed for job in group)
     assert [job.seed for job in order[len(main):]] == [0] * 4 + [1] * 4
     position = {job.key: n for n, job in enumerate(order)}
     assert all(position[job.depends_on] < position[job.key] for job in jobs if job.depends_on)

@@ -19,9 +19,10 @@ what the paper's own perception gives, its Tables III and IV get two fidelity ro
 and without evolution with ``flow_method="classic"`` and every other setting the preset's,
 beside the paper's values of the same models (``--fidelity``, the default where ``paper``
 is among the presets; ``--no-fidelity`` leaves them out; a resumed reproduction keeps its
-plan's choice). The claims are tested on the main rows only. Runs go seed-major, every
-cell's seed 0 first, then seed 1…, the fidelity runs last, so that a reproduction stopped
-early has the same seeds in every cell.
+plan's choice). The claims are tested on the main rows only. Runs go in three groups, each
+seed-major (every cell's seed 0 first, then seed 1…): R1 evo from scratch of every preset,
+then the other runs, the fidelity runs last (:mod:`~evofql.experiments.executor`), so that
+a reproduction stopped early has the same seeds in every cell of a group.
 
 ``evofql export DIR results/NAME`` copies the finished runs' compact files into the
 repository (:mod:`evofql.experiments.export`); ``--from-results results/NAME`` copies them

@@ -6,9 +6,12 @@ and ``fork`` do not mix) and ``distributed.Client(address).get_executor()`` are
 futures. At most ``slots`` jobs are in flight (one per worker core), so "running" is exact
 and a Table V job is submitted only once its source run has finished.
 
-Jobs are submitted seed-major (every job of seed 0, then of seed 1…, a Table V job once its
-source has finished; the fidelity rows' runs after all of them), so that whatever has
-finished when a long reproduction is stopped covers every cell with the same seeds. Finished
+Jobs are submitted in three groups, each seed-major (every job of seed 0, then of seed 1…):
+first the runs of R1 with evolution from scratch, the paper's proposed model, of every preset
+(:attr:`~evofql.experiments.jobs.Job.is_main_model`: the comparison of the presets, on all
+the seeds, comes first); then every other run (a Table V job once its source has finished);
+the fidelity rows' runs last. So whatever has finished when a long reproduction is stopped
+covers the cells of a group with the same seeds. Finished
 runs (:func:`~evofql.experiments.jobs.is_finished`) are skipped; a job that fails (its
 worker returns "failed", or the worker process dies) is reported with its error, its
 dependants are not started, and every other job goes on.
@@ -234,11 +237,12 @@ def run_jobs(jobs: Sequence[Job], executor: cf.Executor, slots: int, *,
             counts.skipped += 1
         else:
             waiting.append(job)
-    # Seed-major, so that a reproduction stopped early has every cell's same seeds finished;
-    # within a seed, Table V's sources first (their dependants start early); the fidelity
-    # rows' runs last, after every seed of the main rows.
+    # The main model's runs, then the others, then the fidelity rows', each seed-major, so
+    # that a reproduction stopped early has the same seeds of a group's cells finished;
+    # within a seed, Table V's sources first (their dependants start early).
     needed = {job.depends_on for job in waiting if job.depends_on}
-    waiting.sort(key=lambda job: (job.fidelity, job.seed, job.key not in needed))
+    waiting.sort(key=lambda job: (job.fidelity, not job.is_main_model, job.seed,
+                                  job.key not in needed))
     in_flight: dict[cf.Future, tuple[Job, float]] = {}
 
     def notify(result: JobResult | None) -> None:

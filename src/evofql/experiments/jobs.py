@@ -75,6 +75,13 @@ class Job:
         """The run's root seed."""
         return int(self.config["seed"])
 
+    @property
+    def is_main_model(self) -> bool:
+        """A run of R1 with evolution from scratch (no fidelity row): the paper's proposed
+        model (Section III), the row every preset is compared on first."""
+        return (self.config["reward"] == "r1" and bool(self.config["evolution"]["enabled"])
+                and self.config.get("init_qtable") is None and not self.fidelity)
+
 
 @dataclass(frozen=True)
 class PlanSettings:
