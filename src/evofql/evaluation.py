@@ -7,8 +7,9 @@ seed (:func:`evofql.rollout.attempt_seed`), so an evaluation is reproducible. An
 :class:`evofql.rollout.Policy` is evaluated the same way by :func:`evaluate_policy`.
 
 Metrics over the episodes: success rate, collision rate, SPL (Anderson et al. 2018; ℓᵢ is
-the shortest path from episode i's own start, :func:`evofql.metrics.shortest_path_length`)
-and the simulated time to the target of the successful episodes (median and mean).
+the any-angle shortest path around the walls from episode i's own start,
+:func:`evofql.metrics.shortest_path_length`) and the simulated time to the target of the
+successful episodes (median and mean).
 """
 
 from __future__ import annotations

@@ -3,19 +3,22 @@
 SPL, success weighted by path length (Anderson et al., "On Evaluation of Embodied
 Navigation Agents", 2018): (1/N) Σᵢ Sᵢ ℓᵢ / max(pᵢ, ℓᵢ) over N attempts, with Sᵢ = 1 for a
 success, pᵢ the path the robot drove and ℓᵢ the shortest path from the start to the goal.
-Here ℓ is the length of the shortest 8-connected path on an occupancy grid of the walls
-inflated by the robot's clearance, from the start to the nearest cell of the goal region
-(the target disc, or the disc of the scenario's success fraction).
+Here ℓ is the length of the any-angle shortest path (Lazy Theta*, :mod:`evofql.geodesic`)
+through the free cells of an occupancy grid of the walls inflated by the robot's clearance,
+from the start's cell to the rim of the goal region (the target disc, or the disc of the
+scenario's success fraction). Its segments run at any angle, so on open floor ℓ is the
+straight distance, where a path along the 8 grid directions would be up to 8 % longer
+(1.082× at 22.5°); it is never longer than the 8-connected grid path.
 """
 
 from __future__ import annotations
 
-import heapq
 import math
 from collections.abc import Sequence
 
 import numpy as np
 
+from evofql.geodesic import theta_star_length
 from evofql.robot import BODY_SIZE_M
 from evofql.scenario import Scenario, ScenarioError
 
@@ -56,28 +59,12 @@ def shortest_path_length(scenario: Scenario, *, clearance_m: float = CLEARANCE_M
                          grid_m: float = GRID_M) -> float:
     """ℓ: metres from the start to the goal region around the walls; inf if none."""
     blocked, (x0, y0) = occupancy(scenario, clearance_m=clearance_m, grid_m=grid_m)
-    target = scenario.target
-    reach = scenario.goal_radius_m()
     start = (round((scenario.start.x - x0) / grid_m), round((scenario.start.y - y0) / grid_m))
     blocked[start] = False
-    nx, ny = blocked.shape
-    best = np.full(blocked.shape, np.inf)
-    best[start] = 0.0
-    queue = [(0.0, start)]
-    steps = [(dx, dy, grid_m * math.hypot(dx, dy))
-             for dx in (-1, 0, 1) for dy in (-1, 0, 1) if dx or dy]
-    while queue:
-        length, (i, j) = heapq.heappop(queue)
-        if length > best[i, j]:
-            continue
-        if math.hypot(x0 + i * grid_m - target.x, y0 + j * grid_m - target.y) <= reach:
-            return length
-        for dx, dy, cost in steps:
-            a, b = i + dx, j + dy
-            if 0 <= a < nx and 0 <= b < ny and not blocked[a, b] and length + cost < best[a, b]:
-                best[a, b] = length + cost
-                heapq.heappush(queue, (length + cost, (a, b)))
-    return math.inf
+    target = scenario.target
+    return grid_m * theta_star_length(blocked, *start, (target.x - x0) / grid_m,
+                                      (target.y - y0) / grid_m,
+                                      scenario.goal_radius_m() / grid_m)
 
 
 def success_weighted_by_path_length(successes: Sequence[bool], path_lengths: Sequence[float],

@@ -130,7 +130,8 @@ def _start_cell(scenario: Scenario, origin: tuple[float, float], grid_m: float
 
 
 def reachable_cells(blocked: np.ndarray, start: tuple[int, int]) -> np.ndarray:
-    """Cells connected to ``start`` through free cells, 8-connected (as the shortest path)."""
+    """Cells connected to ``start`` through free cells, 8-connected (the cells the shortest
+    path of :func:`evofql.metrics.shortest_path_length` can reach)."""
     reached = np.zeros(blocked.shape, dtype=bool)
     reached[start] = True
     queue = deque([start])

@@ -3,7 +3,7 @@
 # 10 % of its initial distance to the target (here 0.75 m; the 0.3 m disc is drawn inside).
 #
 # Redesigned (issue 11, item 1). The first maze was three halls joined by gaps at alternate
-# ends: its shortest path was 14.1 m (72 s at a1's 0.195 m/s, 60 % of the 120 s limit) and a
+# ends: its shortest path was 13.3 m (68 s at a1's 0.195 m/s, 57 % of the 120 s limit) and a
 # greedy descent of the straight-line distance to the target reached the goal from only 20 %
 # of the free space, so R1's progress term led into the second inner wall; a stub in the
 # first hall also clipped a robot driving straight from the start. This one is open:
@@ -12,10 +12,10 @@
 # the straight-line distance leads into the bay's corner, and a robot must first leave it.
 #
 # Figures (`evofql view maze`; evofql.scenario_checks, 5 cm grid, 0.19 m clearance):
-#   shortest path 8.16 m = 42 s at a1 speed = 35 % of the 120 s limit (rule: at most 40 %)
+#   shortest path 7.59 m = 39 s at a1 speed = 32 % of the 120 s limit (rule: at most 40 %)
 #   greedy descent reaches the goal from 63 % of the free space (rule: at least 50 %)
 #   a robot driving straight from the start runs 6.76 m and meets the east wall head-on.
-# curve (6.55 m, 28 %, 100 %) and s-curve (7.75 m, 33 %, 100 %) are easier on both figures.
+# curve (6.14 m, 26 %, 100 %) and s-curve (7.28 m, 31 %, 100 %) are easier on both figures.
 name: maze
 description: An open 8 x 8 m maze; success within 10 % of the initial target distance.
 time_limit_s: 120
