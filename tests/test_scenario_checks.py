@@ -5,6 +5,8 @@ import re
 from importlib import resources
 
 import numpy as np
+from pathlib import Path
+
 import pytest
 import yaml
 
@@ -126,6 +128,14 @@ def test_a_trap_that_breaks_the_greedy_rule_warns():
 @pytest.mark.parametrize("name", ["curve", "s-curve", "maze"])
 def test_shipped_scenarios_keep_the_rule(name):
     assert check_reach(load_scenario(name)).problems() == []
+
+
+HELDOUT = Path(__file__).resolve().parents[1] / "heldout"
+
+
+@pytest.mark.parametrize("name", ["zigzag", "pillars"])
+def test_held_out_scenarios_keep_the_rule(name):
+    assert check_reach(load_scenario(HELDOUT / f"{name}.yaml")).problems() == []
 
 
 def test_the_maze_is_the_hardest_and_its_file_states_its_figures():
