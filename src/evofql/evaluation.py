@@ -4,7 +4,8 @@ A trained run's final Q-table is evaluated by :class:`~evofql.agents.FQLAgent` i
 mode (ε = 0, no learning), from starts jittered by the scenario's ``start.jitter`` (or, when
 the scenario has none, by :data:`DEFAULT_JITTER`), each episode seeded from the evaluation
 seed (:func:`evofql.rollout.attempt_seed`), so an evaluation is reproducible. Any other
-:class:`evofql.rollout.Policy` is evaluated the same way by :func:`evaluate_policy`.
+:class:`evofql.rollout.Policy` is evaluated the same way by :func:`evaluate_policy`. Many
+trained runs at once, resumably: :mod:`evofql.evaluation_runs`.
 
 Metrics over the episodes: success rate, collision rate, SPL (Anderson et al. 2018; ℓᵢ is
 the shortest path from episode i's own start, :func:`evofql.metrics.shortest_path_length`)
@@ -38,6 +39,8 @@ EPISODE_FIELDS = (
     "min_target_distance_m", "final_target_distance_m", "start_x", "start_y", "start_yaw",
 )
 """Columns of ``episodes.csv``."""
+EPISODES_FILE, SUMMARY_FILE = "episodes.csv", "evaluation.json"
+"""The files of an evaluation, in its directory (by default a run's ``evaluation/``)."""
 
 
 def evaluation_scenario(scenario: Scenario, jitter: StartJitter | None = None) -> Scenario:
@@ -119,12 +122,25 @@ def _summarise(results: list[AttemptResult], rows: list[dict[str, Any]], seed: i
 
 
 def write_evaluation(out_dir: Path, rows: list[dict[str, Any]], summary: EvaluationSummary,
-                     about: dict[str, Any]) -> None:
-    """``episodes.csv`` and ``evaluation.json`` (the summary and ``about``: what was
-    evaluated) in ``out_dir``."""
+                     about: dict[str, Any]) -> dict[str, Any]:
+    """``episodes.csv``, then ``evaluation.json`` (the summary and ``about``: what was
+    evaluated) in ``out_dir``; return the document of ``evaluation.json``."""
     out_dir = Path(out_dir)
-    files.write_atomic(out_dir / "episodes.csv", files.csv_text(EPISODE_FIELDS, rows))
+    files.write_atomic(out_dir / EPISODES_FILE, files.csv_text(EPISODE_FIELDS, rows))
     document = {k: None if isinstance(v, float) and not math.isfinite(v) else v
                 for k, v in dataclasses.asdict(summary).items()}
-    files.write_atomic(out_dir / "evaluation.json",
-                       json.dumps({**document, **about}, indent=1) + "\n")
+    document = {**document, **about}
+    write_summary(out_dir, document)
+    return document
+
+
+def write_summary(out_dir: Path, document: dict[str, Any]) -> None:
+    """``evaluation.json`` in ``out_dir``, holding ``document``."""
+    files.write_atomic(Path(out_dir) / SUMMARY_FILE, json.dumps(document, indent=1) + "\n")
+
+
+def read_summary(out_dir: Path) -> dict[str, Any] | None:
+    """The document of ``evaluation.json`` in ``out_dir``, None if there is none; a damaged
+    one is a :class:`~evofql.training.files.RunFileError` naming it."""
+    path = Path(out_dir) / SUMMARY_FILE
+    return files.read_json(path, "evaluation summary") if path.exists() else None

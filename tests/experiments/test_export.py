@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from evofql.cli import main
 from evofql.experiments.csv_tables import tables_csv
 from evofql.experiments.export import (
     EXPORT_FILE,
@@ -111,3 +112,33 @@ def test_the_report_is_written_from_an_exported_copy(exported):
     assert f"{planned} of {planned} runs finished" in page
     assert "an exported copy" in page and "Table III" in page
     assert "<h2>Successful attempts (Fig. 8)</h2>" not in page
+
+
+def test_the_export_keeps_the_evaluations_and_seeds_them_back(tiny_reproduction, tmp_path):
+    out = tmp_path / "reproduction"
+    shutil.copytree(tiny_reproduction[0], out)  # evaluated here, not in the shared one
+    evaluated = ["runs/tuned/curve/r1-evo/seed-00", "runs/tuned/s-curve/r1-evo/seed-00"]
+    assert main(["evaluate", *(str(out / key) for key in evaluated), "--episodes", "2"]) == 0
+    target = tmp_path / "results" / "tables"
+    export_experiment(out, target)
+    assert {str(p.parent.parent.relative_to(target)) for p in target.rglob("evaluation.json")
+            } == set(evaluated)
+    for key in evaluated:
+        exported = target / key / "evaluation"
+        assert (exported / "episodes.csv").read_bytes() == (
+            out / key / "evaluation" / "episodes.csv").read_bytes()
+        summary = json.loads((exported / "evaluation.json").read_text())
+        assert summary["run_dir"] == key and summary["num_episodes"] == 2
+        text = (exported / "evaluation.json").read_text()
+        assert str(tmp_path) not in text and str(tmp_path.resolve()) not in text
+    seeded = tmp_path / "seeded"
+    seed_from_results(target, seeded)
+    for key in evaluated:
+        for name in ("episodes.csv", "evaluation.json"):
+            assert (seeded / key / "evaluation" / name).read_bytes() == (
+                target / key / "evaluation" / name).read_bytes()
+    assert not (seeded / "runs/tuned/curve/r1-noevo/seed-00/evaluation").exists()
+    before = (seeded / evaluated[0] / "evaluation" / "evaluation.json").stat().st_mtime_ns
+    assert main(["evaluate", str(seeded / evaluated[0]), "--episodes", "2"]) == 0
+    assert (seeded / evaluated[0] / "evaluation" / "evaluation.json").stat().st_mtime_ns == (
+        before)  # evaluated before: the seeded evaluation counts

@@ -13,7 +13,7 @@ from evofql.experiments.ablation import AblationSettings, plan_ablation, save_ab
 from evofql.experiments.export import export_experiment
 from evofql.experiments.jobs import PlanSettings, plan_jobs
 from evofql.experiments.reproduction import save_plan
-from evofql.experiments.results_doc import results_markdown
+from evofql.experiments.results_doc import _variant_label, results_markdown
 from evofql.training.run_dir import ATTEMPT_FIELDS, RunDir
 
 REPOSITORY = Path(__file__).resolve().parents[2]
@@ -141,3 +141,43 @@ def test_an_exported_ablation_seeds_a_fresh_directory(results, tmp_path):
     assert (seeded.copied, seeded.finished, seeded.planned) == (8, 8, 8)
     rows = ablation_results(ABLATION, plan_ablation(ABLATION, tmp_path / "ablation"))
     assert [row.num_finished for row in rows["curve"]] == [2, 2, 2, 2]
+
+
+def _evaluate(results, key, rates, *, episodes=20):
+    """Fabricated evaluations of the exported runs ``key`` % seed, one success rate each."""
+    from evofql.evaluation import write_summary
+
+    for seed, rate in enumerate(rates):
+        run = results / "tables" / (key % seed)
+        write_summary(run / "evaluation", {
+            "num_episodes": episodes, "success_rate": rate, "collision_rate": 1 - rate,
+            "timeout_rate": 0.0, "spl": rate / 2, "median_time_to_target_s": None,
+            "mean_time_to_target_s": None, "seed": 0, "jitter_xy_m": 0.1,
+            "jitter_yaw_deg": 10.0, "policy": "fql-greedy", "run_dir": key % seed,
+            "scenario": "curve"})
+
+
+def test_the_greedy_evaluations_get_a_table_per_preset(results, tmp_path):
+    assert "Greedy evaluation" not in results_markdown(results)  # none: no section
+    evaluated = tmp_path / "results"
+    shutil.copytree(results, evaluated)
+    _evaluate(evaluated, "runs/tuned/curve/r1-evo/seed-%02d", [1.0, 0.9, 0.8, 0.5, 0.95, 0.85])
+    _evaluate(evaluated, "runs/tuned/s-curve/r1-evo/seed-%02d", [0.2, 0.6])
+    _evaluate(evaluated, "runs/tuned/transfer-curve-to-s-curve/r1-noevo/seed-%02d", [1.0])
+    document = results_markdown(evaluated)
+    section = document[document.index("### Greedy evaluation after training"):]
+    assert "Every evaluation: 20 episodes, seed 0, starts within 0.1 m and ±10°." in section
+    assert "#### `tuned`" in section and "R0 runs shared" not in section
+    assert "| Model | `curve` | `s-curve` | `s-curve` from `curve` |" in section
+    assert ("| R1 evo | 6/6: 83% [50%–100%], SPL 0.42, 5/6 ≥ 80% | "
+            "2/6: 40% [20%–60%], SPL 0.20, 0/2 ≥ 80% | 0/6 |") in section
+    assert "| R1 non evo | 0/6 | 0/6 | 1/6: 100% [100%–100%], SPL 0.50, 1/1 ≥ 80% |" in (
+        section)
+    assert "| R0 " not in section  # a model with no evaluation has no row
+    assert _variant_label("r1-evo-classic-flow") == "R1 evo, classic flow"
+    # Evaluations made otherwise: each cell says how.
+    _evaluate(evaluated, "runs/tuned/s-curve/r1-evo/seed-%02d", [0.2], episodes=5)
+    section = results_markdown(evaluated).split("### Greedy evaluation after training")[1]
+    assert "not all made with the same settings" in section
+    assert ("2/6: 40% [20%–60%], SPL 0.20, 0/2 ≥ 80% (20 episodes, seed 0, starts within "
+            "0.1 m and ±10°; 5 episodes, seed 0, starts within 0.1 m and ±10°) |") in section

@@ -2,8 +2,9 @@
 
 Two forms:
 
-- ``evofql evaluate RUN_DIR``: the run's final Q-table (or a PPO run's saved model), greedy
-  (no learning), in the run's scenario, drive and camera;
+- ``evofql evaluate RUN_DIR [RUN_DIR ...]``: each run's final Q-table (or a PPO run's saved
+  model), greedy (no learning), in the run's scenario, drive and camera
+  (:mod:`evofql.evaluation_runs`);
 - ``evofql evaluate --policy NAME --scenario S``: a baseline that needs no learning
   (:data:`evofql.agents.baselines.BASELINES`: ``flow-balance``, ``braitenberg``, ``random``,
   ``forward``) in scenario S (a shipped name or a file), with the default drive and camera.
@@ -11,16 +12,30 @@ Two forms:
 Examples::
 
     evofql evaluate runs/demo/train --episodes 20
+    evofql evaluate runs/tables/runs/*/*/r1-evo/seed-* --episodes 20 --workers 2
     evofql evaluate --policy flow-balance --scenario curve --episodes 20
 
 Writes ``episodes.csv`` (one row per episode) and ``evaluation.json`` (success rate,
 collision rate, SPL, time to target, and what was evaluated; see :mod:`evofql.evaluation`)
-into ``--out``; by default ``RUN_DIR/evaluation``, or for a baseline
-``evaluations/<policy>-<scenario name>`` under the current directory.
+into ``--out``; by default ``RUN_DIR/evaluation`` (each run its own; ``--out`` takes a single
+RUN_DIR), or for a baseline ``evaluations/<policy>-<scenario name>`` under the current
+directory.
+
+Runs are skipped, and said so, when they are not finished (no ``finished.json``: still
+training, or stopped) or were evaluated before with the same episodes, seed and jitter (so
+that a stopped command resumes; ``--force`` evaluates them again). ``--workers N`` evaluates
+N runs at a time, each in a process of its own; the files are the same whatever N. With
+several runs, a progress bar, then one line per run and the runs pooled: the mean and
+median success rate over runs, and how many reach the target in at least 80 % of the
+episodes. The exit status is 1 when a run failed (its error is printed; the others go on).
 """
 
 from __future__ import annotations
 
+import collections
+import contextlib
+import sys
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from evofql.sim.factory import add_backend_arguments
@@ -32,10 +47,12 @@ the parser does not import the agents)."""
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser(
-        "evaluate", help="evaluate a trained run's final Q-table greedily (no learning), "
+        "evaluate", help="evaluate trained runs' final Q-tables greedily (no learning), "
                          "or a baseline policy that needs none")
-    parser.add_argument("run_dir", type=Path, nargs="?", default=None,
-                        help="a training run's directory (--out of train); or give --policy")
+    parser.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR",
+                        help="training runs' directories (--out of train; several, e.g. a "
+                             "shell glob); one not finished (no finished.json) is skipped, "
+                             "and said so; or give --policy")
     parser.add_argument("--policy", choices=BASELINE_NAMES, default=None,
                         help="evaluate this baseline instead of a trained run (with --scenario)")
     parser.add_argument("--scenario", default=None,
@@ -51,110 +68,166 @@ def register(subparsers) -> None:
                         help="start headings within ± this (default: the scenario's, else 10)")
     parser.add_argument("--out", type=Path, default=None,
                         help="where to write the results (default: RUN_DIR/evaluation, or "
-                             "evaluations/POLICY-SCENARIO for a baseline)")
+                             "evaluations/POLICY-SCENARIO for a baseline); a single RUN_DIR")
+    parser.add_argument("--workers", type=int, default=1,
+                        help="runs evaluated at once, each in a process of its own (default: "
+                             "1, one after another in this process); the files are the same "
+                             "whatever the number")
+    parser.add_argument("--force", action="store_true",
+                        help="evaluate again the runs already evaluated with these episodes, "
+                             "seed and jitter (by default they are skipped: the command "
+                             "resumes)")
     add_backend_arguments(parser)
     parser.set_defaults(run=run)
 
 
 def _check_form(args) -> None:
-    if args.run_dir is not None and args.policy is not None:
+    if args.run_dirs and args.policy is not None:
         raise ValueError("evaluate takes either RUN_DIR or --policy, not both")
-    if args.run_dir is None and args.policy is None:
+    if not args.run_dirs and args.policy is None:
         raise ValueError("evaluate needs RUN_DIR (a trained run) or --policy (a baseline)")
     if args.policy is not None and args.scenario is None:
         raise ValueError(f"--policy {args.policy} needs --scenario (curve, s-curve, maze or "
                          "a scenario file)")
-    if args.run_dir is not None and args.scenario is not None:
+    if args.run_dirs and args.scenario is not None:
         raise ValueError("--scenario goes with --policy; a trained run is evaluated in its "
                          "own scenario")
 
 
-def _jitter(args, scenario):
-    """The jitter the flags ask for, or None for the scenario's own (or the default)."""
-    from evofql.evaluation import evaluation_scenario
-    from evofql.scenario import StartJitter
-
-    if args.jitter_xy is None and args.jitter_yaw is None:
-        return None
-    base = evaluation_scenario(scenario).jitter
-    return StartJitter(xy_m=args.jitter_xy if args.jitter_xy is not None else base.xy_m,
-                       yaw_deg=args.jitter_yaw if args.jitter_yaw is not None else base.yaw_deg)
-
-
-def _trained_run(args):
-    """The env, the greedy FQL agent, the out dir and the ``about`` of a trained run."""
-    import numpy as np
-
-    from evofql import robot
-    from evofql.agents import FQLAgent
-    from evofql.evaluation import evaluation_scenario
-    from evofql.learners.ppo_config import is_ppo_settings
-    from evofql.sim.factory import backend_from_args
-    from evofql.training.run import make_env, training_scenario
-    from evofql.training.run_dir import RunDir
-
-    run_dir = RunDir(args.run_dir)
-    settings = run_dir.read_settings()
-    if settings is None:
-        raise ValueError(f"{args.run_dir}: no config.json; is it the --out of 'evofql train'?")
-    if is_ppo_settings(settings):
-        from evofql.learners.ppo_config import PPOConfig
-        from evofql.learners.ppo_run import greedy_ppo_agent
-
-        ppo_config = PPOConfig.from_dict(settings)
-        config, agent = ppo_config.env_config(), greedy_ppo_agent(run_dir, ppo_config)
-        label = f"ppo-{ppo_config.observation}-greedy"
-    else:
-        config = run_dir.read_config()
-        num_rules = 2 ** config.perception.num_regions
-        q = run_dir.load_qtable(num_rules=num_rules, num_actions=robot.NUM_ACTIONS)
-        agent = FQLAgent(perception=config.perception, fql=config.fql,
-                         rng=np.random.default_rng(args.seed), q=q,
-                         safety_distance_m=config.safety_distance_m, greedy=True,
-                         drive=config.drive, camera_fov_deg=config.camera_fov_deg)
-        label = "fql-greedy"
-    own = training_scenario(config)
-    scenario = evaluation_scenario(own, _jitter(args, own))
-    backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
-    env = make_env(config, backend, scenario=scenario)
-    about = {"policy": label, "run_dir": str(args.run_dir),
-             "scenario": config.scenario}
-    return env, agent, args.out or run_dir.file(RunDir.EVALUATION), about
-
-
-def _baseline(args):
-    """The env, the baseline policy, the out dir and the ``about`` of ``--policy``."""
+def _baseline(args) -> int:
+    """Evaluate the baseline of ``--policy`` in ``--scenario``."""
     from evofql.agents.baselines import make_baseline
     from evofql.env import NavigationEnv
-    from evofql.evaluation import evaluation_scenario
+    from evofql.evaluation import EPISODES_FILE, SUMMARY_FILE, evaluate_policy, write_evaluation
+    from evofql.evaluation_runs import EvaluationOptions, evaluation_line
     from evofql.scenario import load_scenario
     from evofql.sim.factory import backend_from_args
 
-    own = load_scenario(args.scenario)
-    scenario = evaluation_scenario(own, _jitter(args, own))
+    scenario = EvaluationOptions.from_args(args).scenario(load_scenario(args.scenario))
     policy = make_baseline(args.policy, seed=args.seed)
     env = NavigationEnv(scenario, backend=backend_from_args(args, scenario))
     out = args.out or Path("evaluations") / f"{args.policy}-{scenario.name}"
-    return env, policy, out, {"policy": args.policy, "scenario": args.scenario}
-
-
-def run(args) -> int:
-    from evofql.evaluation import evaluate_policy, write_evaluation
-
-    _check_form(args)
-    env, policy, out, about = _trained_run(args) if args.run_dir else _baseline(args)
     try:
         rows, summary = evaluate_policy(env, policy, num_episodes=args.episodes,
                                         seed=args.seed)
     finally:
         env.close()
-    write_evaluation(out, rows, summary, about)
-    time = ("no success" if summary.median_time_to_target_s is None
-            else f"median time to target {summary.median_time_to_target_s:.1f} s")
-    kind = "greedy" if args.run_dir else args.policy
-    print(f"{summary.num_episodes} {kind} episodes on {env.unwrapped.scenario.name} (starts "
-          f"within {summary.jitter_xy_m:g} m, ±{summary.jitter_yaw_deg:g}°): success "
-          f"{summary.success_rate:.0%}, collision {summary.collision_rate:.0%}, "
-          f"SPL {summary.spl:.2f}, {time}")
-    print(f"wrote {out / 'episodes.csv'} and {out / 'evaluation.json'}")
+    document = write_evaluation(out, rows, summary,
+                                {"policy": args.policy, "scenario": args.scenario})
+    print(evaluation_line(document, kind=args.policy, scenario=scenario.name))
+    print(f"wrote {out / EPISODES_FILE} and {out / SUMMARY_FILE}")
     return 0
+
+
+@contextlib.contextmanager
+def _progress(console, total: int, *, disable: bool) -> Iterator[Callable]:
+    """Yield the ``on_change`` of :func:`~evofql.evaluation_runs.evaluate_runs`: a bar of
+    the runs settled, with their counts; each failure printed as it happens."""
+    from rich.markup import escape
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+    )
+
+    from evofql.evaluation_runs import FAILED
+
+    progress = Progress(TextColumn("runs"), BarColumn(), MofNCompleteColumn(),
+                        TextColumn("{task.fields[status]}"), TimeElapsedColumn(),
+                        console=console, disable=disable)
+    task = progress.add_task("runs", total=total, status="")
+    counts: collections.Counter[str] = collections.Counter()
+
+    def on_change(run) -> None:
+        counts[run.status] += 1
+        progress.update(task, completed=counts.total(), status=", ".join(
+            f"{status} {number}" for status, number in sorted(counts.items())))
+        if run.status == FAILED:
+            progress.console.print(f"[red]failed[/] {escape(str(run.run_dir))}: "
+                                   f"{escape(run.error)}", highlight=False)
+
+    with progress:
+        yield on_change
+
+
+def _run_line(run) -> str:
+    """What became of one run, in one line."""
+    from evofql.evaluation_runs import DONE, EVALUATED_BEFORE, NOT_FINISHED, evaluation_line
+    from evofql.training.run_dir import RunDir
+
+    if run.status == DONE:
+        return f"{run.run_dir}: {evaluation_line(run.document)}"
+    if run.status == EVALUATED_BEFORE:
+        return f"{run.run_dir}: evaluated before: {evaluation_line(run.document)}"
+    if run.status == NOT_FINISHED:
+        return f"{run.run_dir}: not finished (no {RunDir.FINISHED}): skipped"
+    return f"{run.run_dir}: failed: {run.error}"
+
+
+def _pooled_line(results) -> str:
+    """The runs pooled: success rate over the runs evaluated, and what was left out."""
+    from evofql.evaluation_runs import (
+        FAILED,
+        NOT_FINISHED,
+        SUCCESS_CRITERION,
+        pool_evaluations,
+    )
+
+    documents = [run.document for run in results if run.document is not None]
+    left_out = [f"{sum(run.status == status for run in results)} {what}"
+                for status, what in ((NOT_FINISHED, "not finished, skipped"),
+                                     (FAILED, "failed"))
+                if any(run.status == status for run in results)]
+    if not documents:
+        return "; ".join(["no run evaluated", *left_out])
+    pooled = pool_evaluations(documents)
+    return "; ".join([
+        f"{pooled.num_runs} runs evaluated: success rate over runs mean "
+        f"{pooled.mean_success_rate:.0%}, median {pooled.median_success_rate:.0%}",
+        f"{pooled.num_reaching} of {pooled.num_runs} reach the target in ≥ "
+        f"{SUCCESS_CRITERION:.0%} of the episodes", *left_out])
+
+
+def _trained_runs(args) -> int:
+    """Evaluate the runs of RUN_DIR ..., skipping those not finished or evaluated before."""
+    from rich.console import Console
+
+    from evofql.evaluation import EPISODES_FILE, SUMMARY_FILE
+    from evofql.evaluation_runs import (
+        DONE,
+        EVALUATED_BEFORE,
+        FAILED,
+        EvaluationOptions,
+        evaluate_runs,
+        evaluation_line,
+        plan_evaluations,
+    )
+
+    options = EvaluationOptions.from_args(args)
+    planned = plan_evaluations(args.run_dirs, options, out=args.out, force=args.force)
+    console = Console()
+    with _progress(console, len(planned), disable=len(planned) == 1) as on_change:
+        results = evaluate_runs(planned, options, workers=args.workers, on_change=on_change)
+    failed = any(run.status == FAILED for run in results)
+    if len(results) > 1:
+        for run in results:
+            print(_run_line(run), file=sys.stderr if run.status == FAILED else sys.stdout)
+        print(_pooled_line(results))
+        return 1 if failed else 0
+    (run,) = results
+    if run.status == DONE:
+        print(evaluation_line(run.document))
+        print(f"wrote {run.out / EPISODES_FILE} and {run.out / SUMMARY_FILE}")
+    elif run.status == EVALUATED_BEFORE:
+        print(f"{run.run_dir}: evaluated before with these episodes, seed and jitter "
+              f"(--force evaluates it again): {evaluation_line(run.document)}")
+    else:
+        print(_run_line(run), file=sys.stderr if failed else sys.stdout)
+    return 1 if failed else 0
+
+
+def run(args) -> int:
+    _check_form(args)
+    return _trained_runs(args) if args.run_dirs else _baseline(args)

@@ -7,17 +7,23 @@ An exported experiment holds its plan (``plan.json`` of ``evofql reproduce`` or
 and per finished run (:data:`EXPORTED_FILES`, in the run's own directory, the layout of
 :class:`~evofql.training.run_dir.RunDir`): ``config.json``, ``attempts.csv``,
 ``summary.json``, ``evolution.csv`` (where the run bred children), ``qtable.json`` (the final
-Q-table: Table V's runs start from it when the experiment is resumed from the export) and
-``finished.json``. Not the trajectories, the attempt starts, the checkpoints nor the
-evaluations: those make a run's directory megabytes, these a few kilobytes. Without the
-trajectories, Table IV's distinct solutions (:mod:`~evofql.experiments.frechet`) cannot be
-counted from an export: its tables show the solutions only.
+Q-table: Table V's runs start from it when the experiment is resumed from the export),
+``finished.json`` and, where the run was evaluated (``evofql evaluate RUN_DIR``), its
+greedy evaluation (:data:`EVALUATION_FILES`: ``evaluation/evaluation.json`` and
+``evaluation/episodes.csv``, both small; ``docs/results.md`` shows them). Not the
+trajectories, the attempt starts nor the checkpoints: those make a run's directory
+megabytes, these a few kilobytes. Without the trajectories, Table IV's distinct solutions
+(:mod:`~evofql.experiments.frechet`) cannot be counted from an export: its tables show the
+solutions only.
 
 A Table V run's ``config.json`` names the Q-table it started from by an absolute path; the
 export writes it relative to the experiment's directory (no path of the exporting machine
 in the repository, :func:`portable_config`), and :func:`seed_from_results` writes the
 absolute path in the directory it seeds back, so that ``evofql reproduce`` there counts the
-run as finished and its Table V runs find their Q-tables.
+run as finished and its Table V runs find their Q-tables. Likewise an ``evaluation.json``
+names the run it evaluated as given to ``evofql evaluate``: the export names it by its
+directory relative to the experiment's (:func:`portable_evaluation`), and so does the
+directory seeded back.
 """
 
 from __future__ import annotations
@@ -29,6 +35,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from evofql.evaluation import EPISODES_FILE, SUMMARY_FILE, read_summary, write_summary
 from evofql.experiments.jobs import Job
 from evofql.training.files import write_atomic
 from evofql.training.run_dir import RunDir
@@ -36,6 +43,9 @@ from evofql.training.run_dir import RunDir
 EXPORTED_FILES = (RunDir.ATTEMPTS, RunDir.SUMMARY, RunDir.EVOLUTION, RunDir.QTABLE)
 """The files of a finished run an export copies as they are, beside its ``config.json``
 (rewritten, see the module) and, last, ``finished.json``."""
+EVALUATION_FILES = (f"{RunDir.EVALUATION}/{EPISODES_FILE}", f"{RunDir.EVALUATION}/{SUMMARY_FILE}")
+"""A finished run's greedy evaluation, copied when it has one (``evaluation.json`` last, with
+its ``run_dir`` made relative: :func:`portable_evaluation`)."""
 EXPORT_FILE = "export.json"
 """The provenance of the export and its counts of runs."""
 REPRODUCTION, ABLATION = "reproduction", "ablation"
@@ -112,8 +122,30 @@ def is_exported_finished(job: Job, root: Path) -> bool:
     return RunDir(job.run_dir).is_finished(portable_config(job.config, root))
 
 
-def _copy_run(source: RunDir, target: RunDir, config: dict[str, Any]) -> None:
-    """Copy a finished run's compact files, ``config`` as its settings, the marker last."""
+def portable_evaluation(document: dict[str, Any], key: str) -> dict[str, Any]:
+    """``document`` (an ``evaluation.json``) naming the run it evaluated by ``key``, its
+    directory relative to the experiment's, instead of the path given to ``evofql
+    evaluate``."""
+    return {**document, "run_dir": key}
+
+
+def _copy_evaluation(source: RunDir, target: RunDir, key: str) -> None:
+    """Copy the run's evaluation (:data:`EVALUATION_FILES`) where it has one, else remove
+    the target's."""
+    evaluation = read_summary(source.file(RunDir.EVALUATION))
+    episodes, summary = (target.file(name) for name in EVALUATION_FILES)
+    if evaluation is None:
+        summary.unlink(missing_ok=True)
+        episodes.unlink(missing_ok=True)
+        return
+    episodes.parent.mkdir(exist_ok=True)
+    shutil.copyfile(source.file(EVALUATION_FILES[0]), episodes)
+    write_summary(summary.parent, portable_evaluation(evaluation, key))
+
+
+def _copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str) -> None:
+    """Copy a finished run's compact files, ``config`` as its settings, its evaluation
+    (named by ``key``), the marker last."""
     target.clear_finished()
     target.path.mkdir(parents=True, exist_ok=True)
     document = json.loads(source.file(RunDir.CONFIG).read_text())
@@ -123,6 +155,7 @@ def _copy_run(source: RunDir, target: RunDir, config: dict[str, Any]) -> None:
             shutil.copyfile(source.file(name), target.file(name))
         else:
             target.file(name).unlink(missing_ok=True)
+    _copy_evaluation(source, target, key)
     shutil.copyfile(source.file(RunDir.FINISHED), target.file(RunDir.FINISHED))
 
 
@@ -166,7 +199,8 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
     for job in experiment.jobs:
         run = RunDir(job.run_dir)
         if run.is_finished(job.config):
-            _copy_run(run, RunDir(target / job.key), portable_config(job.config, source))
+            _copy_run(run, RunDir(target / job.key), portable_config(job.config, source),
+                      job.key)
             copied += 1
     exported = open_experiment(target)
     counts = ExportCounts(copied, _count_finished(
@@ -205,7 +239,7 @@ def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
         local = by_key[job.key]
         if is_exported_finished(job, results) and not RunDir(local.run_dir).is_finished(
                 local.config):
-            _copy_run(RunDir(job.run_dir), RunDir(local.run_dir), local.config)
+            _copy_run(RunDir(job.run_dir), RunDir(local.run_dir), local.config, job.key)
             copied += 1
     return ExportCounts(copied, _count_finished(
         seeded.jobs, lambda job: RunDir(job.run_dir).is_finished(job.config)),

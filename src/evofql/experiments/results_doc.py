@@ -9,6 +9,10 @@ it, how many of its planned runs are finished, the perception each preset's runs
 attempts and simulated time they add up to, and the provenance. Nothing in the document
 depends on where ``results/`` lies or when it is generated, so the committed document can be
 checked against the committed data.
+
+A reproduction whose finished runs carry greedy evaluations (``evofql evaluate RUN_DIR``,
+exported with the runs) also gets "Greedy evaluation after training": per preset, the models
+evaluated by scenario (:func:`_evaluation_section`); without evaluations nothing changes.
 """
 
 from __future__ import annotations
@@ -171,6 +175,103 @@ def _reproduction_section(experiment: Experiment) -> list[str]:
     parts += [table_markdown(table).replace("### ", "#### ", 1) for table in tables]
     parts += ["### The paper's claims", "", claims_markdown(check_claims(tables),
                                                             heading="####")]
+    parts += _evaluation_section(experiment, finished)
+    return parts
+
+
+EVALUATION_LEGEND = (
+    "Each cell: runs evaluated / runs finished: the success rate over the evaluated runs, "
+    "mean [min–max]; their mean SPL; how many of them reach the target in at least "
+    "{criterion:.0%} of the episodes.")
+"""The legend of the greedy evaluation tables."""
+
+
+def _evaluation_settings(document: dict) -> str:
+    return (f"{document['num_episodes']} episodes, seed {document['seed']}, starts within "
+            f"{document['jitter_xy_m']:g} m and ±{document['jitter_yaw_deg']:g}°")
+
+
+def _variant_label(variant: str) -> str:
+    """``r1-evo`` → ``R1 evo``, ``r0-noevo`` → ``R0 non evo``, and what follows as words
+    (``r1-evo-classic-flow`` → ``R1 evo, classic flow``)."""
+    reward, evolution, *rest = variant.split("-")
+    label = f"{reward.upper()} {'evo' if evolution == 'evo' else 'non evo'}"
+    return label + (f", {' '.join(rest)}" if rest else "")
+
+
+def _group_label(group: str) -> str:
+    """A scenario's name, or a transfer's target and source."""
+    if not group.startswith("transfer-"):
+        return f"`{group}`"
+    source, target = group.removeprefix("transfer-").split("-to-")
+    return f"`{target}` from `{source}`"
+
+
+def _evaluation_cell(finished: int, documents: list[dict], settings: str | None) -> str:
+    from evofql.evaluation_runs import SUCCESS_CRITERION, pool_evaluations
+
+    if not documents:
+        return f"0/{finished}"
+    pooled = pool_evaluations(documents)
+    cell = (f"{pooled.num_runs}/{finished}: {pooled.mean_success_rate:.0%} "
+            f"[{pooled.min_success_rate:.0%}–{pooled.max_success_rate:.0%}], "
+            f"SPL {pooled.mean_spl:.2f}, {pooled.num_reaching}/{pooled.num_runs} ≥ "
+            f"{SUCCESS_CRITERION:.0%}")
+    return cell if settings is None else f"{cell} ({settings})"
+
+
+def _evaluation_section(experiment: Experiment, finished) -> list[str]:
+    """"Greedy evaluation after training": per directory of runs (a preset, or the shared
+    R0 runs) a table of its models evaluated (rows) by scenario (columns), from the
+    evaluations that the finished runs carry (``evofql evaluate RUN_DIR``, exported with
+    them); nothing when none carries one. The settings are given once when every evaluation
+    has the same, else in each cell."""
+    from evofql.evaluation import read_summary
+    from evofql.evaluation_runs import SUCCESS_CRITERION
+    from evofql.experiments.jobs import R0_SHARED_PRESETS
+    from evofql.training.run_dir import RunDir
+
+    runs: dict[str, dict[tuple[str, str], list]] = {}
+    for job in finished:
+        _, owner, group, variant, _ = job.key.split("/")
+        document = read_summary(RunDir(job.run_dir).file(RunDir.EVALUATION))
+        runs.setdefault(owner, {}).setdefault((group, variant), []).append(document)
+    documents = [d for cells in runs.values() for docs in cells.values() for d in docs if d]
+    if not documents:
+        return []
+    settings = sorted({_evaluation_settings(d) for d in documents})
+    uniform = len(settings) == 1
+    parts = ["### Greedy evaluation after training", "",
+             "The final Q-table of each finished run that was evaluated (`evofql evaluate "
+             "RUN_DIR`, e.g. `evofql evaluate DIR/runs/*/*/r1-evo/seed-* --episodes 20 "
+             "--workers 2`, before `evofql export`), frozen (ε = 0, no learning) and driven "
+             "from jittered starts in the scenario it was trained on. "
+             + EVALUATION_LEGEND.format(criterion=SUCCESS_CRITERION), "",
+             f"Every evaluation: {settings[0]}." if uniform else
+             "The evaluations were not all made with the same settings: each cell names "
+             "its own.", ""]
+    evaluated_owners = [o for o, cells in runs.items() if any(any(d) for d in cells.values())]
+    owners = [p for p in experiment.settings.presets if p in evaluated_owners]
+    owners += [o for o in evaluated_owners if o not in owners]
+    for owner in owners:
+        cells = runs[owner]
+        evaluated = [key for key, docs in cells.items() if any(docs)]
+        groups = list(dict.fromkeys(group for group, _ in evaluated))
+        variants = list(dict.fromkeys(variant for _, variant in evaluated))
+        title = (f"R0 runs shared by {' and '.join(R0_SHARED_PRESETS)}" if owner == "r0"
+                 else f"`{owner}`")
+        parts += [f"#### {title}", "",
+                  "| Model | " + " | ".join(_group_label(g) for g in groups) + " |",
+                  "|---" * (len(groups) + 1) + "|"]
+        for variant in variants:
+            row = []
+            for group in groups:
+                docs = cells.get((group, variant), [])
+                found = [d for d in docs if d]
+                row.append(_evaluation_cell(len(docs), found, None if uniform else "; ".join(
+                    sorted({_evaluation_settings(d) for d in found}))))
+            parts.append(f"| {_variant_label(variant)} | " + " | ".join(row) + " |")
+        parts.append("")
     return parts
 
 
