@@ -3,10 +3,9 @@
 import math
 import re
 from importlib import resources
-
-import numpy as np
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
