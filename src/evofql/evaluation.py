@@ -124,13 +124,17 @@ def _summarise(results: list[AttemptResult], rows: list[dict[str, Any]], seed: i
 
 def write_evaluation(out_dir: Path, rows: list[dict[str, Any]], summary: EvaluationSummary,
                      about: dict[str, Any]) -> dict[str, Any]:
-    """``episodes.csv``, then ``evaluation.json`` (the summary and ``about``: what was
-    evaluated) in ``out_dir``; return the document of ``evaluation.json``."""
+    """``episodes.csv``, then ``evaluation.json`` (the summary, ``about``: what was
+    evaluated, and the provenance of the code that evaluated it,
+    :func:`evofql.provenance.provenance`) in ``out_dir``; return the document of
+    ``evaluation.json``."""
+    from evofql.provenance import provenance
+
     out_dir = Path(out_dir)
     files.write_atomic(out_dir / EPISODES_FILE, files.csv_text(EPISODE_FIELDS, rows))
     document = {k: None if isinstance(v, float) and not math.isfinite(v) else v
                 for k, v in dataclasses.asdict(summary).items()}
-    document = {**document, **about}
+    document = {**document, **about, "provenance": provenance()}
     write_summary(out_dir, document)
     return document
 

@@ -4,10 +4,15 @@ Recorded in every run's ``config.json`` and every reproduction's ``plan.json`` a
 ``evofql report``. Runs are bit-for-bit reproducible only between equal versions of these:
 MuJoCo's physics and rendering, NumPy's random streams and numba's compiled kernels may
 change results from one version to the next.
+
+The commit is read once per process, at the first call: a long-lived worker process keeps
+running the code it imported while the checkout moves on (someone commits during a long
+experiment), so the commit at a later call would name code that process does not run.
 """
 
 from __future__ import annotations
 
+import functools
 import importlib.metadata
 import platform
 import subprocess
@@ -25,9 +30,11 @@ def package_version() -> str:
     return __version__
 
 
+@functools.cache
 def git_commit() -> str | None:
     """The commit of the checkout evofql is imported from, if it is one (None otherwise);
-    ``-dirty`` is appended when tracked files differ from it."""
+    ``-dirty`` is appended when tracked files differ from it. Read once per process (see
+    the module)."""
     source = Path(__file__).resolve().parent
     try:
         commit = subprocess.run(["git", "-C", str(source), "rev-parse", "HEAD"],

@@ -20,6 +20,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from evofql.experiments.comparison_doc import collect, comparison_section
 from evofql.experiments.export import (
     ABLATION,
     EXPORT_FILE,
@@ -319,9 +320,14 @@ def results_markdown(results: Path) -> str:
         parts += ["No experiment has been committed to `results/` yet. Run one "
                   "(`evofql reproduce --out DIR`, `evofql ablate --out DIR`), export it "
                   "(`evofql export DIR results/NAME`) and rerun the command above.", ""]
+    reproductions = []
     for path in found:
         experiment = open_experiment(path)
+        if experiment.kind != ABLATION:
+            reproductions.append(path)
         parts += (_ablation_section(experiment) if experiment.kind == ABLATION
                   else _reproduction_section(experiment))
+    others = sorted(p for p in Path(results).iterdir() if p.is_dir() and _is_other_data(p))
+    parts += comparison_section(collect(Path(results), reproductions, others))
     parts += _other_data_section(Path(results))
     return "\n".join(parts).rstrip("\n") + "\n"
