@@ -138,3 +138,29 @@ def test_the_command_runs_resumes_and_writes_the_table(tmp_path, capsys, monkeyp
     assert main([*seeded, "--from-results", str(tmp_path / "results" / "ablation")]) == 0
     assert "copied 4 finished runs" in capsys.readouterr().out
     assert not (fresh / "runs/curve/base/seed-00/trajectories").exists()  # not rerun
+
+
+def test_the_effects_table_tests_each_ingredient_in_full_and_alone():
+    from evofql.experiments.ablation import variants
+    from evofql.experiments.ablation_table import VariantResult, ingredient_effects
+
+    settings = AblationSettings(ingredients=("safety",), num_seeds=5, num_attempts=50)
+    made = {  # variant → (first successes, successes per run)
+        "base": ((None, None, None, 40, None), (0, 0, 0, 1, 0)),
+        "full": ((1, 1, 2, 1, 2), (30, 31, 29, 35, 33)),
+        "drop-safety": ((20, None, 30, None, 25), (2, 0, 3, 0, 1)),
+    }
+    rows = []
+    for variant in variants(settings):
+        firsts, successes = made.get(variant.name, ((), ()))
+        rows.append(VariantResult(variant, len(firsts), firsts, successes,
+                                  (0.0,) * len(firsts), (0,) * len(firsts),
+                                  (0.0,) * len(firsts)))
+    [row] = ingredient_effects(settings, rows)
+    name, survival, counts, alone_survival, alone_counts = row
+    assert name == "`safety`"
+    ratio, p = survival.strip("*").split(", ")
+    assert float(ratio) > 1 and float(p) < 0.05 and survival.startswith("**")
+    r, p = counts.strip("*").split(", ")
+    assert float(r) == 1.0 and float(p) < 0.05
+    assert (alone_survival, alone_counts) == ("–", "–")  # add-safety has no run

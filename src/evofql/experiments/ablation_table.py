@@ -11,6 +11,15 @@ Per scenario × variant, over the seeds whose run finished:
 - children bred per run and steps of the sonar safety routine per attempt, means: they show
   the ingredients at work (``success-patience`` breeds less once a table succeeds; ``safety``
   is 0 without the routine).
+
+Then, per scenario, the effect of each ingredient (:func:`ingredient_effects`): ``full``
+against ``drop-<name>`` (what the ingredient brings to the combination) and ``add-<name>``
+against ``base`` (what it brings alone), each on attempts to the first success (log-rank,
+:func:`~evofql.experiments.statistics.logrank_test`: hazard ratio > 1 when the variant with
+the ingredient succeeds sooner) and on successes per run (Mann–Whitney,
+:func:`~evofql.experiments.statistics.mann_whitney_test`: rank-biserial > 0 when it has
+more). Two-sided p, unadjusted: a screening of 24 comparisons per scenario on 5 seeds, not a
+confirmation (that is the reproduction's, on 10).
 """
 
 from __future__ import annotations
@@ -22,7 +31,12 @@ import numpy as np
 
 from evofql.experiments.ablation import AblationSettings, Variant, run_key, variants
 from evofql.experiments.jobs import Job, is_finished
-from evofql.experiments.statistics import first_success, first_success_km
+from evofql.experiments.statistics import (
+    first_success,
+    first_success_km,
+    logrank_test,
+    mann_whitney_test,
+)
 from evofql.training.run_dir import RunDir
 
 COLUMNS = ("variant", "seeds succeeded", "first success, KM median [95 %]",
@@ -92,6 +106,40 @@ def ablation_results(settings: AblationSettings, jobs: Sequence[Job]
             for scenario in settings.scenarios}
 
 
+EFFECT_COLUMNS = ("ingredient", "in full: HR, p (first success)",
+                  "in full: r, p (successes)", "alone: HR, p (first success)",
+                  "alone: r, p (successes)")
+SCREEN_P = 0.05
+"""A comparison at p below this is marked (**bold**) in the effects table."""
+
+
+def _effect_cells(with_it: VariantResult, without: VariantResult, budget: int) -> list[str]:
+    """Log-rank and Mann–Whitney of the variant with an ingredient against the one without;
+    "–" where either has no finished run."""
+    if not with_it.num_finished or not without.num_finished:
+        return ["–", "–"]
+    survival = logrank_test(with_it.first_successes, budget, without.first_successes, budget)
+    counts = mann_whitney_test(with_it.successes, without.successes)
+
+    def marked(text: str, p: float) -> str:
+        return f"**{text}**" if p < SCREEN_P else text
+
+    ratio = "–" if survival.hazard_ratio is None else f"{survival.hazard_ratio:.2f}"
+    return [marked(f"{ratio}, {survival.p_value:.3f}", survival.p_value),
+            marked(f"{counts.rank_biserial:+.2f}, {counts.p_value:.3f}", counts.p_value)]
+
+
+def ingredient_effects(settings: AblationSettings, rows: Sequence[VariantResult]
+                       ) -> list[list[str]]:
+    """One row per ablated ingredient (:data:`EFFECT_COLUMNS`) from a scenario's rows."""
+    by_name = {row.variant.name: row for row in rows}
+    budget = settings.num_attempts
+    return [[f"`{name}`",
+             *_effect_cells(by_name["full"], by_name[f"drop-{name}"], budget),
+             *_effect_cells(by_name[f"add-{name}"], by_name["base"], budget)]
+            for name in settings.ablated]
+
+
 def ablation_markdown(settings: AblationSettings, results: dict[str, list[VariantResult]]
                       ) -> str:
     """The whole document: what was run, how far it got, and a table per scenario."""
@@ -121,4 +169,12 @@ def ablation_markdown(settings: AblationSettings, results: dict[str, list[Varian
         lines += ["", f"## {scenario}", "", "| " + " | ".join(COLUMNS) + " |",
                   "|" + "---|" * len(COLUMNS)]
         lines += ["| " + " | ".join(row.cells(settings.num_attempts)) + " |" for row in rows]
+        lines += ["", f"Effects on `{scenario}`: `full` against `drop-<ingredient>` (in "
+                  "full) and `add-<ingredient>` against `base` (alone). HR: log-rank "
+                  "hazard ratio of the first success, > 1 when the ingredient makes it "
+                  "sooner; r: rank-biserial of successes per run, > 0 when it gives more; "
+                  f"two-sided p, unadjusted, **bold** below {SCREEN_P:g}.", "",
+                  "| " + " | ".join(EFFECT_COLUMNS) + " |", "|" + "---|" * len(EFFECT_COLUMNS)]
+        lines += ["| " + " | ".join(cells) + " |"
+                  for cells in ingredient_effects(settings, rows)]
     return "\n".join(lines) + "\n"
