@@ -34,8 +34,9 @@ def test_each_ingredient_is_added_to_the_base_and_dropped_from_the_full(tmp_path
     base = jobs["runs/curve/base/seed-03"]
     full = jobs["runs/curve/full/seed-03"]
     assert base == preset_config("paper", seed=3, num_attempts=50).to_dict()
-    assert full == {**preset_config("evofql", seed=3, num_attempts=50).to_dict(),
-                    "preset": "paper"}
+    chosen = jobs["runs/curve/drop-regions-5/seed-03"]  # the variant the preset is
+    assert chosen == {**preset_config("evofql", seed=3, num_attempts=50).to_dict(),
+                      "preset": "paper"}
     own_field = {"tuned-reward": {"r1"}, "translational": {"perception"},
                  "regions-5": {"perception"}, "fov-90": {"camera_fov_deg"},
                  "safety": {"safety_distance_m"}, "success-patience": {"evolution"}}

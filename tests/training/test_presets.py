@@ -47,6 +47,8 @@ def test_the_ingredients_take_their_stated_values():
 
 def test_the_evofql_preset_is_paper_with_its_ingredients():
     evofql = preset_config("evofql")
+    assert evofql.perception.num_regions == 3  # the ablation left regions-5 out
+    assert evofql.camera_fov_deg == 90.0 and evofql.perception.densities == "translational"
     assert evofql.preset == "evofql"
     full = with_ingredients(preset_config("paper"), EVOFQL_INGREDIENTS)
     assert dataclasses.replace(full, preset="evofql") == evofql
@@ -115,5 +117,5 @@ def test_a_run_of_the_evofql_preset_is_bit_for_bit_reproducible(tmp_path, monkey
     TrainingRun(config, tmp_path / "c", resume=True).run()
     first = _run_files(tmp_path / "a")
     assert "trajectories/attempt-0003.csv" in first
-    assert len(json.loads(first["qtable.json"])["q"]) == 32  # 5 regions
+    assert len(json.loads(first["qtable.json"])["q"]) == 8  # the paper's 3 regions
     assert first == _run_files(tmp_path / "b") == _run_files(tmp_path / "c")

@@ -57,7 +57,7 @@ def add_train_arguments(parser) -> None:
     parser.add_argument("--preset", choices=PRESETS, default="tuned",
                         help="'paper': Table II as written; 'tuned' (default): d_max capped "
                              "at 1 m and the progress term x500 (DESIGN.md); 'evofql': our "
-                             "navigator, provisional (docs/navigator.md)")
+                             "navigator (docs/navigator.md)")
     evo = parser.add_mutually_exclusive_group()
     evo.add_argument("--evo", dest="evo", action="store_true", default=True,
                      help="with the evolutionary correction of eq. (7) (default)")

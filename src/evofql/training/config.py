@@ -6,10 +6,10 @@
   also a setting of its own: R1's d_max capped at the sonar range (1 m) and R1's progress
   term × 500 (``--d-max-cap``, ``--progress-gain``).
 - ``evofql``: our navigator, ``paper`` with the ingredients of
-  :data:`evofql.training.ingredients.EVOFQL_INGREDIENTS` (translational densities, 5
-  regions, a 90° camera, the sonar safety routine, the success-aware evolution trigger and
-  ``tuned``'s R1). PROVISIONAL until the ablation in results/ablation completes
-  (docs/navigator.md, ``evofql ablate``): the choice is all of them, not yet measured.
+  :data:`evofql.training.ingredients.EVOFQL_INGREDIENTS` (translational densities, a 90°
+  camera, the sonar safety routine, the success-aware evolution trigger and ``tuned``'s
+  R1; the paper's 3 regions), chosen by the ablation in results/ablation
+  (docs/navigator.md, ``evofql ablate``).
 
 A run's ``config.json`` records the preset and every value of :class:`TrainConfig`;
 :meth:`TrainConfig.from_dict` checks every value read back (its type, that it is finite and

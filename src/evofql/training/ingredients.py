@@ -21,9 +21,9 @@ are built from the same definitions:
   approach saturates at the success radius, and without it breeding keeps replacing
   tables that already succeed.
 
-Which of them make up the preset (:data:`EVOFQL_INGREDIENTS`) is PROVISIONAL until the
-ablation (``results/ablation``, docs/navigator.md) has been run to completion: today it is
-all of them.
+Which of them make up the preset (:data:`EVOFQL_INGREDIENTS`) was chosen by the ablation
+(``results/ablation``, 5 seeds × 50 attempts on ``curve`` and ``s-curve``; the rule and the
+figures in docs/navigator.md): every one but ``regions-5``.
 """
 
 from __future__ import annotations
@@ -87,9 +87,14 @@ INGREDIENTS: tuple[Ingredient, ...] = (
 )
 """Every ingredient the ablation measures, in the order of its table."""
 
-EVOFQL_INGREDIENTS: tuple[str, ...] = tuple(i.name for i in INGREDIENTS)
-"""The ingredients of the ``evofql`` preset. PROVISIONAL until the ablation in
-``results/ablation`` completes (docs/navigator.md): all of them, untested as a whole."""
+EVOFQL_INGREDIENTS: tuple[str, ...] = ("tuned-reward", "translational", "fov-90", "safety",
+                                        "success-patience")
+"""The ingredients of the ``evofql`` preset: the ablation's ``drop-regions-5`` variant
+(docs/navigator.md). Dropping ``fov-90``, ``tuned-reward`` or ``safety`` from the full
+combination cost successes or first successes at p < 0.05 on a scenario; ``translational``
+and ``success-patience`` had no significant effect but none against them; ``regions-5``'s
+effects in the combination pointed different ways on the two scenarios, and without it the
+combination was as good on every figure, with the paper's 3 regions and 8 rules."""
 
 
 def ingredient(name: str) -> Ingredient:
