@@ -200,3 +200,14 @@ def test_the_greedy_evaluations_get_a_table_per_preset(results, tmp_path):
     assert "not all made with the same settings" in section
     assert ("2/6: 40% [20%–60%], SPL 0.20, 0/2 ≥ 80% (20 episodes, seed 0, starts within "
             "0.1 m and ±10°; 5 episodes, seed 0, starts within 0.1 m and ±10°) |") in section
+
+
+def test_an_experiments_notes_head_its_section(results, tmp_path):
+    noted = tmp_path / "results"
+    shutil.copytree(results, noted)
+    (noted / "tables" / "README.md").write_text("# Why\nThe runs of seed 1 were redone.\n")
+    document = results_markdown(noted)
+    section = document[document.index("## Reproduction `tables`"):]
+    assert section.index("### Why\nThe runs of seed 1 were redone.") < section.index(
+        "Runs finished")
+    assert "Other committed data" not in document  # notes do not make it other data

@@ -158,6 +158,20 @@ def _ablation_flags(settings) -> str:
     return " ".join(flags)
 
 
+NOTES_FILE = "README.md"
+"""An experiment directory's notes, written by hand, quoted at the head of its section."""
+
+
+def _notes(experiment: Experiment) -> list[str]:
+    """The lines of the experiment's :data:`NOTES_FILE` (its headings two levels down), or
+    none."""
+    path = experiment.root / NOTES_FILE
+    if not path.is_file():
+        return []
+    lines = path.read_text(encoding="utf-8").strip().splitlines()
+    return [f"##{line}" if line.startswith("#") else line for line in lines] + [""]
+
+
 def _reproduction_section(experiment: Experiment) -> list[str]:
     from evofql.experiments.claims import check_claims
     from evofql.experiments.markdown_tables import claims_markdown, table_markdown
@@ -169,7 +183,7 @@ def _reproduction_section(experiment: Experiment) -> list[str]:
     tables = build_tables(settings, list(experiment.jobs), distinct=False,
                           finished=lambda job: is_exported_finished(job, experiment.root))
     done, planned = len(finished), len(experiment.jobs)
-    parts = [f"## Reproduction `{name}`", "",
+    parts = [f"## Reproduction `{name}`", "", *_notes(experiment),
              f"Runs finished: **{done} of {planned}**"
              + ("." if done == planned else " (INCOMPLETE: the tables and tests cover the "
                                            "finished runs only)."),
@@ -299,7 +313,7 @@ def _ablation_section(experiment: Experiment) -> list[str]:
     table = ablation_markdown(settings, ablation_results(settings, list(experiment.jobs)))
     body = [("### " + line[3:]) if line.startswith("## ") else line
             for line in table.splitlines()[1:]]
-    return [f"## Ablation `{name}`", "", _totals(experiment, finished), "",
+    return [f"## Ablation `{name}`", "", *_notes(experiment), _totals(experiment, finished), "",
             "Produced and exported by:", "", "```",
             f"evofql ablate {_ablation_flags(settings)} --out DIR",
             f"evofql export DIR results/{name}", COMMAND, "```", "",
