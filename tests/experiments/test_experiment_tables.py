@@ -4,7 +4,7 @@ import io
 import pytest
 
 from evofql.commands.reproduce import rich_table
-from evofql.experiments.cells import ModelRow, ScenarioColumn, TransferColumn
+from evofql.experiments.cells import ModelRow, ScenarioColumn, TransferColumn, scenario_number
 from evofql.experiments.claims import NOT_SHOWN, check_claims
 from evofql.experiments.csv_tables import tables_csv
 from evofql.experiments.jobs import PlanSettings, plan_jobs
@@ -62,8 +62,9 @@ def test_typed_cells_are_labelled_as_the_paper_names_them():
     assert TransferColumn("s-curve", "maze").label == "Scenario 2 to 3"
     assert [r.label for r in (R0, R1_EVO)] == ["R0 non evo", "R1 evo"]
     assert ModelRow("r1", True, scratch_baseline=True).label == "R1 evo, from scratch (ours)"
+    assert ScenarioColumn("heldout/zigzag.yaml").label == "zigzag (heldout/zigzag.yaml)"
     with pytest.raises(ValueError, match="unknown scenario 'corridor'"):
-        _ = ScenarioColumn("corridor").label
+        scenario_number("corridor")
 
 
 def test_every_paper_value_lands_in_a_cell_of_the_full_tables(tmp_path):

@@ -1,9 +1,10 @@
 """``evofql export DIR results/NAME``: a reproduction's or an ablation's results as data.
 
-Copies the plan and, per finished run, ``config.json``, ``attempts.csv``, ``summary.json``,
-``evolution.csv``, ``qtable.json`` and ``finished.json`` (no trajectories, attempt starts
-or checkpoints: a few kilobytes a run) from the ``--out`` directory of ``evofql reproduce``
-or ``evofql ablate`` into ``results/NAME`` (:mod:`evofql.experiments.export`); rerun it as
+Copies the plan, a reproduction's copies of its scenario files (``scenarios/``) and, per
+finished run, ``config.json``, ``attempts.csv``, ``summary.json``, ``evolution.csv``,
+``qtable.json`` and ``finished.json`` (no trajectories, attempt starts or checkpoints: a
+few kilobytes a run) from the ``--out`` directory of ``evofql reproduce`` or ``evofql
+ablate`` into ``results/NAME`` (:mod:`evofql.experiments.export`); rerun it as
 runs finish, the runs already exported are kept. ``evofql results`` then generates
 ``docs/results.md`` from ``results/``, and ``evofql reproduce --from-results results/NAME``
 resumes the experiment from the exported runs.

@@ -5,6 +5,8 @@ Example::
     evofql reproduce --table all --seeds 5 --out runs/tables   # the full default, ~3 h
     evofql reproduce --quick --out runs/quick                   # every cell, a few minutes
     evofql export runs/tables results/tables                    # its results, as data
+    evofql reproduce --table 3 --presets paper evofql --seeds 10 \
+        --scenarios heldout/zigzag.yaml heldout/pillars.yaml --out runs/heldout  # held out
 
 Every table is produced for both presets (``paper`` and ``tuned``, DESIGN.md) and printed
 beside the paper's values; ``DIR/tables/tables.csv`` and ``tables.md`` hold them, and
@@ -23,6 +25,16 @@ plan's choice). The claims are tested on the main rows only. Runs go in three gr
 seed-major (every cell's seed 0 first, then seed 1…): R1 evo from scratch of every preset,
 then the other runs, the fidelity runs last (:mod:`~evofql.experiments.executor`), so that
 a reproduction stopped early has the same seeds in every cell of a group.
+
+``--scenarios`` takes scenario files beside the paper's names, for Tables III and IV
+(:mod:`~evofql.experiments.scenario_files`): a navigator judged on layouts it was not
+chosen on (``heldout/``). Each file is loaded when the plan is made (a one-line error naming
+it otherwise), recorded in ``plan.json`` as given and copied into ``DIR/scenarios/<stem>.yaml``;
+its runs go in ``runs/<preset>/<stem>/…`` and are made on that copy, so a reproduction
+resumes with the same command from any directory (the file is read only for a new plan; one
+edited since is refused), and Dask workers need only see DIR. Its columns, ``zigzag
+(heldout/zigzag.yaml)``, stand beside "not in the paper"; Table V's transfers stay between
+the paper's scenarios, and the claims are tested on those only.
 
 ``evofql export DIR results/NAME`` copies the finished runs' compact files into the
 repository (:mod:`evofql.experiments.export`); ``--from-results results/NAME`` copies them
@@ -89,8 +101,12 @@ def register(subparsers) -> None:
                         help="simulated seconds per attempt (default: the scenario's, 120)")
     parser.add_argument("--presets", nargs="+", choices=PRESETS, default=None,
                         help="presets (default: paper and tuned)")
-    parser.add_argument("--scenarios", nargs="+", choices=SCENARIOS, default=None,
-                        help="scenarios (default: all three)")
+    parser.add_argument("--scenarios", nargs="+", default=None, metavar="SCENARIO",
+                        help=f"scenarios: the paper's ({', '.join(SCENARIOS)}; default: all "
+                             "three) and scenario files (YAML, Tables III-IV only; loaded "
+                             "and copied into OUT/scenarios/ when the plan is made, so a "
+                             "resumed reproduction reads the copy from any directory; the "
+                             "file's stem names its runs' directory)")
     parser.add_argument("--fidelity", action=argparse.BooleanOptionalAction, default=None,
                         help="add the fidelity rows to Tables III-IV of preset paper: its R1 "
                              "runs with the paper's own flow, classic single-scale HS "
@@ -159,6 +175,7 @@ def fidelity_from_args(args, presets) -> bool:
 def run(args) -> int:
     from rich.console import Console
 
+    from evofql.experiments.claims import NO_CLAIMS
     from evofql.experiments.progress import job_progress
     from evofql.experiments.reproduction import reproduce
     from evofql.experiments.tables import CELL_LEGEND
@@ -177,6 +194,8 @@ def run(args) -> int:
     for table in outcome.tables:
         console.print(rich_table(table))
     console.print(CELL_LEGEND, markup=False)
+    if outcome.tables and not outcome.claims:
+        console.print(NO_CLAIMS, markup=False)
     for claim in outcome.claims:
         console.print(f"{claim.preset}: {claim.claim}: {claim.verdict} ({claim.detail})"
                       + (f"; power: {claim.power_note}" if claim.power_note else ""),

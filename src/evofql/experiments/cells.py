@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from evofql.experiments.jobs import PAPER_FLOW_METHOD, SCENARIOS
+from evofql.experiments.scenario_files import is_scenario_file, scenario_group
 
 
 def scenario_number(scenario: str) -> int:
@@ -25,7 +26,10 @@ def scenario_number(scenario: str) -> int:
 
 
 def scenario_name(scenario: str) -> str:
-    """``Scenario 2`` for ``s-curve``: the paper's name of a scenario."""
+    """``Scenario 2`` for ``s-curve``: the paper's name of a scenario; a scenario file's
+    stem (``zigzag`` for ``heldout/zigzag.yaml``)."""
+    if is_scenario_file(scenario):
+        return scenario_group(scenario)
     return f"Scenario {scenario_number(scenario)}"
 
 
@@ -61,14 +65,25 @@ class ModelRow:
 
 @dataclass(frozen=True)
 class ScenarioColumn:
-    """A column of Tables III–IV: one scenario."""
+    """A column of Tables III–IV: one scenario, the paper's or a scenario file as the plan
+    gives it."""
 
     scenario: str
 
     @property
     def label(self) -> str:
-        """``Scenario 1 (curve)``."""
+        """``Scenario 1 (curve)``; a file's: ``zigzag (heldout/zigzag.yaml)``."""
         return f"{scenario_name(self.scenario)} ({self.scenario})"
+
+    @property
+    def group(self) -> str:
+        """The directory of the column's runs under ``runs/<preset>/``."""
+        return scenario_group(self.scenario)
+
+    @property
+    def in_paper(self) -> bool:
+        """Whether the column is one of the paper's scenarios, not a scenario file."""
+        return not is_scenario_file(self.scenario)
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,10 @@ comparisons of one claim for one preset (the chance of any false "significant" a
 at most :data:`SIGNIFICANCE`; claims and presets are not adjusted for each other). A
 comparison where a cell has no finished run is listed and not tested. The fidelity rows of
 Tables III–IV (preset ``paper`` with the paper's own flow) are shown, not tested: each claim
-compares the main rows only.
+compares the main rows only. So are the columns of scenario files
+(:mod:`~evofql.experiments.scenario_files`): the claims are the paper's, about its scenarios,
+and are tested on those only; a table without any of them tests no claim, and a claim's
+detail names the files' columns it left out.
 
 The verdict of a claim for a preset, from its comparisons significant after the adjustment:
 **agrees** when at least one goes the claim's way and none against it; **disagrees** the
@@ -34,7 +37,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from evofql.experiments.cells import ModelRow
+from evofql.experiments.cells import Column, ModelRow, ScenarioColumn
 from evofql.experiments.statistics import (
     CountComparison,
     SurvivalComparison,
@@ -62,6 +65,9 @@ TESTS = {3: "log-rank test of the attempts to the first success, R1 against R0",
             "scratch"}
 """The test behind each claim, by table."""
 NOT_SHOWN = "not shown at this sample size"
+NO_CLAIMS = ("No claim is tested: the claims are the paper's, about its scenarios, and these "
+             "tables have scenario files only.")
+"""What the outputs say where :func:`check_claims` finds no table to test."""
 LOGRANK, MANN_WHITNEY = "log-rank", "Mann–Whitney U"
 
 
@@ -131,10 +137,15 @@ def _counts(label: str, a, b) -> Comparison:
     return Comparison(label, MANN_WHITNEY, result, direction)
 
 
+def _tested_columns(table: Table) -> list[Column]:
+    """The columns of ``table`` that its claim is tested on: the paper's scenarios."""
+    return [c for c in table.columns if not isinstance(c, ScenarioColumn) or c.in_paper]
+
+
 def _comparisons(table: Table) -> list[Comparison]:
     """The claim's comparisons of ``table``, in table order."""
     found = []
-    for column in table.columns:
+    for column in _tested_columns(table):
         if table.number == 3:
             for evolution in (False, True):
                 found.append(_survival(
@@ -220,10 +231,15 @@ def judge_claim(table: Table) -> Claim:
     detail = (f"{TESTS[table.number]}; of {len(tested)} comparisons tested "
               f"({len(found) - len(tested)} without runs), {yes} significant for the claim "
               f"and {no} against it at α = {SIGNIFICANCE:g}, Holm-adjusted")
+    left_out = [c.scenario for c in table.columns if c not in _tested_columns(table)]
+    if left_out:
+        detail += (f"; tested on the paper's scenarios only: the columns of the scenario "
+                   f"files {', '.join(left_out)} are shown, not tested")
     note = _power_note(tested, level) if verdict == NOT_SHOWN else ""
     return Claim(table.preset, CLAIMS[table.number], verdict, detail, tuple(found), note)
 
 
 def check_claims(tables: Sequence[Table]) -> list[Claim]:
-    """The paper's three claims, one per table and preset, from our tables."""
-    return [judge_claim(table) for table in tables]
+    """The paper's three claims, one per table and preset, from our tables; none from a
+    table with none of the paper's scenarios (scenario files only)."""
+    return [judge_claim(table) for table in tables if _tested_columns(table)]

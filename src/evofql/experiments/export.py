@@ -4,26 +4,31 @@ repository's ``results/<name>/``, and copied back to resume the experiment.
 An exported experiment holds its plan (``plan.json`` of ``evofql reproduce`` or
 ``ablation.json`` of ``evofql ablate``, each with the provenance it was started with),
 ``export.json`` (the provenance of the export and how many of the planned runs it holds),
-and per finished run (:data:`EXPORTED_FILES`, in the run's own directory, the layout of
-:class:`~evofql.training.run_dir.RunDir`): ``config.json``, ``attempts.csv``,
-``summary.json``, ``evolution.csv`` (where the run bred children), ``qtable.json`` (the final
-Q-table: Table V's runs start from it when the experiment is resumed from the export),
-``finished.json`` and, where the run was evaluated (``evofql evaluate RUN_DIR``), its
-greedy evaluation (:data:`EVALUATION_FILES`: ``evaluation/evaluation.json`` and
-``evaluation/episodes.csv``, both small; ``docs/results.md`` shows them). Not the
-trajectories, the attempt starts nor the checkpoints: those make a run's directory
-megabytes, these a few kilobytes. Without the trajectories, Table IV's distinct solutions
-(:mod:`~evofql.experiments.frechet`) cannot be counted from an export: its tables show the
-solutions only.
+``scenarios/`` (a reproduction's copies of its scenario files, where it has any: the layouts
+its runs were made on), and per finished run (:data:`EXPORTED_FILES`, in the run's own
+directory, the layout of :class:`~evofql.training.run_dir.RunDir`): ``config.json``,
+``attempts.csv``, ``summary.json``, ``evolution.csv`` (where the run bred children),
+``qtable.json`` (the final Q-table: Table V's runs start from it when the experiment is
+resumed from the export), ``finished.json`` and, where the run was evaluated (``evofql
+evaluate RUN_DIR``), its greedy evaluation (:data:`EVALUATION_FILES`:
+``evaluation/evaluation.json`` and ``evaluation/episodes.csv``, both small;
+``docs/results.md`` shows them). Not the trajectories, the attempt starts nor the
+checkpoints: those make a run's directory megabytes, these a few kilobytes. Without the
+trajectories, Table IV's distinct solutions (:mod:`~evofql.experiments.frechet`) cannot be
+counted from an export: its tables show the solutions only.
 
-A Table V run's ``config.json`` names the Q-table it started from by an absolute path; the
-export writes it relative to the experiment's directory (no path of the exporting machine
-in the repository, :func:`portable_config`), and :func:`seed_from_results` writes the
-absolute path in the directory it seeds back, so that ``evofql reproduce`` there counts the
-run as finished and its Table V runs find their Q-tables. Likewise an ``evaluation.json``
-names the run it evaluated as given to ``evofql evaluate``: the export names it by its
-directory relative to the experiment's (:func:`portable_evaluation`), and so does the
-directory seeded back.
+A Table V run's ``config.json`` names the Q-table it started from by an absolute path, and
+a run on a scenario file names the experiment's copy of the file
+(``scenarios/<stem>.yaml``, :mod:`~evofql.experiments.scenario_files`) likewise; the export
+copies ``scenarios/`` and writes both paths relative to the experiment's directory (no path
+of the exporting machine in the repository, :func:`portable_config`), and
+:func:`seed_from_results` copies the scenario files back and writes the absolute paths in
+the directory it seeds, so that ``evofql reproduce`` there counts the run as finished, its
+Table V runs find their Q-tables and its runs on files find the layout they were made on.
+Likewise an ``evaluation.json`` names the run it evaluated as given to ``evofql evaluate``
+and its scenario as the run's config does: the export names the run by its directory
+relative to the experiment's and the scenario relative to the experiment
+(:func:`portable_evaluation`), and so does the directory seeded back.
 """
 
 from __future__ import annotations
@@ -37,6 +42,7 @@ from typing import Any
 
 from evofql.evaluation import EPISODES_FILE, SUMMARY_FILE, read_summary, write_summary
 from evofql.experiments.jobs import Job
+from evofql.experiments.scenario_files import copy_scenario_files
 from evofql.training.files import write_atomic
 from evofql.training.run_dir import RunDir
 
@@ -49,7 +55,11 @@ its ``run_dir`` made relative: :func:`portable_evaluation`)."""
 EXPORT_FILE = "export.json"
 """The provenance of the export and its counts of runs."""
 REPRODUCTION, ABLATION = "reproduction", "ablation"
-INIT_QTABLE = "init_qtable"
+INIT_QTABLE, SCENARIO = "init_qtable", "scenario"
+PATH_SETTINGS = (INIT_QTABLE, SCENARIO)
+"""The settings of a run that :func:`~evofql.experiments.jobs.plan_jobs` may make absolute
+paths in the experiment: the Q-table a Table V run starts from, the copy of a scenario
+file."""
 
 
 @dataclass(frozen=True)
@@ -99,39 +109,46 @@ def open_experiment(root: Path) -> Experiment:
     return Experiment(ABLATION, root, settings, tuple(plan_ablation(settings, root)))
 
 
-def portable_config(config: dict[str, Any], root: Path) -> dict[str, Any]:
-    """``config`` with its ``init_qtable`` relative to ``root`` (a path in ``root`` that
-    :func:`~evofql.experiments.jobs.plan_jobs` made absolute); other settings unchanged."""
-    start = config.get(INIT_QTABLE)
-    if start is None:
-        return config
-    path = Path(start)
-    if not path.is_absolute():
-        return config
+def _relative(document: dict[str, Any], name: str, root: Path) -> dict[str, Any]:
+    """``document`` with its setting ``name``, where it is an absolute path, relative to
+    ``root``."""
+    value = document.get(name)
+    if value is None or not Path(value).is_absolute():
+        return document
     try:
-        relative = path.relative_to(Path(root).resolve())
+        relative = Path(value).relative_to(Path(root).resolve())
     except ValueError:
-        raise ValueError(f"{INIT_QTABLE} {start} is outside the experiment directory {root}: "
+        raise ValueError(f"{name} {value} is outside the experiment directory {root}: "
                          "cannot export it") from None
-    return {**config, INIT_QTABLE: relative.as_posix()}
+    return {**document, name: relative.as_posix()}
+
+
+def portable_config(config: dict[str, Any], root: Path) -> dict[str, Any]:
+    """``config`` with its settings of :data:`PATH_SETTINGS` relative to ``root`` (paths in
+    ``root`` that :func:`~evofql.experiments.jobs.plan_jobs` made absolute); other settings
+    unchanged."""
+    for name in PATH_SETTINGS:
+        config = _relative(config, name, root)
+    return config
 
 
 def is_exported_finished(job: Job, root: Path) -> bool:
     """Whether the export in ``root`` holds ``job``'s finished run, with the job's settings
-    (its ``init_qtable`` compared relative to ``root``)."""
+    (its paths compared relative to ``root``)."""
     return RunDir(job.run_dir).is_finished(portable_config(job.config, root))
 
 
-def portable_evaluation(document: dict[str, Any], key: str) -> dict[str, Any]:
+def portable_evaluation(document: dict[str, Any], key: str, root: Path) -> dict[str, Any]:
     """``document`` (an ``evaluation.json``) naming the run it evaluated by ``key``, its
     directory relative to the experiment's, instead of the path given to ``evofql
-    evaluate``."""
-    return {**document, "run_dir": key}
+    evaluate``, and its scenario (the run's setting) relative to ``root``, the experiment's
+    directory, where it is the absolute path of a copy there."""
+    return _relative({**document, "run_dir": key}, SCENARIO, root)
 
 
-def _copy_evaluation(source: RunDir, target: RunDir, key: str) -> None:
+def _copy_evaluation(source: RunDir, target: RunDir, key: str, root: Path) -> None:
     """Copy the run's evaluation (:data:`EVALUATION_FILES`) where it has one, else remove
-    the target's."""
+    the target's; ``root`` is the source's experiment directory."""
     evaluation = read_summary(source.file(RunDir.EVALUATION))
     episodes, summary = (target.file(name) for name in EVALUATION_FILES)
     if evaluation is None:
@@ -140,12 +157,13 @@ def _copy_evaluation(source: RunDir, target: RunDir, key: str) -> None:
         return
     episodes.parent.mkdir(exist_ok=True)
     shutil.copyfile(source.file(EVALUATION_FILES[0]), episodes)
-    write_summary(summary.parent, portable_evaluation(evaluation, key))
+    write_summary(summary.parent, portable_evaluation(evaluation, key, root))
 
 
-def _copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str) -> None:
+def _copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
+              root: Path) -> None:
     """Copy a finished run's compact files, ``config`` as its settings, its evaluation
-    (named by ``key``), the marker last."""
+    (named by ``key``; ``root`` the source's experiment directory), the marker last."""
     target.clear_finished()
     target.path.mkdir(parents=True, exist_ok=True)
     document = json.loads(source.file(RunDir.CONFIG).read_text())
@@ -155,7 +173,7 @@ def _copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str) 
             shutil.copyfile(source.file(name), target.file(name))
         else:
             target.file(name).unlink(missing_ok=True)
-    _copy_evaluation(source, target, key)
+    _copy_evaluation(source, target, key, root)
     shutil.copyfile(source.file(RunDir.FINISHED), target.file(RunDir.FINISHED))
 
 
@@ -176,8 +194,9 @@ def _count_finished(jobs: Sequence[Job], finished) -> int:
 
 
 def export_experiment(source: Path, target: Path) -> ExportCounts:
-    """Copy the plan and every finished run of the experiment in ``source`` into ``target``
-    (created if need be; runs already there and not finished in ``source`` are kept).
+    """Copy the plan, the copies of its scenario files and every finished run of the
+    experiment in ``source`` into ``target`` (created if need be; runs already there and not
+    finished in ``source`` are kept).
 
     Raises
     ------
@@ -195,12 +214,13 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
                              f"({held.plan_file}); export to another directory")
     target.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(experiment.plan_file, target / experiment.plan_file.name)
+    copy_scenario_files(experiment.settings.scenarios, source, target)
     copied = 0
     for job in experiment.jobs:
         run = RunDir(job.run_dir)
         if run.is_finished(job.config):
             _copy_run(run, RunDir(target / job.key), portable_config(job.config, source),
-                      job.key)
+                      job.key, source)
             copied += 1
     exported = open_experiment(target)
     counts = ExportCounts(copied, _count_finished(
@@ -213,9 +233,9 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
 
 def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
     """Copy the exported experiment in ``results`` into ``out_dir``: its plan (when
-    ``out_dir`` has none) and every finished run that ``out_dir`` does not hold finished,
-    so that ``evofql reproduce`` or ``evofql ablate --out out_dir`` counts them as done and
-    runs only the rest.
+    ``out_dir`` has none), the copies of its scenario files and every finished run that
+    ``out_dir`` does not hold finished, so that ``evofql reproduce`` or ``evofql ablate
+    --out out_dir`` counts them as done and runs only the rest.
 
     Raises
     ------
@@ -232,6 +252,7 @@ def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
     else:
         out_dir.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(exported.plan_file, out_dir / exported.plan_file.name)
+    copy_scenario_files(exported.settings.scenarios, results, out_dir)
     seeded = open_experiment(out_dir)
     by_key = {job.key: job for job in seeded.jobs}
     copied = 0
@@ -239,7 +260,8 @@ def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
         local = by_key[job.key]
         if is_exported_finished(job, results) and not RunDir(local.run_dir).is_finished(
                 local.config):
-            _copy_run(RunDir(job.run_dir), RunDir(local.run_dir), local.config, job.key)
+            _copy_run(RunDir(job.run_dir), RunDir(local.run_dir), local.config, job.key,
+                      results)
             copied += 1
     return ExportCounts(copied, _count_finished(
         seeded.jobs, lambda job: RunDir(job.run_dir).is_finished(job.config)),

@@ -4,6 +4,8 @@
   solutions within the budget (Table IV) are both read from the same ``attempts.csv``. One
   run per preset × scenario × reward (R0, R1) × evolution (evo, non evo) × seed, of
   ``num_attempts`` attempts, in ``runs/<preset>/<scenario>/<reward>-<evo|noevo>/seed-NN``.
+  A scenario file's runs are in ``runs/<preset>/<stem>/…`` and name the experiment's copy of
+  it as their scenario (:mod:`~evofql.experiments.scenario_files`).
   R0 reads none of the R1 settings that tell ``paper`` and ``tuned`` apart, so these two
   share one set of R0 runs, in ``runs/r0/…`` (saving a fifth of the default plan); the
   ``evofql`` preset also changes the perception, the camera and more, so its R0 runs are
@@ -11,14 +13,15 @@
 - Table V: R1 with and without evolution on scenario k+1, started from the final Q-table of
   the same preset, seed and variant's R1 run on scenario k (1 → 2, 2 → 3), of
   ``num_transfer_attempts`` attempts, in ``runs/<preset>/transfer-<from>-to-<to>/r1-<evo>/seed-NN``.
-  Such a job depends on its source run and is scheduled after that one has finished.
+  Such a job depends on its source run and is scheduled after that one has finished. The
+  transfers are the paper's: a scenario file is never a source or a target.
 - Fidelity rows of Tables III and IV (:attr:`PlanSettings.fidelity`; ``reproduce``'s
   default where the ``paper`` preset's perception is not the paper's: it runs the
   ego-motion-compensated pyramid, the paper the classic single-scale Horn–Schunck on the
   full 256² frame, Section III-A): R1 with and without evolution of preset ``paper`` on
-  every scenario and seed with ``flow_method`` :data:`PAPER_FLOW_METHOD` and every other
-  setting the preset's, in ``runs/paper/<scenario>/r1-<evo|noevo>-classic-flow/seed-NN``;
-  not in Table V.
+  every scenario (files too) and seed with ``flow_method`` :data:`PAPER_FLOW_METHOD` and
+  every other setting the preset's, in
+  ``runs/paper/<scenario>/r1-<evo|noevo>-classic-flow/seed-NN``; not in Table V.
 
 A job carries its :class:`~evofql.training.config.TrainConfig` as a plain dict, so that it
 can be sent to any worker (process pool or Dask) without importing the training code here.
@@ -30,6 +33,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+from evofql.experiments.scenario_files import (
+    TRANSFER_PREFIX,
+    check_scenarios,
+    is_scenario_file,
+    run_scenario,
+    scenario_group,
+)
 
 SCENARIOS = ("curve", "s-curve", "maze")
 """The paper's scenarios 1, 2 and 3, in order (Fig. 7)."""
@@ -90,6 +101,8 @@ class PlanSettings:
     tables: tuple[int, ...] = (3, 4, 5)
     presets: tuple[str, ...] = ("paper", "tuned")
     scenarios: tuple[str, ...] = SCENARIOS
+    """The paper's (:data:`SCENARIOS`) and scenario files, as given (Tables III and IV only,
+    :mod:`~evofql.experiments.scenario_files`)."""
     num_seeds: int = 5
     num_attempts: int = 50
     """Attempts per run for Tables III and IV (the budget)."""
@@ -107,12 +120,13 @@ class PlanSettings:
         if min(self.num_seeds, self.num_attempts, self.num_transfer_attempts) < 1:
             raise ValueError("the numbers of seeds, attempts and transfer attempts must all "
                              "be >= 1")
-        unknown = set(self.scenarios) - set(SCENARIOS)
-        if unknown:
-            raise ValueError(f"unknown scenarios {sorted(unknown)}; "
-                             f"the paper's are {', '.join(SCENARIOS)}")
         if set(self.tables) - {3, 4, 5}:
             raise ValueError(f"tables must be among 3, 4, 5, got {self.tables}")
+        check_scenarios(self.scenarios)
+        files = [s for s in self.scenarios if is_scenario_file(s)]
+        if files and not {3, 4} & set(self.tables):
+            raise ValueError(f"scenario files ({', '.join(files)}) are for Tables III and IV: "
+                             "Table V's transfers are between the paper's scenarios")
         if self.fidelity and FIDELITY_PRESET not in self.presets:
             raise ValueError(f"the fidelity rows are preset {FIDELITY_PRESET}'s, which is not "
                              f"among the presets {', '.join(self.presets)}")
@@ -160,22 +174,24 @@ R0_SHARED_PRESETS = ("paper", "tuned")
 
 def run_key(preset: str, group: str, reward: str, evolution: bool, seed: int,
             flow_method: str | None = None) -> str:
-    """``runs/<preset>/<scenario or transfer>/<variant>/seed-NN`` (:func:`variant_name`); R0
-    runs of the presets of :data:`R0_SHARED_PRESETS` under ``runs/r0/`` (they are the same
-    runs)."""
+    """``runs/<preset>/<group>/<variant>/seed-NN`` (:func:`variant_name`), the group a
+    scenario's (:func:`~evofql.experiments.scenario_files.scenario_group`) or a transfer's
+    (:func:`transfer_group`); R0 runs of the presets of :data:`R0_SHARED_PRESETS` under
+    ``runs/r0/`` (they are the same runs)."""
     owner = "r0" if reward == "r0" and preset in R0_SHARED_PRESETS else preset
     return (f"runs/{owner}/{group}/{variant_name(reward, evolution, flow_method)}"
             f"/seed-{seed:02d}")
 
 
 def transfer_group(source: str, target: str) -> str:
-    return f"transfer-{source}-to-{target}"
+    return f"{TRANSFER_PREFIX}{source}-to-{target}"
 
 
 def job_config(preset: str, scenario: str, reward: str, evolution: bool, seed: int,
             num_attempts: int, time_limit_s: float | None,
             init_qtable: str | None = None, flow_method: str | None = None) -> dict[str, Any]:
-    """The :class:`~evofql.training.config.TrainConfig` dict of one run of a table;
+    """The :class:`~evofql.training.config.TrainConfig` dict of one run of a table
+    (``scenario`` its setting: a shipped name or the path of a scenario file);
     ``flow_method`` replaces the preset's (a fidelity row)."""
     import dataclasses
 
@@ -219,9 +235,9 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
                 if not ({3, 4} & set(settings.tables)) and reward != "r1":
                     continue
                 for seed in seeds:
-                    add(run_key(preset, scenario, reward, evolution, seed),
-                        job_config(preset, scenario, reward, evolution, seed, settings.num_attempts,
-                                settings.time_limit_s))
+                    add(run_key(preset, scenario_group(scenario), reward, evolution, seed),
+                        job_config(preset, run_scenario(out_dir, scenario), reward, evolution,
+                                   seed, settings.num_attempts, settings.time_limit_s))
         for source, target in transfers:
             for evolution in (False, True):
                 for seed in seeds:
@@ -235,9 +251,10 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
             for scenario in settings.scenarios:
                 for evolution in (False, True):
                     for seed in seeds:
-                        add(run_key(preset, scenario, "r1", evolution, seed, PAPER_FLOW_METHOD),
-                            job_config(preset, scenario, "r1", evolution, seed,
-                                       settings.num_attempts, settings.time_limit_s,
+                        add(run_key(preset, scenario_group(scenario), "r1", evolution, seed,
+                                    PAPER_FLOW_METHOD),
+                            job_config(preset, run_scenario(out_dir, scenario), "r1", evolution,
+                                       seed, settings.num_attempts, settings.time_limit_s,
                                        flow_method=PAPER_FLOW_METHOD),
                             fidelity=True)
     return list(jobs.values())

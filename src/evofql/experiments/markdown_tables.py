@@ -5,7 +5,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from evofql.experiments.claims import LOGRANK, POWER, SIGNIFICANCE, Claim, Comparison
+from evofql.experiments.claims import (
+    LOGRANK,
+    NO_CLAIMS,
+    POWER,
+    SIGNIFICANCE,
+    Claim,
+    Comparison,
+)
 from evofql.experiments.tables import CELL_LEGEND, Table
 
 COMPARISON_COLUMNS = ("comparison", "n", "statistic", "p", "Holm p", "effect",
@@ -48,7 +55,10 @@ def _comparison_cells(comparison: Comparison) -> list[str]:
 
 
 def claims_markdown(claims: Sequence[Claim], *, heading: str = "###") -> str:
-    """Each claim's verdict, the test behind it and its comparisons, one table per claim."""
+    """Each claim's verdict, the test behind it and its comparisons, one table per claim;
+    :data:`~evofql.experiments.claims.NO_CLAIMS` where there is none."""
+    if not claims:
+        return NO_CLAIMS + "\n"
     parts = [f"Tests are two-sided at α = {SIGNIFICANCE:g}, Holm-adjusted over the comparisons "
              "of one claim for one preset (`evofql.experiments.claims`). Effects: HR, Peto's "
              "hazard ratio of the first successes (> 1: the first cell succeeds sooner); "
@@ -74,6 +84,6 @@ def tables_markdown(tables: Sequence[Table], claims: Sequence[Claim]) -> str:
     """The whole document: the legend, every table, then the claims tested."""
     parts = ["# Tables III–V reproduced", "", CELL_LEGEND, ""]
     parts += [table_markdown(t) for t in tables]
-    if claims:
+    if tables:
         parts += ["## The paper's claims against ours", "", claims_markdown(claims)]
     return "\n".join(parts).rstrip("\n") + "\n"

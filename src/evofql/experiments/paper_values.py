@@ -6,7 +6,8 @@ guessed. The text says that only R0 evo came within 10 % in scenario 3, that the
 models found more solutions, and that transfer took more attempts on scenario 2 and none
 reached scenario 3. "N/A" is the paper's own notation for a cell where no run succeeded.
 Beside a fidelity row (R1 with the paper's own perception) stands the paper's value of the
-same reward and evolution: it is the paper's own run of that model.
+same reward and evolution: it is the paper's own run of that model. A scenario file's column
+(:mod:`~evofql.experiments.scenario_files`) has no paper value at all: :data:`NOT_IN_PAPER`.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from evofql.experiments.cells import Column, ModelRow, ScenarioColumn, TransferC
 
 NOT_GIVEN = "not given"
 """A cell the paper's text does not give (missing from the extracted tables)."""
+NOT_IN_PAPER = "not in the paper"
+"""The paper's value in the column of a scenario file: a layout the paper never ran."""
 NOT_IN_TABLE_V = "(not in Table V)"
 """The paper's value beside our from-scratch baseline rows of Table V."""
 
@@ -39,8 +42,10 @@ PAPER_VALUES: dict[int, dict[tuple[ModelRow, Column], str]] = {
 
 def paper_value(number: int, row: ModelRow, column: Column) -> str:
     """The paper's value of one cell of Table ``number``: :data:`NOT_GIVEN` where its text
-    lacks it, :data:`NOT_IN_TABLE_V` for our from-scratch baseline rows; a fidelity row
-    gets its model's."""
+    lacks it, :data:`NOT_IN_PAPER` in a scenario file's column, :data:`NOT_IN_TABLE_V` for
+    our from-scratch baseline rows; a fidelity row gets its model's."""
+    if isinstance(column, ScenarioColumn) and not column.in_paper:
+        return NOT_IN_PAPER
     if row.scratch_baseline:
         return NOT_IN_TABLE_V
     model = dataclasses.replace(row, flow_method=None)

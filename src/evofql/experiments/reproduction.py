@@ -1,6 +1,8 @@
 """A whole reproduction: plan the jobs, run them with progress, write the tables.
 
-Files in the output directory: ``plan.json`` (the :class:`PlanSettings`), ``runs/`` (one
+Files in the output directory: ``plan.json`` (the :class:`PlanSettings`), ``scenarios/``
+(the copies of its scenario files that the runs are made on, where it has any:
+:mod:`~evofql.experiments.scenario_files`), ``runs/`` (one
 training run per job, see :mod:`~evofql.experiments.jobs`), ``tables/tables.csv`` (every
 cell and statistic, long format), ``tables/tables.md`` (the tables beside the paper's values
 and the claims tested), and ``failures.txt`` (the jobs that failed, with their errors).
@@ -19,6 +21,7 @@ from evofql.experiments.csv_tables import tables_csv
 from evofql.experiments.executor import JobResult, make_executor, run_jobs
 from evofql.experiments.jobs import PlanSettings, is_finished, plan_jobs
 from evofql.experiments.markdown_tables import tables_markdown
+from evofql.experiments.scenario_files import new_copies
 from evofql.experiments.tables import Table, build_tables, has_trajectories
 from evofql.provenance import provenance
 from evofql.training.files import write_atomic
@@ -127,6 +130,9 @@ def reproduce(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
               scheduler: str | None = None, on_change=None) -> Reproduction:
     """Run every job of ``settings`` that is not finished, then build and write the tables.
 
+    Its scenario files are loaded (or compared with their copies, on resuming) before
+    anything is written, and copied into ``out_dir`` with the plan.
+
     Parameters
     ----------
     settings : PlanSettings
@@ -139,7 +145,10 @@ def reproduce(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
         ``on_change(counts, result)``, see :func:`~evofql.experiments.executor.run_jobs`.
     """
     out_dir = Path(out_dir)
+    copies = new_copies(settings.scenarios, out_dir)
     save_plan(settings, out_dir)
+    for path, data in copies.items():
+        write_atomic(path, data)
     jobs = plan_jobs(settings, out_dir)
     with make_executor(workers, scheduler) as (executor, slots):
         results = run_jobs(jobs, executor, slots, on_change=on_change)

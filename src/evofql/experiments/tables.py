@@ -17,6 +17,9 @@ Per cell, over the seeds whose run finished (:mod:`~evofql.experiments.statistic
 - Fidelity rows of Tables III and IV, preset ``paper`` (``PlanSettings.fidelity``): its R1
   models run with the paper's own perception, classic single-scale HS, beside the paper's
   value of the same model; the claims read the main rows only.
+- Scenario files (``PlanSettings.scenarios``, :mod:`~evofql.experiments.scenario_files`):
+  a column of Tables III and IV each, in the plan's order, beside "not in the paper"; the
+  claims read the paper's scenarios only.
 - Table V (transfer, R1): as Table III, on runs started from the previous scenario's final
   Q-table; beside them, for comparison, R1 from scratch on the same scenario (Table III's
   runs, marked as ours: the paper's Table V has no such rows).
@@ -48,7 +51,7 @@ from evofql.experiments.jobs import (
     run_key,
     transfer_group,
 )
-from evofql.experiments.paper_values import NOT_GIVEN, paper_value
+from evofql.experiments.paper_values import NOT_GIVEN, NOT_IN_PAPER, paper_value
 from evofql.experiments.statistics import AttemptsCell, CellStats, first_success
 from evofql.training.run_dir import RunDir
 
@@ -65,7 +68,8 @@ CELL_LEGEND = ("Cells of Tables III and V: attempts to the first success, the Ka
                "succeeded / seeds finished. Table IV: successes per run, median [bootstrap "
                "95 % interval] over every finished seed, and seeds with a success / seeds. "
                "Paper: the value its text gives ('N/A': no run of the paper succeeded), "
-               f"'{NOT_GIVEN}' where the extracted table lacks it.")
+               f"'{NOT_GIVEN}' where the extracted table lacks it, '{NOT_IN_PAPER}' in the "
+               "column of a scenario file.")
 
 
 def success_trajectories(run_dir: Path, rows: Sequence[dict[str, str]]) -> list[np.ndarray]:
@@ -178,7 +182,7 @@ def build_tables(settings: PlanSettings, jobs: Sequence[Job], *, distinct: bool 
             cells = {}
             for row in rows:
                 for column in columns:
-                    found = runs(column.scenario, row)
+                    found = runs(column.group, row)
                     cells[(row, column)] = (
                         (attempts_cell(found, settings.num_attempts),) if number == 3
                         else solutions_cells(found, distinct=distinct))

@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 from evofql.experiments.cells import ModelRow, ScenarioColumn, scenario_name
 from evofql.experiments.failure_modes import FailureExample
 from evofql.experiments.jobs import MODELS, Job, is_finished, run_key
+from evofql.experiments.scenario_files import run_scenario, scenario_group
 from evofql.experiments.tables import success_trajectories
 from evofql.plots.scenario import draw_scenario
 from evofql.scenario import load_scenario
@@ -35,7 +36,8 @@ def _save(figure: Figure, path: Path) -> Path:
 
 def _finished(jobs: dict[str, Job], preset: str, scenario: str, reward: str, evolution: bool,
               seeds: int, finished: Callable[[Job], bool] = is_finished) -> list[Job]:
-    keys = [run_key(preset, scenario, reward, evolution, s) for s in range(seeds)]
+    keys = [run_key(preset, scenario_group(scenario), reward, evolution, s)
+            for s in range(seeds)]
     return [jobs[k] for k in keys if k in jobs and finished(jobs[k])]
 
 
@@ -73,13 +75,14 @@ def plot_learning_curves(jobs: dict[str, Job], preset: str, scenarios: Sequence[
 
 
 def plot_successes(jobs: dict[str, Job], preset: str, scenarios: Sequence[str], seeds: int,
-                   path: Path) -> Path:
+                   path: Path, *, root: Path) -> Path:
     """Fig. 8: successful attempts over each map, coloured by model (at most
-    :data:`MAX_TRAJECTORIES` per scenario, in model then seed order)."""
+    :data:`MAX_TRAJECTORIES` per scenario, in model then seed order); a scenario file's map
+    is the copy in ``root``, the experiment's directory, that its runs were made on."""
     figure = Figure(figsize=(4.5 * len(scenarios), 4.8), layout="constrained")
     axes = figure.subplots(1, len(scenarios), squeeze=False)[0]
     for ax, scenario in zip(axes, scenarios, strict=True):
-        draw_scenario(ax, load_scenario(scenario))
+        draw_scenario(ax, load_scenario(run_scenario(root, scenario)))
         drawn = 0
         for reward, evolution in MODELS:
             for job in _finished(jobs, preset, scenario, reward, evolution, seeds):

@@ -11,7 +11,7 @@ import json
 from collections.abc import Callable
 from pathlib import Path
 
-from evofql.experiments.claims import check_claims
+from evofql.experiments.claims import NO_CLAIMS, check_claims
 from evofql.experiments.export import EXPORT_FILE, is_exported_finished
 from evofql.experiments.failure_modes import OVERSHOOT, SIDE_SCRAPE, find_failure_examples
 from evofql.experiments.jobs import PlanSettings, is_finished, jobs_by_key, plan_jobs
@@ -112,7 +112,7 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
     body += [f'<li><b>{html.escape(c.preset)}</b>: {html.escape(c.claim)}: '
              f'<b class="{c.verdict.split()[0]}">{html.escape(c.verdict)}</b> '
              f"({html.escape(c.detail)})</li>" for c in claims]
-    body.append("</ul>")
+    body.append("</ul>" if claims else f"</ul><p>{html.escape(NO_CLAIMS)}</p>")
     if failed:
         body.append("<h2>Failed runs</h2><ul>")
         body += [f"<li>{html.escape(j.key)}: "
@@ -135,7 +135,7 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
     body.append("<h2>Successful attempts (Fig. 8)</h2>")
     for preset in settings.presets:
         path = figures.plot_successes(by_key, preset, settings.scenarios, settings.num_seeds,
-                                      report / f"successes-{preset}.png")
+                                      report / f"successes-{preset}.png", root=out_dir)
         body.append(_image(path, f"successful attempts, preset '{preset}'"))
     body.append(videos_section(settings, by_key, report, max_videos=max_videos,
                                workers=workers, on_done=on_video))

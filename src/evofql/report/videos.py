@@ -37,6 +37,7 @@ from evofql.experiments.jobs import (
     run_key,
     transfer_group,
 )
+from evofql.experiments.scenario_files import scenario_group
 from evofql.experiments.statistics import first_success
 from evofql.training.run_dir import RunDir
 
@@ -130,8 +131,8 @@ def shown_runs(settings: PlanSettings, jobs: dict[str, Job]) -> list[ShownRun]:
                     label = (f"{ModelRow(reward, evolution).label}, "
                              f"{ScenarioColumn(scenario).label}, "
                              + ("both presets" if reward == "r0" else f"preset '{preset}'"))
-                    cells.append((label, [run_key(preset, scenario, reward, evolution, s)
-                                          for s in seeds]))
+                    cells.append((label, [run_key(preset, scenario_group(scenario), reward,
+                                                  evolution, s) for s in seeds]))
         for source, target in settings.transfers():
             column = TransferColumn(source, target)
             for evolution in (False, True):
