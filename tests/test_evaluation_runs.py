@@ -119,3 +119,27 @@ def test_a_run_that_fails_is_reported_and_the_others_go_on(two_runs, tmp_path, c
     assert captured.out.splitlines()[-1].endswith("; 1 failed")
     assert (good / "evaluation" / "evaluation.json").exists()
     assert not (bad / "evaluation").exists()
+
+
+def test_the_disc_rule_replaces_the_scenarios_and_is_an_evaluation_setting(two_runs, tmp_path,
+                                                                           capsys):
+    from evofql.evaluation_runs import EvaluationOptions
+    from evofql.scenario import load_scenario
+
+    maze = load_scenario("maze")
+    assert maze.success_rule == "fraction"
+    disc = EvaluationOptions(success_rule="disc")
+    assert disc.scenario(maze).success_rule == "disc"
+    assert disc.scenario(maze).goal_radius_m() == maze.target.radius
+    assert EvaluationOptions().scenario(maze).success_rule == "fraction"
+    with pytest.raises(ValueError, match="'disc'"):
+        EvaluationOptions(success_rule="fraction")
+    [run] = _copies(two_runs[:1], tmp_path)
+    assert main(["evaluate", str(run), *EPISODES]) == 0
+    scenario_rule = json.loads((run / "evaluation" / "evaluation.json").read_text())
+    assert scenario_rule["success"] == "scenario"
+    assert main(["evaluate", str(run), *EPISODES, "--success", "disc"]) == 0
+    assert "evaluated before" not in capsys.readouterr().out  # another setting: evaluated
+    assert json.loads((run / "evaluation" / "evaluation.json").read_text())["success"] == "disc"
+    assert main(["evaluate", str(run), *EPISODES, "--success", "disc"]) == 0
+    assert "evaluated before" in capsys.readouterr().out

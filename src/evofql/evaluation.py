@@ -144,6 +144,16 @@ def write_summary(out_dir: Path, document: dict[str, Any]) -> None:
     files.write_atomic(Path(out_dir) / SUMMARY_FILE, json.dumps(document, indent=1) + "\n")
 
 
+def settings_text(document: dict[str, Any]) -> str:
+    """How an ``evaluation.json`` was made, in words: its episodes, seed, jitter and, when it
+    was not the scenario's, its success rule."""
+    text = (f"{document['num_episodes']} episodes, seed {document['seed']}, starts within "
+            f"{document['jitter_xy_m']:g} m and ±{document['jitter_yaw_deg']:g}°")
+    if document.get("success", "scenario") == "disc":
+        text += ", success only inside the target disc"
+    return text
+
+
 def read_summary(out_dir: Path) -> dict[str, Any] | None:
     """The document of ``evaluation.json`` in ``out_dir``, None if there is none; a damaged
     one is a :class:`~evofql.training.files.RunFileError` naming it."""

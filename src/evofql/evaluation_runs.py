@@ -51,6 +51,10 @@ class EvaluationOptions:
     """Starts within this radius; None: the scenario's ``start.jitter``, else the default
     (:func:`evofql.evaluation.evaluation_scenario`)."""
     jitter_yaw_deg: float | None = None
+    success_rule: str | None = None
+    """``"disc"``: an episode succeeds only inside the target disc, whatever the scenario's
+    rule (the maze's is 10 % of the initial distance: issue 11 asks whether the disc itself
+    is reached); None: the scenario's own rule."""
     backend: str = "mujoco"
     host: str = "localhost"
     port: int = 23000
@@ -60,21 +64,30 @@ class EvaluationOptions:
     def __post_init__(self) -> None:
         if self.num_episodes < 1:
             raise ValueError(f"the number of episodes must be >= 1, got {self.num_episodes}")
+        if self.success_rule not in (None, "disc"):
+            raise ValueError(f"the success rule must be the scenario's or 'disc', got "
+                             f"{self.success_rule!r}")
 
     @classmethod
     def from_args(cls, args) -> EvaluationOptions:
         """The options that the parsed flags of ``evofql evaluate`` ask for."""
         return cls(num_episodes=args.episodes, seed=args.seed, jitter_xy_m=args.jitter_xy,
-                   jitter_yaw_deg=args.jitter_yaw, backend=args.backend, host=args.host,
+                   jitter_yaw_deg=args.jitter_yaw,
+                   success_rule=None if args.success == "scenario" else args.success,
+                   backend=args.backend, host=args.host,
                    port=args.port, coppeliasim_timeout_s=args.coppeliasim_timeout,
                    use_open_scene=args.coppeliasim_scene == "open")
 
     def scenario(self, scenario):
         """``scenario`` with the jitter these options ask for (the flags left out: the
-        scenario's own, else the default)."""
+        scenario's own, else the default) and their success rule."""
+        import dataclasses
+
         from evofql.evaluation import evaluation_scenario
         from evofql.scenario import StartJitter
 
+        if self.success_rule is not None:
+            scenario = dataclasses.replace(scenario, success_rule=self.success_rule)
         if self.jitter_xy_m is None and self.jitter_yaw_deg is None:
             return evaluation_scenario(scenario)
         base = evaluation_scenario(scenario).jitter
@@ -90,13 +103,15 @@ class EvaluationOptions:
                             use_open_scene=self.use_open_scene, camera_fov_deg=camera_fov_deg)
 
     def matches(self, document: dict[str, Any], scenario) -> bool:
-        """Whether ``document`` (an ``evaluation.json``) was made with these episodes, seed
-        and jitter, in ``scenario`` (the evaluated run's, without the jitter)."""
-        jitter = self.scenario(scenario).jitter
+        """Whether ``document`` (an ``evaluation.json``) was made with these episodes, seed,
+        jitter and success rule, in ``scenario`` (the evaluated run's, without the jitter;
+        a document without ``success`` used the scenario's rule)."""
+        evaluated = self.scenario(scenario)
         return (document.get("num_episodes") == self.num_episodes
                 and document.get("seed") == self.seed
-                and document.get("jitter_xy_m") == jitter.xy_m
-                and document.get("jitter_yaw_deg") == jitter.yaw_deg)
+                and document.get("jitter_xy_m") == evaluated.jitter.xy_m
+                and document.get("jitter_yaw_deg") == evaluated.jitter.yaw_deg
+                and document.get("success", "scenario") == (self.success_rule or "scenario"))
 
 
 @dataclass(frozen=True)
@@ -206,7 +221,8 @@ def evaluate_run(run_dir: str, options: dict[str, Any], out: str) -> dict[str, A
     finally:
         env.close()
     return write_evaluation(Path(out), rows, summary, {
-        "policy": label, "run_dir": str(run_dir), "scenario": config.scenario})
+        "policy": label, "run_dir": str(run_dir), "scenario": config.scenario,
+        "success": settings.success_rule or "scenario"})
 
 
 def evaluate_runs(planned: Sequence[RunEvaluation], options: EvaluationOptions, *,

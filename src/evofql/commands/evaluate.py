@@ -66,6 +66,10 @@ def register(subparsers) -> None:
                              "start.jitter, else 0.1)")
     parser.add_argument("--jitter-yaw", type=float, default=None, metavar="DEGREES",
                         help="start headings within ± this (default: the scenario's, else 10)")
+    parser.add_argument("--success", choices=("scenario", "disc"), default="scenario",
+                        help="what an episode must reach: the scenario's success rule "
+                             "(default) or the target disc itself (the maze's rule is 10 %% "
+                             "of the initial distance)")
     parser.add_argument("--out", type=Path, default=None,
                         help="where to write the results (default: RUN_DIR/evaluation, or "
                              "evaluations/POLICY-SCENARIO for a baseline); a single RUN_DIR")
@@ -113,7 +117,8 @@ def _baseline(args) -> int:
     finally:
         env.close()
     document = write_evaluation(out, rows, summary,
-                                {"policy": args.policy, "scenario": args.scenario})
+                                {"policy": args.policy, "scenario": args.scenario,
+                                 "success": args.success})
     print(evaluation_line(document, kind=args.policy, scenario=scenario.name))
     print(f"wrote {out / EPISODES_FILE} and {out / SUMMARY_FILE}")
     return 0

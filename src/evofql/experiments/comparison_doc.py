@@ -26,6 +26,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
+from evofql.evaluation import settings_text
 from evofql.experiments.jobs import SCENARIOS
 
 
@@ -36,11 +37,6 @@ class Evaluated:
     row: str
     scenario: str
     document: dict
-
-
-def _settings(document: dict) -> str:
-    return (f"{document['num_episodes']} episodes, seed {document['seed']}, starts within "
-            f"{document['jitter_xy_m']:g} m and ±{document['jitter_yaw_deg']:g}°")
 
 
 def _scenario_name(document: dict) -> str:
@@ -91,7 +87,7 @@ def comparison_section(collected: list[Evaluated]) -> list[str]:
     scenarios = [s for s in SCENARIOS if any(e.scenario == s for e in evaluated)]
     scenarios += sorted({e.scenario for e in evaluated} - set(scenarios))
     rows = list(dict.fromkeys(e.row for e in evaluated))
-    settings = sorted({_settings(e.document) for e in evaluated})
+    settings = sorted({settings_text(e.document) for e in evaluated})
     parts = ["## Baselines and learners, evaluated greedily", "",
              "Every policy frozen (no learning, ε = 0) and driven from jittered starts "
              "(`evofql evaluate`): the baselines that need no learning "

@@ -20,6 +20,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from evofql.evaluation import settings_text
 from evofql.experiments.comparison_doc import collect, comparison_section
 from evofql.experiments.export import (
     ABLATION,
@@ -210,11 +211,6 @@ EVALUATION_LEGEND = (
 """The legend of the greedy evaluation tables."""
 
 
-def _evaluation_settings(document: dict) -> str:
-    return (f"{document['num_episodes']} episodes, seed {document['seed']}, starts within "
-            f"{document['jitter_xy_m']:g} m and ±{document['jitter_yaw_deg']:g}°")
-
-
 def _variant_label(variant: str) -> str:
     """The table row's label (:attr:`~evofql.experiments.cells.ModelRow.label`) of a run
     directory's variant: ``r1-evo`` → ``R1 evo``, ``r1-evo-classic-flow`` → ``R1 evo,
@@ -269,7 +265,7 @@ def _evaluation_section(experiment: Experiment, finished) -> list[str]:
     documents = [d for cells in runs.values() for docs in cells.values() for d in docs if d]
     if not documents:
         return []
-    settings = sorted({_evaluation_settings(d) for d in documents})
+    settings = sorted({settings_text(d) for d in documents})
     uniform = len(settings) == 1
     parts = ["### Greedy evaluation after training", "",
              "The final Q-table of each finished run that was evaluated (`evofql evaluate "
@@ -299,7 +295,7 @@ def _evaluation_section(experiment: Experiment, finished) -> list[str]:
                 docs = cells.get((group, variant), [])
                 found = [d for d in docs if d]
                 row.append(_evaluation_cell(len(docs), found, None if uniform else "; ".join(
-                    sorted({_evaluation_settings(d) for d in found}))))
+                    sorted({settings_text(d) for d in found}))))
             parts.append(f"| {_variant_label(variant)} | " + " | ".join(row) + " |")
         parts.append("")
     return parts
