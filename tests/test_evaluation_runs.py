@@ -136,10 +136,12 @@ def test_the_disc_rule_replaces_the_scenarios_and_is_an_evaluation_setting(two_r
         EvaluationOptions(success_rule="fraction")
     [run] = _copies(two_runs[:1], tmp_path)
     assert main(["evaluate", str(run), *EPISODES]) == 0
-    scenario_rule = json.loads((run / "evaluation" / "evaluation.json").read_text())
-    assert scenario_rule["success"] == "scenario"
+    scenario_rule = (run / "evaluation" / "evaluation.json").read_text()
+    assert json.loads(scenario_rule)["success"] == "scenario"
     assert main(["evaluate", str(run), *EPISODES, "--success", "disc"]) == 0
     assert "evaluated before" not in capsys.readouterr().out  # another setting: evaluated
-    assert json.loads((run / "evaluation" / "evaluation.json").read_text())["success"] == "disc"
+    disc_rule = json.loads((run / "evaluation-disc" / "evaluation.json").read_text())
+    assert disc_rule["success"] == "disc"
+    assert (run / "evaluation" / "evaluation.json").read_text() == scenario_rule  # kept
     assert main(["evaluate", str(run), *EPISODES, "--success", "disc"]) == 0
     assert "evaluated before" in capsys.readouterr().out

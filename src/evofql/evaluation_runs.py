@@ -170,7 +170,8 @@ def plan_evaluations(run_dirs: Sequence[Path], options: EvaluationOptions, *,
     for run_dir in dict.fromkeys(Path(r) for r in run_dirs):  # each once, in order
         run = RunDir(run_dir)
         scenario = training_scenario(_env_config(run))
-        where = Path(out) if out is not None else run.file(RunDir.EVALUATION)
+        where = Path(out) if out is not None else run.file(
+            RunDir.EVALUATION_DISC if options.success_rule == "disc" else RunDir.EVALUATION)
         prior = None if force or not run.is_finished() else read_summary(where)
         if not run.is_finished():
             planned.append(RunEvaluation(run.path, where, NOT_FINISHED))

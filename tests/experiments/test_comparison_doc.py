@@ -53,3 +53,15 @@ def test_nothing_with_provenance_means_no_section(tmp_path):
     write_summary(tmp_path / "ppo" / "evaluation", evaluation("ppo", "curve", 1.0,
                                                              provenance=None))
     assert comparison_section(collect(tmp_path, [], [tmp_path / "ppo"])) == []
+
+
+def test_an_evaluation_with_the_disc_rule_is_a_row_of_its_own(tmp_path):
+    reproduction = tmp_path / "tables"
+    run = reproduction / "runs/evofql/maze/r1-evo/seed-00"
+    write_summary(run / "evaluation", evaluation("fql-greedy", "maze", 0.9))
+    write_summary(run / "evaluation-disc", {**evaluation("fql-greedy", "maze", 0.4),
+                                            "success": "disc"})
+    text = "\n".join(comparison_section(collect(tmp_path, [reproduction], [])))
+    assert "| `evofql` R1 evo, after training (tables) | 90%;" in text
+    assert "| `evofql` R1 evo, after training (tables), target disc only | 40%;" in text
+    assert "success only inside the target disc" in text  # the settings differ: said

@@ -119,10 +119,16 @@ def test_the_export_keeps_the_evaluations_and_seeds_them_back(tiny_reproduction,
     shutil.copytree(tiny_reproduction[0], out)  # evaluated here, not in the shared one
     evaluated = ["runs/tuned/curve/r1-evo/seed-00", "runs/tuned/s-curve/r1-evo/seed-00"]
     assert main(["evaluate", *(str(out / key) for key in evaluated), "--episodes", "2"]) == 0
+    assert main(["evaluate", str(out / evaluated[0]), "--episodes", "1", "--success",
+                 "disc"]) == 0
     target = tmp_path / "results" / "tables"
     export_experiment(out, target)
-    assert {str(p.parent.parent.relative_to(target)) for p in target.rglob("evaluation.json")
-            } == set(evaluated)
+    assert {str(p.parent.relative_to(target)) for p in target.rglob("evaluation.json")
+            } == {f"{key}/evaluation" for key in evaluated} | {
+                f"{evaluated[0]}/evaluation-disc"}
+    disc = json.loads((target / evaluated[0] / "evaluation-disc" / "evaluation.json")
+                      .read_text())
+    assert disc["success"] == "disc" and disc["run_dir"] == evaluated[0]
     for key in evaluated:
         exported = target / key / "evaluation"
         assert (exported / "episodes.csv").read_bytes() == (
@@ -137,6 +143,7 @@ def test_the_export_keeps_the_evaluations_and_seeds_them_back(tiny_reproduction,
         for name in ("episodes.csv", "evaluation.json"):
             assert (seeded / key / "evaluation" / name).read_bytes() == (
                 target / key / "evaluation" / name).read_bytes()
+    assert (seeded / evaluated[0] / "evaluation-disc" / "evaluation.json").exists()
     assert not (seeded / "runs/tuned/curve/r1-noevo/seed-00/evaluation").exists()
     before = (seeded / evaluated[0] / "evaluation" / "evaluation.json").stat().st_mtime_ns
     assert main(["evaluate", str(seeded / evaluated[0]), "--episodes", "2"]) == 0

@@ -53,19 +53,24 @@ def collect(results: Path, reproductions: Iterable[Path], others: Iterable[Path]
 
     found = []
     for root in reproductions:
-        for path in sorted(Path(root).glob("runs/*/*/r1-evo/seed-*/evaluation")):
+        for path in sorted(Path(root).glob("runs/*/*/r1-evo/seed-*/evaluation*")):
             preset, group = path.parts[-5], path.parts[-4]
             document = read_summary(path)
             if document is not None and not group.startswith("transfer-"):
-                found.append(Evaluated(f"`{preset}` R1 evo, after training ({root.name})",
-                                       group, document))
+                found.append(Evaluated(f"`{preset}` R1 evo, after training ({root.name})"
+                                       + _rule(document), group, document))
     for root in others:
         for summary in sorted(Path(root).rglob("evaluation.json")):
             document = read_summary(summary.parent)
             if document is not None:
-                found.append(Evaluated(f"`{document['policy']}` ({root.name})",
-                                       _scenario_name(document), document))
+                found.append(Evaluated(f"`{document['policy']}` ({root.name})"
+                                       + _rule(document), _scenario_name(document), document))
     return found
+
+
+def _rule(document: dict) -> str:
+    """What a row adds to its label for an evaluation with the target disc as its rule."""
+    return ", target disc only" if document.get("success", "scenario") == "disc" else ""
 
 
 def _cell(evaluations: list[dict]) -> str:

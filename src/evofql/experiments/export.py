@@ -10,8 +10,9 @@ directory, the layout of :class:`~evofql.training.run_dir.RunDir`): ``config.jso
 ``attempts.csv``, ``summary.json``, ``evolution.csv`` (where the run bred children),
 ``qtable.json`` (the final Q-table: Table V's runs start from it when the experiment is
 resumed from the export), ``finished.json`` and, where the run was evaluated (``evofql
-evaluate RUN_DIR``), its greedy evaluation (:data:`EVALUATION_FILES`:
-``evaluation/evaluation.json`` and ``evaluation/episodes.csv``, both small;
+evaluate RUN_DIR``), its greedy evaluations (:data:`EVALUATION_DIRS`:
+``evaluation/evaluation.json`` and ``evaluation/episodes.csv``, both small, and the same in
+``evaluation-disc/`` for ``--success disc``;
 ``docs/results.md`` shows them). Not the trajectories, the attempt starts nor the
 checkpoints: those make a run's directory megabytes, these a few kilobytes. Without the
 trajectories, Table IV's distinct solutions (:mod:`~evofql.experiments.frechet`) cannot be
@@ -49,9 +50,10 @@ from evofql.training.run_dir import RunDir
 EXPORTED_FILES = (RunDir.ATTEMPTS, RunDir.SUMMARY, RunDir.EVOLUTION, RunDir.QTABLE)
 """The files of a finished run an export copies as they are, beside its ``config.json``
 (rewritten, see the module) and, last, ``finished.json``."""
-EVALUATION_FILES = (f"{RunDir.EVALUATION}/{EPISODES_FILE}", f"{RunDir.EVALUATION}/{SUMMARY_FILE}")
-"""A finished run's greedy evaluation, copied when it has one (``evaluation.json`` last, with
-its ``run_dir`` made relative: :func:`portable_evaluation`)."""
+EVALUATION_DIRS = (RunDir.EVALUATION, RunDir.EVALUATION_DISC)
+"""A finished run's greedy evaluations (under the scenario's success rule, and with the
+target disc), each copied when it has one: its ``episodes.csv``, then its
+``evaluation.json`` with its ``run_dir`` made relative (:func:`portable_evaluation`)."""
 EXPORT_FILE = "export.json"
 """The provenance of the export and its counts of runs."""
 REPRODUCTION, ABLATION = "reproduction", "ablation"
@@ -146,18 +148,20 @@ def portable_evaluation(document: dict[str, Any], key: str, root: Path) -> dict[
     return _relative({**document, "run_dir": key}, SCENARIO, root)
 
 
-def _copy_evaluation(source: RunDir, target: RunDir, key: str, root: Path) -> None:
-    """Copy the run's evaluation (:data:`EVALUATION_FILES`) where it has one, else remove
-    the target's; ``root`` is the source's experiment directory."""
-    evaluation = read_summary(source.file(RunDir.EVALUATION))
-    episodes, summary = (target.file(name) for name in EVALUATION_FILES)
-    if evaluation is None:
-        summary.unlink(missing_ok=True)
-        episodes.unlink(missing_ok=True)
-        return
-    episodes.parent.mkdir(exist_ok=True)
-    shutil.copyfile(source.file(EVALUATION_FILES[0]), episodes)
-    write_summary(summary.parent, portable_evaluation(evaluation, key, root))
+def _copy_evaluations(source: RunDir, target: RunDir, key: str, root: Path) -> None:
+    """Copy each of the run's evaluations (:data:`EVALUATION_DIRS`) where it has one, else
+    remove the target's; ``root`` is the source's experiment directory."""
+    for name in EVALUATION_DIRS:
+        evaluation = read_summary(source.file(name))
+        episodes, summary = (target.file(f"{name}/{file}")
+                             for file in (EPISODES_FILE, SUMMARY_FILE))
+        if evaluation is None:
+            summary.unlink(missing_ok=True)
+            episodes.unlink(missing_ok=True)
+            continue
+        episodes.parent.mkdir(exist_ok=True)
+        shutil.copyfile(source.file(f"{name}/{EPISODES_FILE}"), episodes)
+        write_summary(summary.parent, portable_evaluation(evaluation, key, root))
 
 
 def _copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
@@ -173,7 +177,7 @@ def _copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
             shutil.copyfile(source.file(name), target.file(name))
         else:
             target.file(name).unlink(missing_ok=True)
-    _copy_evaluation(source, target, key, root)
+    _copy_evaluations(source, target, key, root)
     shutil.copyfile(source.file(RunDir.FINISHED), target.file(RunDir.FINISHED))
 
 

@@ -15,6 +15,7 @@ Layout (every file written atomically, :func:`evofql.training.files.write_atomic
     summary.json         what the run achieved, when it is finished
     finished.json        written last, atomically: the run is finished
     evaluation/          what ``evofql evaluate`` found (episodes.csv, evaluation.json)
+    evaluation-disc/     the same with success only inside the target disc (--success disc)
 
 A run counts as finished only when ``finished.json`` exists (and, for a planned job, its
 ``config.json`` holds the job's settings): a run killed while writing its last attempt has
@@ -99,6 +100,8 @@ class RunDir:
     SUMMARY = "summary.json"
     FINISHED = "finished.json"
     EVALUATION = "evaluation"
+    EVALUATION_DISC = "evaluation-disc"
+    """``evofql evaluate --success disc``'s, beside the evaluation under the scenario's rule."""
     """The folder ``evofql evaluate`` writes into by default."""
 
     def __init__(self, path: Path | str):
