@@ -33,7 +33,7 @@ def test_baselines_and_trained_runs_share_one_table(tmp_path):
                   evaluation("fql-greedy", "curve", 0.1))  # not the main model: left out
     write_summary(reproduction / "runs/paper/transfer-curve-to-s-curve/r1-evo/seed-00/"
                   "evaluation", evaluation("fql-greedy", "s-curve", 0.1))  # nor a transfer
-    found = collect(results, [reproduction], [results / "baselines", results / "ppo"])
+    found = collect([reproduction], [results / "baselines", results / "ppo"])
     lines = comparison_section(found)
     text = "\n".join(lines)
     assert "| policy | `curve` | `maze` | `zigzag` |" in text
@@ -52,7 +52,7 @@ def test_baselines_and_trained_runs_share_one_table(tmp_path):
 def test_nothing_with_provenance_means_no_section(tmp_path):
     write_summary(tmp_path / "ppo" / "evaluation", evaluation("ppo", "curve", 1.0,
                                                              provenance=None))
-    assert comparison_section(collect(tmp_path, [], [tmp_path / "ppo"])) == []
+    assert comparison_section(collect([], [tmp_path / "ppo"])) == []
 
 
 def test_an_evaluation_with_the_disc_rule_is_a_row_of_its_own(tmp_path):
@@ -61,7 +61,7 @@ def test_an_evaluation_with_the_disc_rule_is_a_row_of_its_own(tmp_path):
     write_summary(run / "evaluation", evaluation("fql-greedy", "maze", 0.9))
     write_summary(run / "evaluation-disc", {**evaluation("fql-greedy", "maze", 0.4),
                                             "success": "disc"})
-    text = "\n".join(comparison_section(collect(tmp_path, [reproduction], [])))
+    text = "\n".join(comparison_section(collect([reproduction], [])))
     assert "| `evofql` R1 evo, after training (tables) | 90%;" in text
     assert "| `evofql` R1 evo, after training (tables), target disc only | 40%;" in text
     assert "success only inside the target disc" in text  # the settings differ: said

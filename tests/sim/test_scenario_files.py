@@ -9,6 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from evofql.scenario import BUILTIN_NAMES, Scenario, ScenarioError, load_scenario
+from tree_mutations import mutate, nodes_of
 
 SHIPPED = {name: resources.files("evofql.scenarios").joinpath(f"{name}.yaml").read_text()
            for name in BUILTIN_NAMES}
@@ -94,43 +95,13 @@ ODD_VALUES = st.sampled_from([
 ])
 
 
-def paths_into(tree, prefix=()):
-    """Every (path, value) in a parsed YAML tree, the root included."""
-    yield prefix, tree
-    if isinstance(tree, dict):
-        for key, value in tree.items():
-            yield from paths_into(value, (*prefix, key))
-    elif isinstance(tree, list):
-        for index, value in enumerate(tree):
-            yield from paths_into(value, (*prefix, index))
-
-
-def mutate(tree, path, action, value):
-    """A copy of ``tree`` with the node at ``path`` dropped, replaced, or duplicated."""
-    if not path:
-        return value if action == "replace" else tree
-    parent = tree
-    for step in path[:-1]:
-        parent = parent[step]
-    last = path[-1]
-    if action == "drop":
-        del parent[last]
-    elif action == "replace":
-        parent[last] = value
-    elif isinstance(parent, list):
-        parent.insert(last, parent[last])
-    else:
-        parent[f"{last}_copy"] = parent[last]
-    return tree
-
-
 @FUZZ
 @given(name=st.sampled_from(BUILTIN_NAMES), choice=st.integers(min_value=0),
        action=st.sampled_from(["drop", "replace", "duplicate"]), value=ODD_VALUES)
 def test_mutated_shipped_files_give_a_scenario_or_a_scenario_error(tmp_path, name, choice,
                                                                     action, value):
     tree = yaml.safe_load(SHIPPED[name])
-    nodes = list(paths_into(tree))
+    nodes = list(nodes_of(tree))
     path, _ = nodes[choice % len(nodes)]
     mutated = mutate(tree, path, action, value)
     try:

@@ -1,7 +1,6 @@
 """Any bytes in a run's files give the loader's result or one line naming the file and the
 reason (issue 13, item 1): random bytes, and random mutations of the files a real run wrote."""
 
-import copy
 import dataclasses
 import json
 import math
@@ -16,6 +15,7 @@ from evofql.training.config import TrainConfig, preset_config
 from evofql.training.files import CheckpointError, RunFileError, load_qtable
 from evofql.training.run import TrainingRun
 from evofql.training.run_dir import RunDir
+from tree_mutations import mutate, nodes_of
 
 FUZZ = settings(max_examples=40, deadline=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -153,37 +153,6 @@ ODD_VALUES = st.sampled_from([
     None, True, False, 0, -1, 1e308, -1e308, 10**400, math.nan, math.inf, -math.inf, "", "x",
     [], [1], [[1.0, "a"]], ["a", "b"], {}, {"x": 1}, 0.5, 1e-300, 2**64,
 ])
-
-
-def nodes_of(tree, prefix=()):
-    """Every (path, value) in a parsed JSON tree, the root included."""
-    yield prefix, tree
-    if isinstance(tree, dict):
-        for key, value in tree.items():
-            yield from nodes_of(value, (*prefix, key))
-    elif isinstance(tree, list):
-        for index, value in enumerate(tree):
-            yield from nodes_of(value, (*prefix, index))
-
-
-def mutate(tree, path, action, value):
-    """A copy of ``tree`` with the node at ``path`` dropped, replaced, or duplicated."""
-    tree = copy.deepcopy(tree)
-    if not path:
-        return value if action == "replace" else tree
-    parent = tree
-    for step in path[:-1]:
-        parent = parent[step]
-    last = path[-1]
-    if action == "drop":
-        del parent[last]
-    elif action == "replace":
-        parent[last] = value
-    elif isinstance(parent, list):
-        parent.insert(last, parent[last])
-    else:
-        parent[f"{last}_copy"] = parent[last]
-    return tree
 
 
 @FUZZ

@@ -45,10 +45,9 @@ def _scenario_name(document: dict) -> str:
     return name if name in SCENARIOS else Path(name).stem
 
 
-def collect(results: Path, reproductions: Iterable[Path], others: Iterable[Path]
-            ) -> list[Evaluated]:
-    """Every evaluation under the reproductions' main-model runs and under the other data
-    directories of ``results``, in a stable order (with and without provenance)."""
+def collect(reproductions: Iterable[Path], others: Iterable[Path]) -> list[Evaluated]:
+    """Every evaluation under the reproductions' main-model runs and under the directories
+    of other data, in a stable order (with and without provenance)."""
     from evofql.evaluation import read_summary
 
     found = []
@@ -74,13 +73,15 @@ def _rule(document: dict) -> str:
 
 
 def _cell(evaluations: list[dict]) -> str:
-    rates = [float(d["success_rate"]) for d in evaluations]
+    from evofql.evaluation_runs import pool_evaluations
+
+    pooled = pool_evaluations(evaluations)
     collisions = statistics.fmean(float(d["collision_rate"]) for d in evaluations)
-    spl = statistics.fmean(float(d["spl"]) for d in evaluations)
-    success = f"{statistics.fmean(rates):.0%}"
-    if len(rates) > 1:
-        success += f" [{min(rates):.0%}–{max(rates):.0%}] of {len(rates)} runs"
-    return f"{success}; collisions {collisions:.0%}; SPL {spl:.2f}"
+    success = f"{pooled.mean_success_rate:.0%}"
+    if pooled.num_runs > 1:
+        success += (f" [{pooled.min_success_rate:.0%}–{pooled.max_success_rate:.0%}] of "
+                    f"{pooled.num_runs} runs")
+    return f"{success}; collisions {collisions:.0%}; SPL {pooled.mean_spl:.2f}"
 
 
 def comparison_section(collected: list[Evaluated]) -> list[str]:

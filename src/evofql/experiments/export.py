@@ -197,6 +197,19 @@ def _count_finished(jobs: Sequence[Job], finished) -> int:
     return sum(1 for job in jobs if finished(job))
 
 
+def _holds_plan_of(directory: Path, experiment: Experiment, *, other: str, advice: str
+                   ) -> bool:
+    """Whether ``directory`` already holds the plan of ``experiment``; a ValueError saying it
+    holds ``other`` experiment, then ``advice``, when it holds another one's."""
+    if not (directory / experiment.plan_file.name).exists():
+        return False
+    held = open_experiment(directory)
+    if held.settings != experiment.settings:
+        raise ValueError(f"{directory} holds {other} {held.kind} ({held.plan_file}) than "
+                         f"{experiment.root}; {advice}")
+    return True
+
+
 def export_experiment(source: Path, target: Path) -> ExportCounts:
     """Copy the plan, the copies of its scenario files and every finished run of the
     experiment in ``source`` into ``target`` (created if need be; runs already there and not
@@ -211,11 +224,8 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
 
     experiment = open_experiment(source)
     target = Path(target)
-    if (target / experiment.plan_file.name).exists():
-        held = open_experiment(target)
-        if held.settings != experiment.settings:
-            raise ValueError(f"{target} holds an export of another {held.kind} "
-                             f"({held.plan_file}); export to another directory")
+    _holds_plan_of(target, experiment, other="an export of another",
+                   advice="export to another directory")
     target.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(experiment.plan_file, target / experiment.plan_file.name)
     copy_scenario_files(experiment.settings.scenarios, source, target)
@@ -248,12 +258,7 @@ def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
     """
     exported = open_experiment(results)
     out_dir = Path(out_dir)
-    if (out_dir / exported.plan_file.name).exists():
-        held = open_experiment(out_dir)
-        if held.settings != exported.settings:
-            raise ValueError(f"{out_dir} holds another {held.kind} ({held.plan_file}) than "
-                             f"{results}; use another --out")
-    else:
+    if not _holds_plan_of(out_dir, exported, other="another", advice="use another --out"):
         out_dir.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(exported.plan_file, out_dir / exported.plan_file.name)
     copy_scenario_files(exported.settings.scenarios, results, out_dir)

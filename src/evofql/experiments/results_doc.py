@@ -338,6 +338,6 @@ def results_markdown(results: Path) -> str:
         parts += (_ablation_section(experiment) if experiment.kind == ABLATION
                   else _reproduction_section(experiment))
     others = sorted(p for p in Path(results).iterdir() if p.is_dir() and _is_other_data(p))
-    parts += comparison_section(collect(Path(results), reproductions, others))
+    parts += comparison_section(collect(reproductions, others))
     parts += _other_data_section(Path(results))
     return "\n".join(parts).rstrip("\n") + "\n"
