@@ -10,6 +10,12 @@ attempts and simulated time they add up to, and the provenance. Nothing in the d
 depends on where ``results/`` lies or when it is generated, so the committed document can be
 checked against the committed data.
 
+A directory of learner runs (``attempts-<B>/<learner>/<scenario>/seed-<NN>``, e.g.
+``results/learners``) gets the table of attempts within 50 and 500
+(:mod:`~evofql.experiments.learners_table`). A reproduction of both ``paper`` and
+``evofql`` also gets issue 11's targets for our navigator, judged on its data
+(:mod:`~evofql.experiments.navigator_targets`).
+
 A reproduction whose finished runs carry greedy evaluations (``evofql evaluate RUN_DIR``,
 exported with the runs) also gets "Greedy evaluation after training": per preset, the models
 evaluated by scenario (:func:`_evaluation_section`); without evaluations nothing changes.
@@ -30,6 +36,7 @@ from evofql.experiments.export import (
     open_experiment,
 )
 from evofql.experiments.jobs import FIDELITY_PRESET
+from evofql.experiments.learners_table import has_learner_runs, learners_markdown
 
 COMMAND = "evofql results results --markdown docs/results.md"
 """The command that writes the committed document (from the repository's root)."""
@@ -200,8 +207,25 @@ def _reproduction_section(experiment: Experiment) -> list[str]:
     parts += [table_markdown(table).replace("### ", "#### ", 1) for table in tables]
     parts += ["### The paper's claims", "", claims_markdown(check_claims(tables),
                                                             heading="####")]
+    parts += _targets_section(experiment)
     parts += _evaluation_section(experiment, finished)
     return parts
+
+
+def _targets_section(experiment: Experiment) -> list[str]:
+    """Issue 11's targets (:mod:`~evofql.experiments.navigator_targets`), where the plan
+    holds both presets compared."""
+    from evofql.experiments import navigator_targets as targets
+    from evofql.experiments.jobs import SCENARIOS
+
+    settings = experiment.settings
+    if not {targets.NAVIGATOR, targets.REFERENCE} <= set(settings.presets):
+        return []
+    scenarios = [s for s in settings.scenarios if s in SCENARIOS]
+    judged = targets.judge_targets(
+        list(experiment.jobs), lambda job: is_exported_finished(job, experiment.root),
+        scenarios)
+    return targets.targets_markdown(judged)
 
 
 EVALUATION_LEGEND = (
@@ -339,5 +363,8 @@ def results_markdown(results: Path) -> str:
                   else _reproduction_section(experiment))
     others = sorted(p for p in Path(results).iterdir() if p.is_dir() and _is_other_data(p))
     parts += comparison_section(collect(reproductions, others))
+    for path in others:
+        if has_learner_runs(path):
+            parts += learners_markdown(path)
     parts += _other_data_section(Path(results))
     return "\n".join(parts).rstrip("\n") + "\n"

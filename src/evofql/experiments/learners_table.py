@@ -1,0 +1,151 @@
+"""Issue 11, item 4: PPO against the paper's method and our navigator, within 50 and within
+500 attempts, from a directory of learner runs laid out as::
+
+    results/learners/attempts-<B>/<learner>/<scenario>/seed-<NN>/   (config.json, attempts.csv, ...)
+
+where ``<learner>`` names the learner and its settings (``ppo-features``, ``ppo-image``,
+``fql-paper``, ``fql-evofql``: ``evofql train --learner ppo --ppo-observation features``,
+``evofql train --preset paper`` ...) and ``<B>`` the run's budget. Each table cell is read
+from the runs with the largest budget that holds it: "within 50" from the first 50 attempts
+of the 500-attempt runs where they exist (a run is bit-for-bit the same whatever its budget;
+:func:`prefix_matches` checks it against the 50-attempt runs of the same seeds), from the
+50-attempt runs otherwise.
+
+Per learner and scenario: attempts to the first success within the horizon, Kaplan–Meier
+median [95 % interval] with a run that never succeeds censored at the horizon, and seeds
+that succeeded / seeds (:class:`~evofql.experiments.statistics.AttemptsCell`); successes per
+run within the horizon, median [bootstrap 95 % interval]
+(:class:`~evofql.experiments.statistics.CellStats`). Only finished runs (``finished.json``)
+count.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from evofql.experiments.statistics import AttemptsCell, CellStats, first_success
+
+BUDGET_PREFIX = "attempts-"
+HORIZONS = (50, 500)
+"""The issue's horizons: successes within 50 and within 500 attempts."""
+LEARNER_ORDER = ("ppo-features", "ppo-image", "fql-paper", "fql-evofql")
+"""Rows in this order first; any other learner after them, by name."""
+
+
+@dataclass(frozen=True)
+class LearnerRun:
+    budget: int
+    learner: str
+    scenario: str
+    seed: int
+    path: Path
+
+    def attempts(self) -> list[dict[str, str]]:
+        from evofql.training.run_dir import RunDir
+
+        return RunDir(self.path).read_attempts()
+
+
+def has_learner_runs(root: Path) -> bool:
+    """Whether ``root`` holds runs laid out as this module reads them."""
+    return any(p.is_dir() and p.name.startswith(BUDGET_PREFIX) for p in Path(root).iterdir())
+
+
+def learner_runs(root: Path) -> list[LearnerRun]:
+    """The finished runs under ``root`` (``attempts-<B>/<learner>/<scenario>/seed-<NN>``)."""
+    found = []
+    for path in sorted(Path(root).glob(f"{BUDGET_PREFIX}*/*/*/seed-*")):
+        if not (path / "finished.json").is_file():
+            continue
+        budget = path.parts[-4].removeprefix(BUDGET_PREFIX)
+        if not budget.isdigit() or not path.name.removeprefix("seed-").isdigit():
+            raise ValueError(f"{path}: not attempts-<B>/<learner>/<scenario>/seed-<NN>")
+        found.append(LearnerRun(int(budget), path.parts[-3], path.parts[-2],
+                                int(path.name.removeprefix("seed-")), path))
+    return found
+
+
+def _source(runs: Sequence[LearnerRun], learner: str, scenario: str, horizon: int
+            ) -> dict[int, LearnerRun]:
+    """Per seed, the run of the largest budget ≥ ``horizon``."""
+    chosen: dict[int, LearnerRun] = {}
+    for run in runs:
+        if run.learner == learner and run.scenario == scenario and run.budget >= horizon:
+            if run.seed not in chosen or run.budget > chosen[run.seed].budget:
+                chosen[run.seed] = run
+    return chosen
+
+
+def cells(runs: Sequence[LearnerRun], learner: str, scenario: str, horizon: int
+          ) -> tuple[AttemptsCell, CellStats] | None:
+    """The first-success and successes cells of one learner on one scenario within
+    ``horizon`` attempts; None without runs that long."""
+    chosen = _source(runs, learner, scenario, horizon)
+    if not chosen:
+        return None
+    rows = [chosen[seed].attempts()[:horizon] for seed in sorted(chosen)]
+    firsts = tuple(first_success(r, horizon) for r in rows)
+    counts = tuple(float(sum(row["outcome"] == "success" for row in r)) for r in rows)
+    return (AttemptsCell(firsts, horizon),
+            CellStats(counts, len(rows), sum(c > 0 for c in counts)))
+
+
+def prefix_matches(runs: Sequence[LearnerRun]) -> tuple[int, int]:
+    """(matching, compared): runs of a smaller budget whose ``attempts.csv`` equals the first
+    rows of the longer run of the same learner, scenario and seed."""
+    matching = compared = 0
+    longest: dict[tuple[str, str, int], LearnerRun] = {}
+    for run in runs:
+        key = (run.learner, run.scenario, run.seed)
+        if key not in longest or run.budget > longest[key].budget:
+            longest[key] = run
+    for run in runs:
+        long = longest[(run.learner, run.scenario, run.seed)]
+        if long.budget > run.budget:
+            compared += 1
+            matching += long.attempts()[:run.budget] == run.attempts()
+    return matching, compared
+
+
+def _learners(runs: Sequence[LearnerRun]) -> list[str]:
+    names = {run.learner for run in runs}
+    return [n for n in LEARNER_ORDER if n in names] + sorted(names - set(LEARNER_ORDER))
+
+
+def learners_markdown(root: Path) -> list[str]:
+    """The section's lines for the runs under ``root``; none without finished runs."""
+    from evofql.experiments.jobs import SCENARIOS
+
+    runs = learner_runs(root)
+    if not runs:
+        return []
+    scenarios = [s for s in SCENARIOS if any(r.scenario == s for r in runs)]
+    scenarios += sorted({r.scenario for r in runs} - set(scenarios))
+    budgets = sorted({r.budget for r in runs})
+    parts = [f"## Learners within {' and '.join(map(str, HORIZONS))} attempts "
+             f"(`results/{Path(root).name}`)", "",
+             "Attempts to the first success: Kaplan–Meier median [95 % interval], a run "
+             "without a success censored at the horizon ('> H': not reached), then seeds "
+             "that succeeded / seeds. Successes: per run within the horizon, median "
+             "[bootstrap 95 % interval]. Each cell from the longest runs that cover its "
+             "horizon (`evofql.experiments.learners_table`); budgets present: "
+             + ", ".join(map(str, budgets)) + ".", ""]
+    matching, compared = prefix_matches(runs)
+    if compared:
+        parts += [f"Bit for bit: {matching} of {compared} shorter runs have the same "
+                  "attempts.csv as the first attempts of the longer run of their seed.", ""]
+    header = ["learner", "scenario"]
+    for horizon in HORIZONS:
+        header += [f"first success within {horizon}", f"successes within {horizon}"]
+    parts += ["| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
+    for learner in _learners(runs):
+        for scenario in scenarios:
+            row = [f"`{learner}`", f"`{scenario}`"]
+            for horizon in HORIZONS:
+                found = cells(runs, learner, scenario, horizon)
+                row += ["–", "–"] if found is None else [found[0].text(), found[1].text()]
+            if any(cell != "–" for cell in row[2:]):
+                parts.append("| " + " | ".join(row) + " |")
+    return [*parts, ""]

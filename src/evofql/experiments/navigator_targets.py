@@ -1,0 +1,255 @@
+"""Issue 11's targets for our navigator (preset ``evofql``) against the paper's method (preset
+``paper``), judged from a reproduction's runs of R1 with evolution from scratch (Section III's
+proposed model) on the same seeds, 50 attempts a run:
+
+1. **fewer attempts**: the attempts to the first success at least :data:`FEWER_FACTOR` times
+   fewer on ``s-curve`` and on the maze, by the Kaplan–Meier medians (a run without a success
+   censored at the budget B; a median not reached within B is a lower bound, so "> B"
+   against m is a factor of more than B/m);
+2. **the maze's target disc**: reached in at least :data:`DISC_SHARE` of the seeds. The
+   maze's success rule ends an attempt at 10 % of the initial distance, before the disc
+   (0.3 m), so training never reaches it; the trained policy is asked for it by
+   ``evofql evaluate --success disc`` (``evaluation-disc/``): a seed reaches the disc when at
+   least one of its greedy episodes does;
+3. **no worse on curve**: the navigator's KM median of the first success no larger than the
+   paper's, and the log-rank test not significantly against it;
+4. **greedy evaluation**: after training, ``evofql evaluate`` (20 jittered starts, ε = 0)
+   reaches the target, by the scenario's rule, in at least :data:`GREEDY_SHARE` of the
+   episodes on the scenario trained (the episodes of all seeds pooled), on every scenario.
+
+Each target gets **met**, **missed** or **not measured** (its runs or evaluations are
+missing), with the figures and the test behind it; target 1 may also be **met by the
+medians, not significant**. Targets 1 and 3 give the log-rank test (two-sided, unadjusted,
+:data:`SIGNIFICANCE`). Item 4 of the issue (PPO) is measured elsewhere
+(``docs/ppo.md``); only the reproduction's data is judged here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from evofql.experiments.jobs import Job
+from evofql.experiments.statistics import (
+    AttemptsCell,
+    first_success,
+    logrank_test,
+    mann_whitney_test,
+)
+
+NAVIGATOR, REFERENCE = "evofql", "paper"
+"""The presets compared: ours against the paper's method."""
+VARIANT = "r1-evo"
+"""The runs compared: R1 with evolution from scratch (no fidelity row)."""
+FEWER_FACTOR = 2.0
+FEWER_SCENARIOS = ("s-curve", "maze")
+NO_WORSE_SCENARIO = "curve"
+DISC_SCENARIO = "maze"
+DISC_SHARE = 0.5
+GREEDY_SHARE = 0.8
+SIGNIFICANCE = 0.05
+MET, MISSED, NOT_MEASURED = "met", "missed", "not measured"
+MET_NOT_SIGNIFICANT = "met by the medians, not significant"
+
+
+@dataclass(frozen=True)
+class Target:
+    """One target's verdict, its figures and the test behind it."""
+
+    name: str
+    verdict: str
+    detail: str
+
+
+@dataclass(frozen=True)
+class PresetRuns:
+    """One preset's finished R1-evo runs of one scenario: per seed, its attempts and its
+    greedy evaluations (``evaluation.json`` by the scenario's rule, and by the disc)."""
+
+    budget: int
+    attempts: dict[int, list[dict[str, str]]]
+    evaluation: dict[int, dict]
+    evaluation_disc: dict[int, dict]
+
+    def first_successes(self, seeds: Sequence[int]) -> AttemptsCell:
+        return AttemptsCell(tuple(first_success(self.attempts[s], self.budget) for s in seeds),
+                            self.budget)
+
+    def successes(self, seeds: Sequence[int]) -> list[int]:
+        return [sum(row["outcome"] == "success" for row in self.attempts[s][:self.budget])
+                for s in seeds]
+
+
+def preset_runs(jobs: Sequence[Job], finished: Callable[[Job], bool]
+                ) -> dict[tuple[str, str], PresetRuns]:
+    """The finished R1-evo runs of :data:`NAVIGATOR` and :data:`REFERENCE`, by (preset,
+    scenario), with their evaluations where they have them."""
+    from evofql.evaluation import read_summary
+    from evofql.training.run_dir import RunDir
+
+    found: dict[tuple[str, str], PresetRuns] = {}
+    for job in jobs:
+        _, owner, group, variant, _ = job.key.split("/")
+        if (owner not in (NAVIGATOR, REFERENCE) or variant != VARIANT or job.fidelity
+                or not job.is_main_model or not finished(job)):
+            continue
+        runs = found.setdefault((owner, group), PresetRuns(job.num_attempts, {}, {}, {}))
+        run = RunDir(job.run_dir)
+        runs.attempts[job.seed] = run.read_attempts()
+        for store, name in ((runs.evaluation, RunDir.EVALUATION),
+                            (runs.evaluation_disc, RunDir.EVALUATION_DISC)):
+            document = read_summary(run.file(name))
+            if document is not None:
+                store[job.seed] = document
+    return found
+
+
+def _median_text(cell: AttemptsCell) -> str:
+    return cell.attempts_text(cell.km.median)
+
+
+def _logrank_text(navigator: AttemptsCell, reference: AttemptsCell) -> tuple[str, object]:
+    test = logrank_test(navigator.first_successes, navigator.budget,
+                        reference.first_successes, reference.budget)
+    ratio = "–" if test.hazard_ratio is None else f"{test.hazard_ratio:.2f}"
+    return f"log-rank HR {ratio} (> 1: `{NAVIGATOR}` sooner), p {test.p_value:.3g}", test
+
+
+def _paired(runs: dict[tuple[str, str], PresetRuns], scenario: str
+            ) -> tuple[PresetRuns, PresetRuns, list[int]] | None:
+    navigator, reference = runs.get((NAVIGATOR, scenario)), runs.get((REFERENCE, scenario))
+    if navigator is None or reference is None:
+        return None
+    seeds = sorted(set(navigator.attempts) & set(reference.attempts))
+    return (navigator, reference, seeds) if seeds else None
+
+
+def fewer_attempts(runs: dict[tuple[str, str], PresetRuns], scenario: str) -> Target:
+    """Target 1 on one scenario."""
+    name = f"first success ≥ {FEWER_FACTOR:g}× fewer attempts on `{scenario}`"
+    paired = _paired(runs, scenario)
+    if paired is None:
+        return Target(name, NOT_MEASURED, "no finished runs of both presets")
+    navigator, reference, seeds = paired
+    ours, theirs = navigator.first_successes(seeds), reference.first_successes(seeds)
+    mine, other = ours.km.median, theirs.km.median
+    if mine is None:
+        factor, met = "no median", False
+    elif other is None:
+        factor, met = f"> {theirs.budget / mine:.3g}×", theirs.budget / mine >= FEWER_FACTOR
+    else:
+        factor, met = f"{other / mine:.3g}×", other / mine >= FEWER_FACTOR
+    test_text, test = _logrank_text(ours, theirs)
+    significant = test.p_value < SIGNIFICANCE
+    verdict = MISSED if not met else MET if significant else MET_NOT_SIGNIFICANT
+    significance = "significant" if significant else "not significant at this sample size"
+    detail = (f"KM median {_median_text(ours)} against {_median_text(theirs)} "
+              f"({len(seeds)} seeds; {ours.succeeded} and {theirs.succeeded} with a success): "
+              f"factor {factor}; {test_text}, {significance}")
+    return Target(name, verdict, detail)
+
+
+def no_worse(runs: dict[tuple[str, str], PresetRuns], scenario: str = NO_WORSE_SCENARIO
+             ) -> Target:
+    """Target 3: no larger KM median, and no significant log-rank difference against."""
+    name = f"no worse on `{scenario}`"
+    paired = _paired(runs, scenario)
+    if paired is None:
+        return Target(name, NOT_MEASURED, "no finished runs of both presets")
+    navigator, reference, seeds = paired
+    ours, theirs = navigator.first_successes(seeds), reference.first_successes(seeds)
+    mine, other = ours.km.median, theirs.km.median
+    larger = (mine is None and other is not None) or (
+        mine is not None and other is not None and mine > other)
+    test_text, test = _logrank_text(ours, theirs)
+    against = test.p_value < SIGNIFICANCE and (test.hazard_ratio or 1.0) < 1.0
+    counts = mann_whitney_test(navigator.successes(seeds), reference.successes(seeds))
+    detail = (f"first success: KM median {_median_text(ours)} against {_median_text(theirs)}, "
+              f"{test_text}"
+              + (", significantly slower" if against else "")
+              + f"; successes per run: Mann–Whitney r {counts.rank_biserial:+.2f} "
+                f"(> 0: `{NAVIGATOR}` more), p {counts.p_value:.3g} ({len(seeds)} seeds)")
+    return Target(name, MISSED if larger or against else MET, detail)
+
+
+def disc_reached(runs: dict[tuple[str, str], PresetRuns], scenario: str = DISC_SCENARIO
+                 ) -> Target:
+    """Target 2: seeds whose disc evaluation reaches the disc at least once."""
+    name = f"`{scenario}`'s target disc reached in ≥ {DISC_SHARE:.0%} of the seeds"
+    navigator = runs.get((NAVIGATOR, scenario))
+    if navigator is None or not navigator.evaluation_disc:
+        return Target(name, NOT_MEASURED,
+                      "no disc evaluation (`evofql evaluate RUN_DIR --success disc`)")
+    detail = [_disc_text(navigator, NAVIGATOR)]
+    reference = runs.get((REFERENCE, scenario))
+    if reference is not None and reference.evaluation_disc:
+        detail.append(_disc_text(reference, REFERENCE))
+    evaluated, seeds = len(navigator.evaluation_disc), len(navigator.attempts)
+    if evaluated < seeds:
+        return Target(name, NOT_MEASURED,
+                      f"{evaluated} of {seeds} runs evaluated so far: " + "; ".join(detail))
+    reached = sum(d["success_rate"] > 0 for d in navigator.evaluation_disc.values())
+    return Target(name, MET if reached / seeds >= DISC_SHARE else MISSED, "; ".join(detail))
+
+
+def _disc_text(runs: PresetRuns, preset: str) -> str:
+    documents = list(runs.evaluation_disc.values())
+    reached = sum(d["success_rate"] > 0 for d in documents)
+    episodes = sum(d["success_rate"] * d["num_episodes"] for d in documents)
+    total = sum(d["num_episodes"] for d in documents)
+    return (f"`{preset}`: {reached}/{len(documents)} seeds reach the disc in a greedy episode "
+            f"({episodes:.0f} of {total} episodes)")
+
+
+def greedy_success(runs: dict[tuple[str, str], PresetRuns], scenarios: Sequence[str]
+                   ) -> Target:
+    """Target 4: the pooled greedy success rate on each scenario trained."""
+    name = f"greedy evaluation reaches the target in ≥ {GREEDY_SHARE:.0%} of the episodes"
+    parts, verdicts = [], []
+    for scenario in scenarios:
+        navigator = runs.get((NAVIGATOR, scenario))
+        if navigator is None or len(navigator.evaluation) < len(navigator.attempts):
+            done = 0 if navigator is None else len(navigator.evaluation)
+            total = 0 if navigator is None else len(navigator.attempts)
+            parts.append(f"`{scenario}`: {done} of {total} runs evaluated")
+            verdicts.append(NOT_MEASURED)
+            continue
+        share = _pooled_share(navigator.evaluation)
+        text = f"`{scenario}`: {share:.0%}"
+        reference = runs.get((REFERENCE, scenario))
+        if reference is not None and reference.evaluation:
+            text += f" (`{REFERENCE}`: {_pooled_share(reference.evaluation):.0%})"
+        parts.append(text)
+        verdicts.append(MET if share >= GREEDY_SHARE else MISSED)
+    verdict = (NOT_MEASURED if NOT_MEASURED in verdicts and MISSED not in verdicts
+               else MISSED if MISSED in verdicts else MET)
+    return Target(name, verdict, "; ".join(parts) + " (episodes of every seed pooled)")
+
+
+def _pooled_share(documents: dict[int, dict]) -> float:
+    successes = sum(d["success_rate"] * d["num_episodes"] for d in documents.values())
+    return successes / sum(d["num_episodes"] for d in documents.values())
+
+
+def judge_targets(jobs: Sequence[Job], finished: Callable[[Job], bool],
+                  scenarios: Sequence[str]) -> list[Target]:
+    """Every target, in the issue's order, from the finished jobs of a reproduction."""
+    runs = preset_runs(jobs, finished)
+    targets = [fewer_attempts(runs, s) for s in FEWER_SCENARIOS if s in scenarios]
+    if DISC_SCENARIO in scenarios:
+        targets.append(disc_reached(runs))
+    if NO_WORSE_SCENARIO in scenarios:
+        targets.append(no_worse(runs))
+    targets.append(greedy_success(runs, scenarios))
+    return targets
+
+
+def targets_markdown(targets: Sequence[Target]) -> list[str]:
+    """The section's lines: a legend and one table row per target."""
+    return [f"### The navigator's targets (issue 11): `{NAVIGATOR}` against `{REFERENCE}`", "",
+            f"R1 with evolution from scratch, the same seeds, the budget of the tables "
+            f"above; judged by `evofql.experiments.navigator_targets` (first success: "
+            f"Kaplan–Meier medians, runs without a success censored at the budget; log-rank "
+            f"two-sided, unadjusted, α = {SIGNIFICANCE}).", "",
+            "| target | verdict | figures and test |", "|---|---|---|",
+            *(f"| {t.name} | **{t.verdict}** | {t.detail} |" for t in targets), ""]

@@ -1,0 +1,78 @@
+"""The learners' table within 50 and 500 attempts, on hand-made run directories
+(evofql.experiments.learners_table)."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import pytest
+
+from evofql.experiments import learners_table as lt
+from evofql.training.run_dir import ATTEMPT_FIELDS
+
+
+def write_run(root: Path, budget: int, learner: str, scenario: str, seed: int,
+              successes: set[int], *, finished: bool = True) -> Path:
+    path = root / f"attempts-{budget}" / learner / scenario / f"seed-{seed:02d}"
+    path.mkdir(parents=True)
+    with open(path / "attempts.csv", "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=ATTEMPT_FIELDS)
+        writer.writeheader()
+        for attempt in range(1, budget + 1):
+            writer.writerow({"attempt": attempt, "num_steps": 10, "sim_time_s": 1.0,
+                             "outcome": "success" if attempt in successes else "collision",
+                             "path_length_m": 1.0, "min_target_distance_m": 1.0,
+                             "final_target_distance_m": 1.0, "reward_sum": 0.0,
+                             "evolved": 0, "num_safety_steps": 0})
+    if finished:
+        (path / "finished.json").write_text('{"num_attempts": %d}' % budget)
+    return path
+
+
+def test_within_50_comes_from_the_500_attempt_runs_and_is_censored_at_50(tmp_path):
+    for seed in range(4):  # successes at 20 (seeds 0, 1) and only at 300 (seeds 2, 3)
+        write_run(tmp_path, 500, "ppo-features", "curve", seed, {20} if seed < 2 else {300})
+    runs = lt.learner_runs(tmp_path)
+    first, count = lt.cells(runs, "ppo-features", "curve", 50)
+    assert first.first_successes == (20, 20, None, None) and first.budget == 50
+    assert count.values == (1.0, 1.0, 0.0, 0.0) and count.succeeded == 2
+    first, count = lt.cells(runs, "ppo-features", "curve", 500)
+    assert first.first_successes == (20, 20, 300, 300)
+    assert first.text() == "20 [20, 300] 4/4"  # S falls to ½ at attempt 20
+
+
+def test_a_horizon_longer_than_every_run_has_no_cell_and_unfinished_runs_do_not_count(
+        tmp_path):
+    write_run(tmp_path, 50, "fql-paper", "maze", 0, {3})
+    write_run(tmp_path, 50, "fql-paper", "maze", 1, {3}, finished=False)
+    runs = lt.learner_runs(tmp_path)
+    assert [r.seed for r in runs] == [0]
+    assert lt.cells(runs, "fql-paper", "maze", 500) is None
+
+
+def test_prefix_matches_compares_each_short_run_with_the_long_run_of_its_seed(tmp_path):
+    write_run(tmp_path, 500, "fql-evofql", "curve", 0, {2, 60})
+    write_run(tmp_path, 50, "fql-evofql", "curve", 0, {2})      # same first 50 attempts
+    write_run(tmp_path, 500, "fql-evofql", "curve", 1, {5})
+    write_run(tmp_path, 50, "fql-evofql", "curve", 1, {6})      # differs
+    assert lt.prefix_matches(lt.learner_runs(tmp_path)) == (1, 2)
+
+
+def test_the_markdown_orders_the_learners_and_says_what_matched(tmp_path):
+    write_run(tmp_path, 50, "fql-paper", "curve", 0, {1})
+    write_run(tmp_path, 50, "ppo-image", "curve", 0, set())
+    write_run(tmp_path, 50, "zz-other", "s-curve", 0, set())
+    lines = lt.learners_markdown(tmp_path)
+    rows = [line for line in lines if line.startswith("| `")]
+    assert [row.split(" | ")[0] for row in rows] == ["| `ppo-image`", "| `fql-paper`",
+                                                     "| `zz-other`"]
+    assert "| `fql-paper` | `curve` | 1 [1, 1] 1/1 | 1 [1, 1] 1/1 | – | – |" in rows
+    assert not any("Bit for bit" in line for line in lines)
+
+
+def test_a_misnamed_directory_is_refused_with_its_path(tmp_path):
+    bad = write_run(tmp_path, 50, "ppo-features", "curve", 0, set())
+    bad.rename(bad.with_name("seed-x"))
+    with pytest.raises(ValueError, match="seed-x"):
+        lt.learner_runs(tmp_path)
