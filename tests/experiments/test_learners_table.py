@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import csv
+import json
 from pathlib import Path
 
 import pytest
@@ -76,3 +77,35 @@ def test_a_misnamed_directory_is_refused_with_its_path(tmp_path):
     bad.rename(bad.with_name("seed-x"))
     with pytest.raises(ValueError, match="seed-x"):
         lt.learner_runs(tmp_path)
+
+
+def test_export_copies_the_compact_files_and_names_the_evaluated_run_relatively(tmp_path):
+    from evofql.cli import main
+
+    source, target = tmp_path / "runs", tmp_path / "results" / "learners"
+    run = write_run(source, 50, "ppo-features", "maze", 3, {7})
+    (run / "config.json").write_text(json.dumps({"learner": "ppo", "scenario": "maze",
+                                                 "provenance": {"evofql": "0"}}))
+    (run / "ppo-model.zip").write_bytes(b"model")
+    (run / "trajectories").mkdir()
+    (run / "evaluation").mkdir()
+    (run / "evaluation" / "episodes.csv").write_text("episode,outcome\n1,success\n")
+    (run / "evaluation" / "evaluation.json").write_text(json.dumps(
+        {"run_dir": str(run), "scenario": "maze", "success_rate": 1.0}))
+    write_run(source, 50, "ppo-features", "maze", 4, set(), finished=False)
+    assert main(["export", str(source), str(target)]) == 0
+    copied = target / "attempts-50" / "ppo-features" / "maze" / "seed-03"
+    assert sorted(p.name for p in copied.iterdir()) == [
+        "attempts.csv", "config.json", "evaluation", "finished.json"]
+    assert not (target / "attempts-50" / "ppo-features" / "maze" / "seed-04").exists()
+    evaluation = json.loads((copied / "evaluation" / "evaluation.json").read_text())
+    assert evaluation["run_dir"] == "attempts-50/ppo-features/maze/seed-03"
+    assert json.loads((copied / "config.json").read_text())["learner"] == "ppo"
+    assert lt.learner_runs(target)[0].attempts() == lt.learner_runs(source)[0].attempts()
+
+
+def test_export_of_a_directory_that_is_neither_kind_says_so(tmp_path):
+    from evofql.experiments.export import export_learner_runs
+
+    with pytest.raises(ValueError, match="neither an experiment directory nor"):
+        export_learner_runs(tmp_path, tmp_path / "out")

@@ -8,6 +8,10 @@ ablate`` into ``results/NAME`` (:mod:`evofql.experiments.export`); rerun it as
 runs finish, the runs already exported are kept. ``evofql results`` then generates
 ``docs/results.md`` from ``results/``, and ``evofql reproduce --from-results results/NAME``
 resumes the experiment from the exported runs.
+
+A directory of runs without a plan, laid out ``attempts-<B>/<learner>/<scenario>/seed-<NN>``
+(runs of ``evofql train``, PPO's among them: :mod:`evofql.experiments.learners_table`), is
+exported the same way, run by run (:func:`~evofql.experiments.export.export_learner_runs`).
 """
 
 from __future__ import annotations
@@ -18,16 +22,27 @@ from pathlib import Path
 def register(subparsers) -> None:
     parser = subparsers.add_parser("export", help="copy an experiment's compact results "
                                                   "into results/NAME")
-    parser.add_argument("dir", type=Path, help="the --out of 'evofql reproduce' or 'ablate'")
+    parser.add_argument("dir", type=Path, help="the --out of 'evofql reproduce' or 'ablate', or a directory of "
+                             "runs attempts-<B>/<learner>/<scenario>/seed-<NN>")
     parser.add_argument("target", type=Path, help="the exported copy, e.g. results/tables")
     parser.set_defaults(run=run)
 
 
 def run(args) -> int:
-    from evofql.experiments.export import export_experiment
+    from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
+    from evofql.experiments.export import export_experiment, export_learner_runs
+    from evofql.experiments.reproduction import PLAN_FILE
 
+    if not any((args.dir / name).exists() for name in (PLAN_FILE, ABLATION_PLAN)):
+        copied = export_learner_runs(args.dir, args.target)
+        print(f"exported {copied} finished learner runs to {args.target}, "
+              f"{_size(args.target) / 1024:.0f} KB")
+        return 0
     counts = export_experiment(args.dir, args.target)
-    size = sum(p.stat().st_size for p in args.target.rglob("*") if p.is_file())
     print(f"exported {counts.copied} finished runs to {args.target}: it holds "
-          f"{counts.finished} of {counts.planned} planned runs, {size / 1024:.0f} KB")
+          f"{counts.finished} of {counts.planned} planned runs, {_size(args.target) / 1024:.0f} KB")
     return 0
+
+
+def _size(directory: Path) -> int:
+    return sum(p.stat().st_size for p in directory.rglob("*") if p.is_file())

@@ -164,8 +164,8 @@ def _copy_evaluations(source: RunDir, target: RunDir, key: str, root: Path) -> N
         write_summary(summary.parent, portable_evaluation(evaluation, key, root))
 
 
-def _copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
-              root: Path) -> None:
+def copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
+             root: Path) -> None:
     """Copy a finished run's compact files, ``config`` as its settings, its evaluation
     (named by ``key``; ``root`` the source's experiment directory), the marker last."""
     target.clear_finished()
@@ -233,7 +233,7 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
     for job in experiment.jobs:
         run = RunDir(job.run_dir)
         if run.is_finished(job.config):
-            _copy_run(run, RunDir(target / job.key), portable_config(job.config, source),
+            copy_run(run, RunDir(target / job.key), portable_config(job.config, source),
                       job.key, source)
             copied += 1
     exported = open_experiment(target)
@@ -243,6 +243,32 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
         {"kind": experiment.kind, "num_finished": counts.finished,
          "num_planned": counts.planned, "provenance": provenance()}, indent=2) + "\n")
     return counts
+
+
+def export_learner_runs(source: Path, target: Path) -> int:
+    """Copy the compact files of every finished run under ``source`` laid out as
+    :mod:`~evofql.experiments.learners_table` reads them (``attempts-<B>/<learner>/
+    <scenario>/seed-<NN>``, no plan: e.g. PPO and FQL runs of ``evofql train``) into the same
+    place under ``target``; the number copied. A PPO run's model (``ppo-model.zip``) is left
+    behind with the trajectories.
+
+    Raises
+    ------
+    ValueError
+        ``source`` holds no such runs, or a run's settings name a path outside ``source``.
+    """
+    from evofql.experiments.learners_table import has_learner_runs, learner_runs
+
+    source, target = Path(source), Path(target)
+    if not source.is_dir() or not has_learner_runs(source):
+        raise ValueError(f"{source}: neither an experiment directory nor a directory of "
+                         "learner runs (attempts-<B>/<learner>/<scenario>/seed-<NN>)")
+    runs = learner_runs(source)
+    for run in runs:
+        key = run.path.relative_to(source).as_posix()
+        config = portable_config(RunDir(run.path).read_settings(), source)
+        copy_run(RunDir(run.path), RunDir(target / key), config, key, source)
+    return len(runs)
 
 
 def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
@@ -269,7 +295,7 @@ def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
         local = by_key[job.key]
         if is_exported_finished(job, results) and not RunDir(local.run_dir).is_finished(
                 local.config):
-            _copy_run(RunDir(job.run_dir), RunDir(local.run_dir), local.config, job.key,
+            copy_run(RunDir(job.run_dir), RunDir(local.run_dir), local.config, job.key,
                       results)
             copied += 1
     return ExportCounts(copied, _count_finished(
