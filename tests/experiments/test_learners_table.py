@@ -27,7 +27,7 @@ def write_run(root: Path, budget: int, learner: str, scenario: str, seed: int,
                              "final_target_distance_m": 1.0, "reward_sum": 0.0,
                              "evolved": 0, "num_safety_steps": 0})
     if finished:
-        (path / "finished.json").write_text('{"num_attempts": %d}' % budget)
+        (path / "finished.json").write_text(json.dumps({"num_attempts": budget}))
     return path
 
 

@@ -76,8 +76,8 @@ def test_the_disc_target_counts_seeds_with_one_disc_episode_and_waits_for_every_
     disc = [evaluation(0.05)] * 5 + [evaluation(0.0)] * 5
     met = nt.disc_reached({("evofql", "maze"): runs([7] * 10, disc=disc)})
     assert met.verdict == nt.MET and "5/10 seeds" in met.detail and "5 of 200" in met.detail
-    missed = nt.disc_reached({("evofql", "maze"): runs([7] * 10, disc=disc[1:] + [
-        evaluation(0.0)])})
+    missed = nt.disc_reached({("evofql", "maze"): runs([7] * 10, disc=[*disc[1:],
+                                                                           evaluation(0.0)])})
     assert missed.verdict == nt.MISSED
     partial = nt.disc_reached({("evofql", "maze"): runs([7] * 10, disc=disc[:4])})
     assert partial.verdict == nt.NOT_MEASURED and "4 of 10 runs" in partial.detail

@@ -22,7 +22,8 @@ from pathlib import Path
 def register(subparsers) -> None:
     parser = subparsers.add_parser("export", help="copy an experiment's compact results "
                                                   "into results/NAME")
-    parser.add_argument("dir", type=Path, help="the --out of 'evofql reproduce' or 'ablate', or a directory of "
+    parser.add_argument("dir", type=Path,
+                        help="the --out of 'evofql reproduce' or 'ablate', or a directory of "
                              "runs attempts-<B>/<learner>/<scenario>/seed-<NN>")
     parser.add_argument("target", type=Path, help="the exported copy, e.g. results/tables")
     parser.set_defaults(run=run)
@@ -40,7 +41,8 @@ def run(args) -> int:
         return 0
     counts = export_experiment(args.dir, args.target)
     print(f"exported {counts.copied} finished runs to {args.target}: it holds "
-          f"{counts.finished} of {counts.planned} planned runs, {_size(args.target) / 1024:.0f} KB")
+          f"{counts.finished} of {counts.planned} planned runs, "
+          f"{_size(args.target) / 1024:.0f} KB")
     return 0
 
 

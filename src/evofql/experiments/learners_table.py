@@ -72,9 +72,9 @@ def _source(runs: Sequence[LearnerRun], learner: str, scenario: str, horizon: in
     """Per seed, the run of the largest budget ≥ ``horizon``."""
     chosen: dict[int, LearnerRun] = {}
     for run in runs:
-        if run.learner == learner and run.scenario == scenario and run.budget >= horizon:
-            if run.seed not in chosen or run.budget > chosen[run.seed].budget:
-                chosen[run.seed] = run
+        if (run.learner == learner and run.scenario == scenario and run.budget >= horizon
+                and (run.seed not in chosen or run.budget > chosen[run.seed].budget)):
+            chosen[run.seed] = run
     return chosen
 
 
