@@ -245,8 +245,7 @@ def run_step_snapshot(run_path: Path, attempt: int, step: int, *,
     ReplayMismatch
         The replay differs from the recording before step K.
     """
-    from evofql.replay import AttemptReplay, TrajectoryCheck
-    from evofql.rollout import rollout
+    from evofql.replay import AttemptReplay
     from evofql.training.run import make_env
     from evofql.training.run_dir import RunDir
 
@@ -266,10 +265,8 @@ def run_step_snapshot(run_path: Path, attempt: int, step: int, *,
     taker = FlowSnapshotTaker(step, settings, backend=env.backend if truth else None,
                               no_truth_reason="" if truth else _no_truth_reason(config.backend),
                               drive=config.drive, camera_fov_deg=config.camera_fov_deg)
-    check = TrajectoryCheck(replay.recorded, replay.trajectory_file)
     try:
-        rollout(env, replay.agent, num_attempts=1, first_attempt=attempt, seed=config.seed,
-                callbacks=[check, taker])
+        replay.run_in(env, [taker])
     finally:
         env.close()
     assert taker.snapshot is not None, "the trajectory check stops a replay that ends early"

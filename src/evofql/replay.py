@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from evofql.agents.fql import FQLAgent
+from evofql.env import NavigationEnv
 from evofql.rollout import AttemptResult, Callback, Step, rollout
 from evofql.scenario import Scenario
 from evofql.sim.backend import Backend
@@ -159,7 +160,7 @@ class AttemptReplay:
         return training_scenario(self.config)
 
     def run(self, callbacks: Sequence[Callback] = (), *, backend: Backend | None = None
-            ) -> AttemptResult:
+            ) -> AttemptResult | None:
         """Rerun the attempt once, checked step by step against its record.
 
         Parameters
@@ -171,16 +172,28 @@ class AttemptReplay:
             the run's own backend, built as training builds it. It must be the kind the run
             was made in: another simulator does not repeat its steps.
 
+        Returns
+        -------
+        AttemptResult or None
+            The attempt's result; None when a callback stopped the replay first.
+
         Raises
         ------
         ReplayMismatch
             At the first step that differs from the recording.
         """
-        check = TrajectoryCheck(self.recorded, self.trajectory_file)
         env = make_env(self.config, backend)
         try:
-            results = rollout(env, self.agent, num_attempts=1, first_attempt=self.attempt,
-                              seed=self.config.seed, callbacks=[check, *callbacks])
+            return self.run_in(env, callbacks)
         finally:
             env.close()
-        return results[0]
+
+    def run_in(self, env: NavigationEnv, callbacks: Sequence[Callback] = ()
+               ) -> AttemptResult | None:
+        """:meth:`run` in ``env``, an environment of the run's settings that the caller made
+        (e.g. to give a callback its backend) and closes; None when a callback stopped the
+        replay before the attempt's end (``on_step`` returning False)."""
+        check = TrajectoryCheck(self.recorded, self.trajectory_file)
+        results = rollout(env, self.agent, num_attempts=1, first_attempt=self.attempt,
+                          seed=self.config.seed, callbacks=[check, *callbacks])
+        return results[0] if results else None
