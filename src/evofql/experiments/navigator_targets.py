@@ -32,6 +32,7 @@ from dataclasses import dataclass
 from evofql.experiments.jobs import Job
 from evofql.experiments.statistics import (
     AttemptsCell,
+    SurvivalComparison,
     first_success,
     logrank_test,
     mann_whitney_test,
@@ -104,24 +105,38 @@ def preset_runs(jobs: Sequence[Job], finished: Callable[[Job], bool]
     return found
 
 
-def _median_text(cell: AttemptsCell) -> str:
-    return cell.attempts_text(cell.km.median)
+@dataclass(frozen=True)
+class Paired:
+    """Both presets' runs of one scenario on the seeds both finished, with their
+    first-success cells and the log-rank test of ours against theirs."""
+
+    navigator: PresetRuns
+    reference: PresetRuns
+    seeds: list[int]
+    ours: AttemptsCell
+    theirs: AttemptsCell
+
+    def logrank(self) -> tuple[str, SurvivalComparison]:
+        test = logrank_test(self.ours.first_successes, self.ours.budget,
+                            self.theirs.first_successes, self.theirs.budget)
+        ratio = "–" if test.hazard_ratio is None else f"{test.hazard_ratio:.2f}"
+        return (f"log-rank HR {ratio} (> 1: `{NAVIGATOR}` sooner), p {test.p_value:.3g}",
+                test)
+
+    def medians_text(self) -> str:
+        return (f"KM median {self.ours.attempts_text(self.ours.km.median)} against "
+                f"{self.theirs.attempts_text(self.theirs.km.median)}")
 
 
-def _logrank_text(navigator: AttemptsCell, reference: AttemptsCell) -> tuple[str, object]:
-    test = logrank_test(navigator.first_successes, navigator.budget,
-                        reference.first_successes, reference.budget)
-    ratio = "–" if test.hazard_ratio is None else f"{test.hazard_ratio:.2f}"
-    return f"log-rank HR {ratio} (> 1: `{NAVIGATOR}` sooner), p {test.p_value:.3g}", test
-
-
-def _paired(runs: dict[tuple[str, str], PresetRuns], scenario: str
-            ) -> tuple[PresetRuns, PresetRuns, list[int]] | None:
+def _paired(runs: dict[tuple[str, str], PresetRuns], scenario: str) -> Paired | None:
     navigator, reference = runs.get((NAVIGATOR, scenario)), runs.get((REFERENCE, scenario))
     if navigator is None or reference is None:
         return None
     seeds = sorted(set(navigator.attempts) & set(reference.attempts))
-    return (navigator, reference, seeds) if seeds else None
+    if not seeds:
+        return None
+    return Paired(navigator, reference, seeds, navigator.first_successes(seeds),
+                  reference.first_successes(seeds))
 
 
 def fewer_attempts(runs: dict[tuple[str, str], PresetRuns], scenario: str) -> Target:
@@ -130,8 +145,7 @@ def fewer_attempts(runs: dict[tuple[str, str], PresetRuns], scenario: str) -> Ta
     paired = _paired(runs, scenario)
     if paired is None:
         return Target(name, NOT_MEASURED, "no finished runs of both presets")
-    navigator, reference, seeds = paired
-    ours, theirs = navigator.first_successes(seeds), reference.first_successes(seeds)
+    ours, theirs = paired.ours, paired.theirs
     mine, other = ours.km.median, theirs.km.median
     if mine is None:
         factor, met = "no median", False
@@ -139,12 +153,12 @@ def fewer_attempts(runs: dict[tuple[str, str], PresetRuns], scenario: str) -> Ta
         factor, met = f"> {theirs.budget / mine:.3g}×", theirs.budget / mine >= FEWER_FACTOR
     else:
         factor, met = f"{other / mine:.3g}×", other / mine >= FEWER_FACTOR
-    test_text, test = _logrank_text(ours, theirs)
+    test_text, test = paired.logrank()
     significant = test.p_value < SIGNIFICANCE
     verdict = MISSED if not met else MET if significant else MET_NOT_SIGNIFICANT
     significance = "significant" if significant else "not significant at this sample size"
-    detail = (f"KM median {_median_text(ours)} against {_median_text(theirs)} "
-              f"({len(seeds)} seeds; {ours.succeeded} and {theirs.succeeded} with a success): "
+    detail = (f"{paired.medians_text()} ({len(paired.seeds)} seeds; {ours.succeeded} and "
+              f"{theirs.succeeded} with a success): "
               f"factor {factor}; {test_text}, {significance}")
     return Target(name, verdict, detail)
 
@@ -156,16 +170,15 @@ def no_worse(runs: dict[tuple[str, str], PresetRuns], scenario: str = NO_WORSE_S
     paired = _paired(runs, scenario)
     if paired is None:
         return Target(name, NOT_MEASURED, "no finished runs of both presets")
-    navigator, reference, seeds = paired
-    ours, theirs = navigator.first_successes(seeds), reference.first_successes(seeds)
-    mine, other = ours.km.median, theirs.km.median
+    mine, other = paired.ours.km.median, paired.theirs.km.median
     larger = (mine is None and other is not None) or (
         mine is not None and other is not None and mine > other)
-    test_text, test = _logrank_text(ours, theirs)
+    test_text, test = paired.logrank()
     against = test.p_value < SIGNIFICANCE and (test.hazard_ratio or 1.0) < 1.0
-    counts = mann_whitney_test(navigator.successes(seeds), reference.successes(seeds))
-    detail = (f"first success: KM median {_median_text(ours)} against {_median_text(theirs)}, "
-              f"{test_text}"
+    seeds = paired.seeds
+    counts = mann_whitney_test(paired.navigator.successes(seeds),
+                               paired.reference.successes(seeds))
+    detail = (f"first success: {paired.medians_text()}, {test_text}"
               + (", significantly slower" if against else "")
               + f"; successes per run: Mann–Whitney r {counts.rank_biserial:+.2f} "
                 f"(> 0: `{NAVIGATOR}` more), p {counts.p_value:.3g} ({len(seeds)} seeds)")
