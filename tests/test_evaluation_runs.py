@@ -145,3 +145,28 @@ def test_the_disc_rule_replaces_the_scenarios_and_is_an_evaluation_setting(two_r
     assert (run / "evaluation" / "evaluation.json").read_text() == scenario_rule  # kept
     assert main(["evaluate", str(run), *EPISODES, "--success", "disc"]) == 0
     assert "evaluated before" in capsys.readouterr().out
+
+
+def test_online_learning_is_a_setting_of_its_own_folder_and_refused_for_a_baseline(
+        two_runs, tmp_path, capsys):
+    from evofql.evaluation_runs import EvaluationOptions
+
+    with pytest.raises(ValueError, match="learning must be one of"):
+        EvaluationOptions(learning="continued")
+    [run] = _copies(two_runs[:1], tmp_path)
+    assert main(["evaluate", str(run), *EPISODES]) == 0
+    frozen = (run / "evaluation" / "evaluation.json").read_text()
+    assert json.loads(frozen)["learning"] == "frozen"
+    assert main(["evaluate", str(run), *EPISODES, "--learning", "online"]) == 0
+    assert "evaluated before" not in capsys.readouterr().out
+    online = json.loads((run / "evaluation-online" / "evaluation.json").read_text())
+    assert online["learning"] == "online" and online["policy"] == "fql-greedy-online"
+    assert (run / "evaluation" / "evaluation.json").read_text() == frozen  # kept
+    assert main(["evaluate", str(run), *EPISODES, "--learning", "online"]) == 0
+    assert "evaluated before" in capsys.readouterr().out
+    assert main(["evaluate", str(run), *EPISODES, "--learning", "online",
+                 "--success", "disc"]) == 0
+    assert (run / "evaluation-online-disc" / "evaluation.json").is_file()
+    assert main(["evaluate", "--policy", "forward", "--scenario", "curve", *EPISODES,
+                 "--learning", "online", "--out", str(tmp_path / "b")]) == 2
+    assert "a baseline does not learn" in capsys.readouterr().err

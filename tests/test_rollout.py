@@ -101,3 +101,38 @@ def test_attempt_seeds_differ_between_attempts_and_are_reproducible():
     seeds = [attempt_seed(0, a) for a in range(1, 50)]
     assert len(set(seeds)) == len(seeds)
     assert attempt_seed(0, 3) == attempt_seed(0, 3) != attempt_seed(1, 3)
+
+
+def test_an_online_greedy_agent_learns_within_an_episode_and_starts_each_from_the_trained_table(
+        env):
+    from evofql.agents import OnlineGreedyAgent
+    from evofql.control.fql import FQLSettings
+
+    q = np.zeros((8, 4))
+    q[:, 0] = 1e-3  # every rule's best action is a1, by far
+
+    class Episodes(Callback):
+        """The table after each episode's first step and at its end; the actions."""
+
+        def __init__(self):
+            self.after_first, self.at_end, self.actions = [], [], []
+
+        def on_step(self, step):
+            if step.index == 1:
+                self.after_first.append(agent.q)
+                self.actions.append([])
+            self.actions[-1].append(step.transition.action)
+
+        def on_attempt_end(self, result):
+            self.at_end.append(agent.q)
+
+    agent = OnlineGreedyAgent(rng=np.random.default_rng(0), q=q,
+                              fql=FQLSettings(exploration=0.5))
+    episodes = Episodes()
+    rollout(env, agent, num_attempts=2, callbacks=[episodes])
+    assert agent.controller.settings.exploration == 0.0  # greedy whatever the run's ε
+    learned = np.abs(episodes.at_end[0] - q).max()
+    assert learned > 0  # it learned during the first episode, and the second began from the
+    # trained table again: one step's update away from it, not the first episode's changes
+    assert np.abs(episodes.after_first[1] - q).max() < learned / 2
+    assert all(actions[0] == 0 for actions in episodes.actions)  # the best action first

@@ -145,12 +145,14 @@ def write_summary(out_dir: Path, document: dict[str, Any]) -> None:
 
 
 def settings_text(document: dict[str, Any]) -> str:
-    """How an ``evaluation.json`` was made, in words: its episodes, seed, jitter and, when it
-    was not the scenario's, its success rule."""
+    """How an ``evaluation.json`` was made, in words: its episodes, seed, jitter and, when
+    they were not the defaults, its success rule and its learning."""
     text = (f"{document['num_episodes']} episodes, seed {document['seed']}, starts within "
             f"{document['jitter_xy_m']:g} m and ±{document['jitter_yaw_deg']:g}°")
     if document.get("success", "scenario") == "disc":
         text += ", success only inside the target disc"
+    if document.get("learning", "frozen") == "online":
+        text += ", learning within each episode"
     return text
 
 

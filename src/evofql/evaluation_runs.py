@@ -3,7 +3,11 @@
 Each run's final Q-table (or a PPO run's saved model) is driven greedily (no learning) in the
 run's scenario, drive and camera, from the jittered starts of :mod:`evofql.evaluation`, and
 its ``episodes.csv`` and ``evaluation.json`` are written into the run's ``evaluation/`` (or
-another directory). :func:`plan_evaluations` says what each run needs:
+another directory). With ``learning="online"`` a FQL table learns within each episode as in
+training, still without exploration, from the trained table at every episode's start
+(``evaluation-online/``): the paper's controller changes its table as it drives, and a table
+that only succeeds while it learns is told apart from one that succeeds frozen.
+:func:`plan_evaluations` says what each run needs:
 
 - a run without ``finished.json`` (still training, or stopped) is skipped, ``not finished``;
 - a run whose ``evaluation.json`` was made with the same episodes, seed and jitter is
@@ -35,6 +39,8 @@ from evofql.training.run_dir import RunDir
 SUCCESS_CRITERION = 0.8
 """The success rate a trained run's greedy evaluation should reach (the issue's criterion:
 the target in at least 80 % of the episodes, on the scenario trained)."""
+LEARNING_MODES = ("frozen", "online")
+"""How a trained FQL table is driven (:attr:`EvaluationOptions.learning`)."""
 TO_DO, DONE, EVALUATED_BEFORE, NOT_FINISHED, FAILED = (
     "to do", "done", "evaluated before", "not finished", "failed")
 """What became of a run (:attr:`RunEvaluation.status`)."""
@@ -55,6 +61,10 @@ class EvaluationOptions:
     """``"disc"``: an episode succeeds only inside the target disc, whatever the scenario's
     rule (the maze's is 10 % of the initial distance: issue 11 asks whether the disc itself
     is reached); None: the scenario's own rule."""
+    learning: str = "frozen"
+    """``"frozen"``: ε = 0 and no learning; ``"online"`` (FQL runs only): ε = 0, the table
+    learning within each episode as in training and restored to the trained one at each
+    episode's start (:class:`~evofql.agents.fql.OnlineGreedyAgent`)."""
     backend: str = "mujoco"
     host: str = "localhost"
     port: int = 23000
@@ -67,6 +77,15 @@ class EvaluationOptions:
         if self.success_rule not in (None, "disc"):
             raise ValueError(f"the success rule must be the scenario's or 'disc', got "
                              f"{self.success_rule!r}")
+        if self.learning not in LEARNING_MODES:
+            raise ValueError(f"learning must be one of {', '.join(LEARNING_MODES)}, got "
+                             f"{self.learning!r}")
+
+    @property
+    def folder(self) -> str:
+        """The run's folder these options write into (:meth:`RunDir.evaluation_folder`)."""
+        return RunDir.evaluation_folder(disc=self.success_rule == "disc",
+                                        online=self.learning == "online")
 
     @classmethod
     def from_args(cls, args) -> EvaluationOptions:
@@ -74,7 +93,7 @@ class EvaluationOptions:
         return cls(num_episodes=args.episodes, seed=args.seed, jitter_xy_m=args.jitter_xy,
                    jitter_yaw_deg=args.jitter_yaw,
                    success_rule=None if args.success == "scenario" else args.success,
-                   backend=args.backend, host=args.host,
+                   learning=args.learning, backend=args.backend, host=args.host,
                    port=args.port, coppeliasim_timeout_s=args.coppeliasim_timeout,
                    use_open_scene=args.coppeliasim_scene == "open")
 
@@ -104,14 +123,16 @@ class EvaluationOptions:
 
     def matches(self, document: dict[str, Any], scenario) -> bool:
         """Whether ``document`` (an ``evaluation.json``) was made with these episodes, seed,
-        jitter and success rule, in ``scenario`` (the evaluated run's, without the jitter;
-        a document without ``success`` used the scenario's rule)."""
+        jitter, success rule and learning, in ``scenario`` (the evaluated run's, without the
+        jitter; a document without ``success`` used the scenario's rule, one without
+        ``learning`` a frozen table)."""
         evaluated = self.scenario(scenario)
         return (document.get("num_episodes") == self.num_episodes
                 and document.get("seed") == self.seed
                 and document.get("jitter_xy_m") == evaluated.jitter.xy_m
                 and document.get("jitter_yaw_deg") == evaluated.jitter.yaw_deg
-                and document.get("success", "scenario") == (self.success_rule or "scenario"))
+                and document.get("success", "scenario") == (self.success_rule or "scenario")
+                and document.get("learning", "frozen") == self.learning)
 
 
 @dataclass(frozen=True)
@@ -161,6 +182,7 @@ def plan_evaluations(run_dirs: Sequence[Path], options: EvaluationOptions, *,
         or ``evaluation.json`` (``force`` does not read the latter): one line, before
         anything is evaluated.
     """
+    from evofql.learners.ppo_config import is_ppo_settings
     from evofql.training.run import training_scenario
 
     if out is not None and len(run_dirs) > 1:
@@ -170,8 +192,10 @@ def plan_evaluations(run_dirs: Sequence[Path], options: EvaluationOptions, *,
     for run_dir in dict.fromkeys(Path(r) for r in run_dirs):  # each once, in order
         run = RunDir(run_dir)
         scenario = training_scenario(_env_config(run))
-        where = Path(out) if out is not None else run.file(
-            RunDir.EVALUATION_DISC if options.success_rule == "disc" else RunDir.EVALUATION)
+        if options.learning == "online" and is_ppo_settings(run.read_settings() or {}):
+            raise ValueError(f"{run.path}: a PPO run; --learning online evaluates FQL "
+                             "tables only")
+        where = Path(out) if out is not None else run.file(options.folder)
         prior = None if force or not run.is_finished() else read_summary(where)
         if not run.is_finished():
             planned.append(RunEvaluation(run.path, where, NOT_FINISHED))
@@ -189,7 +213,7 @@ def evaluate_run(run_dir: str, options: dict[str, Any], out: str) -> dict[str, A
     import numpy as np
 
     from evofql import robot
-    from evofql.agents import FQLAgent
+    from evofql.agents import FQLAgent, OnlineGreedyAgent
     from evofql.evaluation import evaluate_policy, write_evaluation
     from evofql.learners.ppo_config import is_ppo_settings
     from evofql.training.run import make_env, training_scenario
@@ -208,11 +232,13 @@ def evaluate_run(run_dir: str, options: dict[str, Any], out: str) -> dict[str, A
     else:
         q = run.load_qtable(num_rules=2 ** config.perception.num_regions,
                             num_actions=robot.NUM_ACTIONS)
-        agent = FQLAgent(perception=config.perception, fql=config.fql,
-                         rng=np.random.default_rng(settings.seed), q=q,
-                         safety_distance_m=config.safety_distance_m, greedy=True,
-                         drive=config.drive, camera_fov_deg=config.camera_fov_deg)
-        label = "fql-greedy"
+        common = dict(perception=config.perception, fql=config.fql,
+                      rng=np.random.default_rng(settings.seed), q=q,
+                      safety_distance_m=config.safety_distance_m, drive=config.drive,
+                      camera_fov_deg=config.camera_fov_deg)
+        online = settings.learning == "online"
+        agent = OnlineGreedyAgent(**common) if online else FQLAgent(**common, greedy=True)
+        label = "fql-greedy-online" if online else "fql-greedy"
     scenario = settings.scenario(training_scenario(config))
     env = make_env(config, settings.make_backend(scenario, camera_fov_deg=config.camera_fov_deg),
                    scenario=scenario)
@@ -223,7 +249,7 @@ def evaluate_run(run_dir: str, options: dict[str, Any], out: str) -> dict[str, A
         env.close()
     return write_evaluation(Path(out), rows, summary, {
         "policy": label, "run_dir": str(run_dir), "scenario": config.scenario,
-        "success": settings.success_rule or "scenario"})
+        "success": settings.success_rule or "scenario", "learning": settings.learning})
 
 
 def evaluate_runs(planned: Sequence[RunEvaluation], options: EvaluationOptions, *,

@@ -101,3 +101,12 @@ def test_the_markdown_has_one_row_per_target():
     targets = [nt.Target("a", nt.MET, "x"), nt.Target("b", nt.MISSED, "y")]
     lines = nt.targets_markdown(targets)
     assert "| a | **met** | x |" in lines and "| b | **missed** | y |" in lines
+
+
+def test_the_online_evaluation_is_shown_beside_the_frozen_one_and_not_judged():
+    frozen = runs([1] * 2, evaluation=[evaluation(0.5), evaluation(0.5)])
+    frozen.evaluation_online.update({0: evaluation(1.0), 1: evaluation(1.0)})
+    target = nt.greedy_success({("evofql", "s-curve"): frozen}, ["s-curve"])
+    assert target.verdict == nt.MISSED
+    assert "`s-curve`: 50%; learning within each episode" in target.detail
+    assert "100% of 2 runs" in target.detail

@@ -8,11 +8,14 @@ uses the reward and the new φ. With Section V's sonar safety routine, a central
 neither chosen nor learned by the controller.
 
 In ``greedy`` mode (evaluation) every rule takes its best action (ε = 0, ties broken at
-random) and nothing is learned.
+random) and nothing is learned. :class:`OnlineGreedyAgent` evaluates a table as the method
+uses it in training, without exploration: ε = 0 with eq. (6)'s updates on within each
+episode, the trained table restored at each episode's start.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import numpy as np
@@ -103,3 +106,32 @@ class FQLAgent:
 
     def step_details(self) -> dict[str, Any]:
         return {**self._details, "densities": self.seen.densities}
+
+
+class OnlineGreedyAgent(FQLAgent):
+    """A trained table driven as training drives it, less the exploration.
+
+    ε = 0 (every rule takes its best action), but the TD updates of eqs. (4)–(6) go on
+    within each episode, as in a training attempt: the method's controller changes its table
+    as it drives (a wall's rewards lower the value of the action that leads into it). At the
+    start of every episode the table is restored to the trained one, so that the episodes
+    stay independent and the evaluation measures the trained table, not further training.
+
+    Parameters
+    ----------
+    q : ndarray, shape (num_rules, num_actions)
+        The trained table.
+    fql : FQLSettings
+        The run's (its learning rate and discount); the exploration is set to 0.
+    **kwargs
+        The rest of :class:`FQLAgent`'s (perception, rng, safety distance, drive, camera).
+    """
+
+    def __init__(self, *, q: np.ndarray, fql: FQLSettings, **kwargs: Any):
+        super().__init__(q=q, fql=dataclasses.replace(fql, exploration=0.0), greedy=False,
+                         **kwargs)
+        self._trained = np.array(q, dtype=float, copy=True)
+
+    def reset(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> None:
+        super().reset(observation, info)
+        self.controller.set_q(self._trained.copy())

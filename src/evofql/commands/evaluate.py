@@ -4,7 +4,8 @@ Two forms:
 
 - ``evofql evaluate RUN_DIR [RUN_DIR ...]``: each run's final Q-table (or a PPO run's saved
   model), greedy (no learning), in the run's scenario, drive and camera
-  (:mod:`evofql.evaluation_runs`);
+  (:mod:`evofql.evaluation_runs`); with ``--learning online``, a FQL table greedy but
+  learning within each episode as in training, from the trained table at every start;
 - ``evofql evaluate --policy NAME --scenario S``: a baseline that needs no learning
   (:data:`evofql.agents.baselines.BASELINES`: ``flow-balance``, ``braitenberg``, ``random``,
   ``forward``) in scenario S (a shipped name or a file), with the default drive and camera.
@@ -17,12 +18,13 @@ Examples::
 
 Writes ``episodes.csv`` (one row per episode) and ``evaluation.json`` (success rate,
 collision rate, SPL, time to target, and what was evaluated; see :mod:`evofql.evaluation`)
-into ``--out``; by default ``RUN_DIR/evaluation`` (each run its own; ``--out`` takes a single
-RUN_DIR), or for a baseline ``evaluations/<policy>-<scenario name>`` under the current
-directory.
+into ``--out``; by default ``RUN_DIR/evaluation`` (``evaluation-disc`` with ``--success
+disc``, ``evaluation-online`` with ``--learning online``, ``evaluation-online-disc`` with
+both; each run its own; ``--out`` takes a single RUN_DIR), or for a baseline
+``evaluations/<policy>-<scenario name>`` under the current directory.
 
 Runs are skipped, and said so, when they are not finished (no ``finished.json``: still
-training, or stopped) or were evaluated before with the same episodes, seed and jitter (so
+training, or stopped) or were evaluated before with the same settings (so
 that a stopped command resumes; ``--force`` evaluates them again). ``--workers N`` evaluates
 N runs at a time, each in a process of its own; the files are the same whatever N. With
 several runs, a progress bar, then one line per run and the runs pooled: the mean and
@@ -70,6 +72,11 @@ def register(subparsers) -> None:
                         help="what an episode must reach: the scenario's success rule "
                              "(default) or the target disc itself (the maze's rule is 10 %% "
                              "of the initial distance)")
+    parser.add_argument("--learning", choices=("frozen", "online"), default="frozen",
+                        help="a trained FQL table frozen (default: epsilon 0, no learning) or "
+                             "'online': epsilon 0 with the updates of training on within "
+                             "each episode, from the trained table at every start "
+                             "(writes RUN_DIR/evaluation-online)")
     parser.add_argument("--out", type=Path, default=None,
                         help="where to write the results (default: RUN_DIR/evaluation, or "
                              "evaluations/POLICY-SCENARIO for a baseline); a single RUN_DIR")
@@ -96,6 +103,9 @@ def _check_form(args) -> None:
     if args.run_dirs and args.scenario is not None:
         raise ValueError("--scenario goes with --policy; a trained run is evaluated in its "
                          "own scenario")
+    if args.policy is not None and args.learning != "frozen":
+        raise ValueError("--learning online is for a trained run's table; a baseline "
+                         "does not learn")
 
 
 def _baseline(args) -> int:

@@ -12,7 +12,8 @@ directory, the layout of :class:`~evofql.training.run_dir.RunDir`): ``config.jso
 resumed from the export), ``finished.json`` and, where the run was evaluated (``evofql
 evaluate RUN_DIR``), its greedy evaluations (:data:`EVALUATION_DIRS`:
 ``evaluation/evaluation.json`` and ``evaluation/episodes.csv``, both small, and the same in
-``evaluation-disc/`` for ``--success disc``;
+``evaluation-disc/`` for ``--success disc``, ``evaluation-online/`` for ``--learning
+online`` and ``evaluation-online-disc/`` for both;
 ``docs/results.md`` shows them). Not the trajectories, the attempt starts nor the
 checkpoints: those make a run's directory megabytes, these a few kilobytes. Without the
 trajectories, Table IV's distinct solutions (:mod:`~evofql.experiments.frechet`) cannot be
@@ -50,7 +51,8 @@ from evofql.training.run_dir import RunDir
 EXPORTED_FILES = (RunDir.ATTEMPTS, RunDir.SUMMARY, RunDir.EVOLUTION, RunDir.QTABLE)
 """The files of a finished run an export copies as they are, beside its ``config.json``
 (rewritten, see the module) and, last, ``finished.json``."""
-EVALUATION_DIRS = (RunDir.EVALUATION, RunDir.EVALUATION_DISC)
+EVALUATION_DIRS = (RunDir.EVALUATION, RunDir.EVALUATION_DISC, RunDir.EVALUATION_ONLINE,
+                   RunDir.EVALUATION_ONLINE_DISC)
 """A finished run's greedy evaluations (under the scenario's success rule, and with the
 target disc), each copied when it has one: its ``episodes.csv``, then its
 ``evaluation.json`` with its ``run_dir`` made relative (:func:`portable_evaluation`)."""

@@ -13,9 +13,12 @@ proposed model) on the same seeds, 50 attempts a run:
    least one of its greedy episodes does;
 3. **no worse on curve**: the navigator's KM median of the first success no larger than the
    paper's, and the log-rank test not significantly against it;
-4. **greedy evaluation**: after training, ``evofql evaluate`` (20 jittered starts, ε = 0)
-   reaches the target, by the scenario's rule, in at least :data:`GREEDY_SHARE` of the
-   episodes on the scenario trained (the episodes of all seeds pooled), on every scenario.
+4. **greedy evaluation**: after training, ``evofql evaluate`` (20 jittered starts, ε = 0,
+   the table frozen) reaches the target, by the scenario's rule, in at least
+   :data:`GREEDY_SHARE` of the episodes on the scenario trained (the episodes of all seeds
+   pooled), on every scenario. Where the runs also have ``evofql evaluate --learning
+   online`` (ε = 0, the table learning within each episode as in training), its share is
+   shown beside, not judged.
 
 Each target gets **met**, **missed** or **not measured** (its runs or evaluations are
 missing), with the figures and the test behind it; target 1 may also be **met by the
@@ -27,7 +30,7 @@ medians, not significant**. Targets 1 and 3 give the log-rank test (two-sided, u
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from evofql.experiments.jobs import Job
 from evofql.experiments.statistics import (
@@ -65,12 +68,14 @@ class Target:
 @dataclass(frozen=True)
 class PresetRuns:
     """One preset's finished R1-evo runs of one scenario: per seed, its attempts and its
-    greedy evaluations (``evaluation.json`` by the scenario's rule, and by the disc)."""
+    greedy evaluations (``evaluation.json`` by the scenario's rule, by the disc, and with the
+    table learning within each episode)."""
 
     budget: int
     attempts: dict[int, list[dict[str, str]]]
     evaluation: dict[int, dict]
     evaluation_disc: dict[int, dict]
+    evaluation_online: dict[int, dict] = field(default_factory=dict)
 
     def first_successes(self, seeds: Sequence[int]) -> AttemptsCell:
         return AttemptsCell(tuple(first_success(self.attempts[s], self.budget) for s in seeds),
@@ -98,7 +103,8 @@ def preset_runs(jobs: Sequence[Job], finished: Callable[[Job], bool]
         run = RunDir(job.run_dir)
         runs.attempts[job.seed] = run.read_attempts()
         for store, name in ((runs.evaluation, RunDir.EVALUATION),
-                            (runs.evaluation_disc, RunDir.EVALUATION_DISC)):
+                            (runs.evaluation_disc, RunDir.EVALUATION_DISC),
+                            (runs.evaluation_online, RunDir.EVALUATION_ONLINE)):
             document = read_summary(run.file(name))
             if document is not None:
                 store[job.seed] = document
@@ -232,6 +238,10 @@ def greedy_success(runs: dict[tuple[str, str], PresetRuns], scenarios: Sequence[
         reference = runs.get((REFERENCE, scenario))
         if reference is not None and reference.evaluation:
             text += f" (`{REFERENCE}`: {_pooled_share(reference.evaluation):.0%})"
+        if navigator.evaluation_online:
+            text += (f"; learning within each episode (not the target's measure): "
+                     f"{_pooled_share(navigator.evaluation_online):.0%} of "
+                     f"{len(navigator.evaluation_online)} runs")
         parts.append(text)
         verdicts.append(MET if share >= GREEDY_SHARE else MISSED)
     verdict = (NOT_MEASURED if NOT_MEASURED in verdicts and MISSED not in verdicts

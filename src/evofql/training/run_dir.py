@@ -100,9 +100,21 @@ class RunDir:
     SUMMARY = "summary.json"
     FINISHED = "finished.json"
     EVALUATION = "evaluation"
+    """The folder ``evofql evaluate`` writes into by default."""
     EVALUATION_DISC = "evaluation-disc"
     """``evofql evaluate --success disc``'s, beside the evaluation under the scenario's rule."""
-    """The folder ``evofql evaluate`` writes into by default."""
+    EVALUATION_ONLINE = "evaluation-online"
+    """``evofql evaluate --learning online``'s (under the scenario's rule)."""
+    EVALUATION_ONLINE_DISC = "evaluation-online-disc"
+    """``--learning online --success disc``'s."""
+
+    @classmethod
+    def evaluation_folder(cls, *, disc: bool, online: bool) -> str:
+        """The folder of an evaluation by the disc or the scenario's rule, of the table
+        frozen or learning within each episode."""
+        return {(False, False): cls.EVALUATION, (True, False): cls.EVALUATION_DISC,
+                (False, True): cls.EVALUATION_ONLINE,
+                (True, True): cls.EVALUATION_ONLINE_DISC}[disc, online]
 
     def __init__(self, path: Path | str):
         self.path = Path(path)
