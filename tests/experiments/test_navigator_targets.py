@@ -15,9 +15,11 @@ def rows(first: int | None, budget: int = 50, successes: int = 1) -> list[dict[s
     return [{"attempt": str(i + 1), "outcome": o} for i, o in enumerate(outcomes)]
 
 
-def runs(firsts, *, successes=1, evaluation=None, disc=None) -> PresetRuns:
+def runs(firsts, *, successes=1, evaluation=None, disc=None, online=None) -> PresetRuns:
+    evaluations = {folder: dict(enumerate(documents)) for folder, documents in (
+        (nt.FROZEN, evaluation), (nt.DISC, disc), (nt.ONLINE, online)) if documents}
     return PresetRuns(50, {seed: rows(f, successes=successes) for seed, f in enumerate(firsts)},
-                      dict(enumerate(evaluation or [])), dict(enumerate(disc or [])))
+                      evaluations)
 
 
 def evaluation(rate: float, episodes: int = 20) -> dict:
@@ -104,8 +106,8 @@ def test_the_markdown_has_one_row_per_target():
 
 
 def test_the_online_evaluation_is_shown_beside_the_frozen_one_and_not_judged():
-    frozen = runs([1] * 2, evaluation=[evaluation(0.5), evaluation(0.5)])
-    frozen.evaluation_online.update({0: evaluation(1.0), 1: evaluation(1.0)})
+    frozen = runs([1] * 2, evaluation=[evaluation(0.5), evaluation(0.5)],
+                  online=[evaluation(1.0), evaluation(1.0)])
     target = nt.greedy_success({("evofql", "s-curve"): frozen}, ["s-curve"])
     assert target.verdict == nt.MISSED
     assert "`s-curve`: 50%; learning within each episode" in target.detail

@@ -40,6 +40,7 @@ from evofql.experiments.statistics import (
     logrank_test,
     mann_whitney_test,
 )
+from evofql.training.run_dir import RunDir
 
 NAVIGATOR, REFERENCE = "evofql", "paper"
 """The presets compared: ours against the paper's method."""
@@ -52,6 +53,11 @@ DISC_SCENARIO = "maze"
 DISC_SHARE = 0.5
 GREEDY_SHARE = 0.8
 SIGNIFICANCE = 0.05
+FROZEN, DISC = RunDir.EVALUATION, RunDir.EVALUATION_DISC
+ONLINE, ONLINE_DISC = RunDir.EVALUATION_ONLINE, RunDir.EVALUATION_ONLINE_DISC
+EVALUATION_FOLDERS = (FROZEN, DISC, ONLINE, ONLINE_DISC)
+"""The run folders of ``evofql evaluate``: frozen or ``--learning online``, by the scenario's
+rule or ``--success disc`` (:meth:`~evofql.training.run_dir.RunDir.evaluation_folder`)."""
 MET, MISSED, NOT_MEASURED = "met", "missed", "not measured"
 MET_NOT_SIGNIFICANT = "met by the medians, not significant"
 
@@ -73,9 +79,11 @@ class PresetRuns:
 
     budget: int
     attempts: dict[int, list[dict[str, str]]]
-    evaluation: dict[int, dict]
-    evaluation_disc: dict[int, dict]
-    evaluation_online: dict[int, dict] = field(default_factory=dict)
+    evaluations: dict[str, dict[int, dict]] = field(default_factory=dict)
+    """Per folder of :data:`EVALUATION_FOLDERS`, per seed, its ``evaluation.json``."""
+
+    def evaluated(self, folder: str) -> dict[int, dict]:
+        return self.evaluations.get(folder, {})
 
     def first_successes(self, seeds: Sequence[int]) -> AttemptsCell:
         return AttemptsCell(tuple(first_success(self.attempts[s], self.budget) for s in seeds),
@@ -91,7 +99,6 @@ def preset_runs(jobs: Sequence[Job], finished: Callable[[Job], bool]
     """The finished R1-evo runs of :data:`NAVIGATOR` and :data:`REFERENCE`, by (preset,
     scenario), with their evaluations where they have them."""
     from evofql.evaluation import read_summary
-    from evofql.training.run_dir import RunDir
 
     found: dict[tuple[str, str], PresetRuns] = {}
     for job in jobs:
@@ -99,15 +106,13 @@ def preset_runs(jobs: Sequence[Job], finished: Callable[[Job], bool]
         if (owner not in (NAVIGATOR, REFERENCE) or variant != VARIANT or job.fidelity
                 or not job.is_main_model or not finished(job)):
             continue
-        runs = found.setdefault((owner, group), PresetRuns(job.num_attempts, {}, {}, {}))
+        runs = found.setdefault((owner, group), PresetRuns(job.num_attempts, {}))
         run = RunDir(job.run_dir)
         runs.attempts[job.seed] = run.read_attempts()
-        for store, name in ((runs.evaluation, RunDir.EVALUATION),
-                            (runs.evaluation_disc, RunDir.EVALUATION_DISC),
-                            (runs.evaluation_online, RunDir.EVALUATION_ONLINE)):
-            document = read_summary(run.file(name))
+        for folder in EVALUATION_FOLDERS:
+            document = read_summary(run.file(folder))
             if document is not None:
-                store[job.seed] = document
+                runs.evaluations.setdefault(folder, {})[job.seed] = document
     return found
 
 
@@ -193,26 +198,30 @@ def no_worse(runs: dict[tuple[str, str], PresetRuns], scenario: str = NO_WORSE_S
 
 def disc_reached(runs: dict[tuple[str, str], PresetRuns], scenario: str = DISC_SCENARIO
                  ) -> Target:
-    """Target 2: seeds whose disc evaluation reaches the disc at least once."""
+    """Target 2: seeds whose disc evaluation (frozen) reaches the disc at least once; the
+    evaluation learning within each episode shown beside, not judged."""
     name = f"`{scenario}`'s target disc reached in ≥ {DISC_SHARE:.0%} of the seeds"
     navigator = runs.get((NAVIGATOR, scenario))
-    if navigator is None or not navigator.evaluation_disc:
+    if navigator is None or not navigator.evaluated(DISC):
         return Target(name, NOT_MEASURED,
                       "no disc evaluation (`evofql evaluate RUN_DIR --success disc`)")
-    detail = [_disc_text(navigator, NAVIGATOR)]
     reference = runs.get((REFERENCE, scenario))
-    if reference is not None and reference.evaluation_disc:
-        detail.append(_disc_text(reference, REFERENCE))
-    evaluated, seeds = len(navigator.evaluation_disc), len(navigator.attempts)
-    if evaluated < seeds:
-        return Target(name, NOT_MEASURED,
-                      f"{evaluated} of {seeds} runs evaluated so far: " + "; ".join(detail))
-    reached = sum(d["success_rate"] > 0 for d in navigator.evaluation_disc.values())
+    detail = [_disc_text(navigator.evaluated(DISC), NAVIGATOR)]
+    if reference is not None and reference.evaluated(DISC):
+        detail.append(_disc_text(reference.evaluated(DISC), REFERENCE))
+    if navigator.evaluated(ONLINE_DISC):
+        detail.append("learning within each episode (not the target's measure): "
+                      + _disc_text(navigator.evaluated(ONLINE_DISC), NAVIGATOR))
+    documents, seeds = navigator.evaluated(DISC), len(navigator.attempts)
+    if len(documents) < seeds:
+        return Target(name, NOT_MEASURED, f"{len(documents)} of {seeds} runs evaluated so "
+                                          "far: " + "; ".join(detail))
+    reached = sum(d["success_rate"] > 0 for d in documents.values())
     return Target(name, MET if reached / seeds >= DISC_SHARE else MISSED, "; ".join(detail))
 
 
-def _disc_text(runs: PresetRuns, preset: str) -> str:
-    documents = list(runs.evaluation_disc.values())
+def _disc_text(evaluations: dict[int, dict], preset: str) -> str:
+    documents = list(evaluations.values())
     reached = sum(d["success_rate"] > 0 for d in documents)
     episodes = sum(d["success_rate"] * d["num_episodes"] for d in documents)
     total = sum(d["num_episodes"] for d in documents)
@@ -227,21 +236,21 @@ def greedy_success(runs: dict[tuple[str, str], PresetRuns], scenarios: Sequence[
     parts, verdicts = [], []
     for scenario in scenarios:
         navigator = runs.get((NAVIGATOR, scenario))
-        if navigator is None or len(navigator.evaluation) < len(navigator.attempts):
-            done = 0 if navigator is None else len(navigator.evaluation)
+        if navigator is None or len(navigator.evaluated(FROZEN)) < len(navigator.attempts):
+            done = 0 if navigator is None else len(navigator.evaluated(FROZEN))
             total = 0 if navigator is None else len(navigator.attempts)
             parts.append(f"`{scenario}`: {done} of {total} runs evaluated")
             verdicts.append(NOT_MEASURED)
             continue
-        share = _pooled_share(navigator.evaluation)
+        share = _pooled_share(navigator.evaluated(FROZEN))
         text = f"`{scenario}`: {share:.0%}"
         reference = runs.get((REFERENCE, scenario))
-        if reference is not None and reference.evaluation:
-            text += f" (`{REFERENCE}`: {_pooled_share(reference.evaluation):.0%})"
-        if navigator.evaluation_online:
+        if reference is not None and reference.evaluated(FROZEN):
+            text += f" (`{REFERENCE}`: {_pooled_share(reference.evaluated(FROZEN)):.0%})"
+        if navigator.evaluated(ONLINE):
             text += (f"; learning within each episode (not the target's measure): "
-                     f"{_pooled_share(navigator.evaluation_online):.0%} of "
-                     f"{len(navigator.evaluation_online)} runs")
+                     f"{_pooled_share(navigator.evaluated(ONLINE)):.0%} of "
+                     f"{len(navigator.evaluated(ONLINE))} runs")
         parts.append(text)
         verdicts.append(MET if share >= GREEDY_SHARE else MISSED)
     verdict = (NOT_MEASURED if NOT_MEASURED in verdicts and MISSED not in verdicts
