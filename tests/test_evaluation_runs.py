@@ -158,7 +158,8 @@ def test_online_learning_is_a_setting_of_its_own_folder_and_refused_for_a_baseli
     frozen = (run / "evaluation" / "evaluation.json").read_text()
     assert json.loads(frozen)["learning"] == "frozen"
     assert main(["evaluate", str(run), *EPISODES, "--learning", "online"]) == 0
-    assert "evaluated before" not in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "evaluated before" not in printed and "2 greedy, learning episodes" in printed
     online = json.loads((run / "evaluation-online" / "evaluation.json").read_text())
     assert online["learning"] == "online" and online["policy"] == "fql-greedy-online"
     assert (run / "evaluation" / "evaluation.json").read_text() == frozen  # kept

@@ -335,10 +335,13 @@ def pool_evaluations(documents: Sequence[dict[str, Any]]) -> PooledEvaluations:
 
 def evaluation_line(document: dict[str, Any], *, kind: str = "greedy",
                     scenario: str | None = None) -> str:
-    """One line of what an ``evaluation.json`` found: ``kind`` episodes (a baseline's name)
-    on ``scenario`` (default: the document's)."""
+    """One line of what an ``evaluation.json`` found: ``kind`` episodes (a baseline's name;
+    "greedy, learning" for a table that learned within each episode) on ``scenario``
+    (default: the document's)."""
     time = ("no success" if document["median_time_to_target_s"] is None
             else f"median time to target {document['median_time_to_target_s']:.1f} s")
+    if document.get("learning", "frozen") == "online":
+        kind += ", learning"
     return (f"{document['num_episodes']} {kind} episodes on "
             f"{scenario or document['scenario']} (starts within {document['jitter_xy_m']:g} m, "
             f"±{document['jitter_yaw_deg']:g}°): success {document['success_rate']:.0%}, "
