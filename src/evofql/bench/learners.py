@@ -1,7 +1,9 @@
 """``evofql bench learners``: milliseconds per training step of each learner, on the real loop.
 
 Each learner drives the same scenario through :func:`evofql.rollout.rollout` while it
-learns, exactly as ``evofql train`` runs it: the paper's FQL agent (``tuned`` preset), and
+learns, exactly as ``evofql train`` runs it, all in one preset's environment (``--preset``,
+default ``evofql``: the environment of the learners' comparison, ``results/learners``): the
+paper's FQL agent with that preset's settings, and
 Stable-Baselines3 PPO on the flow features (MLP) and on the 64² gray image (CNN), with
 PPO's update every ``n_steps`` (512) steps inside the timed steps. The learners take turns
 (rounds of 512 steps each), so that the machine's load falls on all alike. Per learner: the
@@ -37,6 +39,9 @@ def register(subparsers) -> None:
                         help="learning steps per learner and round (>= 512: each round "
                              "holds one PPO update)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--preset", choices=("paper", "tuned", "evofql"), default="evofql",
+                        help="the environment (reward, perception, camera) and FQL's "
+                             "settings (default: evofql)")
     parser.set_defaults(run=run)
 
 
@@ -81,7 +86,8 @@ def _agent(learner: str, config, env):
 
         agent = FQLAgent(perception=config.perception, fql=config.fql,
                          rng=np.random.default_rng(config.seed), drive=config.drive,
-                         camera_fov_deg=config.camera_fov_deg)
+                         camera_fov_deg=config.camera_fov_deg,
+                         safety_distance_m=config.safety_distance_m)
     else:
         from evofql.agents.ppo import PPOAgent
         from evofql.learners.ppo_config import PPOConfig
@@ -92,8 +98,8 @@ def _agent(learner: str, config, env):
     return agent
 
 
-def measure(scenario: str, num_rounds: int, steps_per_round: int, seed: int
-            ) -> dict[str, dict[str, np.ndarray]]:
+def measure(scenario: str, num_rounds: int, steps_per_round: int, seed: int, *,
+            preset: str = "evofql") -> dict[str, dict[str, np.ndarray]]:
     """Seconds of each learner's learning steps and of their env steps.
 
     The learners take turns, ``steps_per_round`` steps each per round, so that a change in
@@ -104,7 +110,7 @@ def measure(scenario: str, num_rounds: int, steps_per_round: int, seed: int
     from evofql.training.config import preset_config
     from evofql.training.run import make_env
 
-    config = preset_config("tuned", scenario=scenario, seed=seed)
+    config = preset_config(preset, scenario=scenario, seed=seed)
     envs = {learner: _TimedEnv(make_env(config)) for learner in LEARNERS}
     agents = {learner: _agent(learner, config, envs[learner]) for learner in LEARNERS}
     seconds: dict[str, dict[str, list[float]]] = {
@@ -134,10 +140,10 @@ def run(args) -> int:
     if args.steps < 512 or args.rounds < 1:
         raise ValueError(f"--steps must be at least 512 (one PPO update) and --rounds at "
                          f"least 1, got {args.steps} and {args.rounds}")
-    seconds = measure(args.scenario, args.rounds, args.steps, args.seed)
+    seconds = measure(args.scenario, args.rounds, args.steps, args.seed, preset=args.preset)
     fql = seconds["fql"]
-    table = Table(title=f"learning step (evofql.rollout), {args.scenario}, {args.rounds} "
-                        f"rounds of {args.steps} steps per learner")
+    table = Table(title=f"learning step (evofql.rollout), {args.scenario}, preset "
+                        f"{args.preset}, {args.rounds} rounds of {args.steps} steps per learner")
     for column in ("learner", "median ms", "p90 ms", "mean ms", "env step median ms",
                    "mean − env ms", "mean / FQL's", "(mean − env) / FQL's"):
         table.add_column(column, justify="left" if column == "learner" else "right")
