@@ -166,6 +166,8 @@ def _ablation_flags(settings) -> str:
     return " ".join(flags)
 
 
+ONLINE_SUFFIX = "/online"
+"""Marks the evaluations with ``--learning online`` among a preset's rows."""
 NOTES_FILE = "README.md"
 """An experiment directory's notes, written by hand, quoted at the head of its section."""
 
@@ -270,6 +272,11 @@ def _evaluation_cell(finished: int, documents: list[dict], settings: str | None)
     return cell if settings is None else f"{cell} ({settings})"
 
 
+def _settings(document: dict) -> str:
+    """An evaluation's settings in words, less its learning (the rows name it)."""
+    return settings_text({**document, "learning": "frozen"})
+
+
 def _evaluation_section(experiment: Experiment, finished) -> list[str]:
     """"Greedy evaluation after training": per directory of runs (a preset, or the shared
     R0 runs) a table of its models evaluated (rows) by scenario (columns), from the
@@ -284,18 +291,23 @@ def _evaluation_section(experiment: Experiment, finished) -> list[str]:
     runs: dict[str, dict[tuple[str, str], list]] = {}
     for job in finished:
         _, owner, group, variant, _ = job.key.split("/")
-        document = read_summary(RunDir(job.run_dir).file(RunDir.EVALUATION))
-        runs.setdefault(owner, {}).setdefault((group, variant), []).append(document)
+        for folder, suffix in ((RunDir.EVALUATION, ""),
+                               (RunDir.EVALUATION_ONLINE, ONLINE_SUFFIX)):
+            document = read_summary(RunDir(job.run_dir).file(folder))
+            runs.setdefault(owner, {}).setdefault((group, variant + suffix), []).append(
+                document)
     documents = [d for cells in runs.values() for docs in cells.values() for d in docs if d]
     if not documents:
         return []
-    settings = sorted({settings_text(d) for d in documents})
+    settings = sorted({_settings(d) for d in documents})
     uniform = len(settings) == 1
     parts = ["### Greedy evaluation after training", "",
              "The final Q-table of each finished run that was evaluated (`evofql evaluate "
              "RUN_DIR`, e.g. `evofql evaluate DIR/runs/*/*/r1-evo/seed-* --episodes 20 "
              "--workers 2`, before `evofql export`), frozen (ε = 0, no learning) and driven "
-             "from jittered starts in the scenario it was trained on. "
+             "from jittered starts in the scenario it was trained on; the rows 'learning "
+             "within each episode' drive it with ε = 0 and the updates of training on, from "
+             "the trained table at every start (`--learning online`). "
              + EVALUATION_LEGEND.format(criterion=SUCCESS_CRITERION), "",
              f"Every evaluation: {settings[0]}." if uniform else
              "The evaluations were not all made with the same settings: each cell names "
@@ -319,8 +331,11 @@ def _evaluation_section(experiment: Experiment, finished) -> list[str]:
                 docs = cells.get((group, variant), [])
                 found = [d for d in docs if d]
                 row.append(_evaluation_cell(len(docs), found, None if uniform else "; ".join(
-                    sorted({settings_text(d) for d in found}))))
-            parts.append(f"| {_variant_label(variant)} | " + " | ".join(row) + " |")
+                    sorted({_settings(d) for d in found}))))
+            label = (_variant_label(variant.removesuffix(ONLINE_SUFFIX))
+                     + (", learning within each episode" if variant.endswith(ONLINE_SUFFIX)
+                        else ""))
+            parts.append(f"| {label} | " + " | ".join(row) + " |")
         parts.append("")
     return parts
 
