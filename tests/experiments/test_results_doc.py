@@ -161,18 +161,18 @@ def test_an_exported_reproduction_with_fidelity_rows_shows_them_apart(tmp_path):
     assert "classic" not in document.split("### The paper's claims")[1]
 
 
-def _evaluate(results, key, rates, *, episodes=20):
+def _evaluate(results, key, rates, *, episodes=20, folder="evaluation"):
     """Fabricated evaluations of the exported runs ``key`` % seed, one success rate each."""
     from evofql.evaluation import write_summary
 
     for seed, rate in enumerate(rates):
         run = results / "tables" / (key % seed)
-        write_summary(run / "evaluation", {
+        write_summary(run / folder, {
             "num_episodes": episodes, "success_rate": rate, "collision_rate": 1 - rate,
             "timeout_rate": 0.0, "spl": rate / 2, "median_time_to_target_s": None,
             "mean_time_to_target_s": None, "seed": 0, "jitter_xy_m": 0.1,
             "jitter_yaw_deg": 10.0, "policy": "fql-greedy", "run_dir": key % seed,
-            "scenario": "curve"})
+            "scenario": "curve", "learning": "online" if "online" in folder else "frozen"})
 
 
 def test_the_greedy_evaluations_get_a_table_per_preset(results, tmp_path):
@@ -192,6 +192,13 @@ def test_the_greedy_evaluations_get_a_table_per_preset(results, tmp_path):
     assert "| R1 non evo | 0/6 | 0/6 | 1/6: 100% [100%–100%], SPL 0.50, 1/1 ≥ 80% |" in (
         section)
     assert "| R0 " not in section  # a model with no evaluation has no row
+    assert "learning within each episode |" not in section  # no online evaluation: no row
+    _evaluate(evaluated, "runs/tuned/curve/r1-evo/seed-%02d", [1.0, 1.0],
+              folder="evaluation-online")
+    online = results_markdown(evaluated).split("### Greedy evaluation after training")[1]
+    assert ("| R1 evo, learning within each episode | 2/6: 100% [100%–100%], SPL 0.50, "
+            "2/2 ≥ 80% | 0/6 | 0/6 |") in online
+    assert "Every evaluation: 20 episodes, seed 0" in online  # the rows name the learning
     assert _variant_label("r1-evo-classic-flow") == ("R1 evo, classic HS flow (the paper's "
                                                      "perception)")
     # Evaluations made otherwise: each cell says how.
@@ -211,3 +218,28 @@ def test_an_experiments_notes_head_its_section(results, tmp_path):
     assert section.index("### Why\nThe runs of seed 1 were redone.") < section.index(
         "Runs finished")
     assert "Other committed data" not in document  # notes do not make it other data
+
+
+def test_learner_runs_get_their_table_with_the_reproductions_fql_runs_beside(results,
+                                                                              tmp_path):
+    copied = tmp_path / "results"
+    shutil.copytree(results, copied)
+    learners = copied / "learners"
+    learners.mkdir()
+    (learners / "README.md").write_text("# Learner runs\n")
+    reproduction = RunDir(copied / "tables" / "runs/tuned/curve/r1-evo/seed-00")
+    rows = reproduction.read_attempts()
+    more = [{**rows[0], "attempt": attempt, "outcome": "collision"} for attempt in range(11, 51)]
+    longer = RunDir(learners / "attempts-50/fql-tuned/curve/seed-00")  # its first 10 the same
+    longer.write_attempts(rows + more)
+    longer.finish({"num_attempts": 50})
+    ppo = RunDir(learners / "attempts-50/ppo-features/curve/seed-00")
+    ppo.write_attempts([{**row, "outcome": "collision"} for row in rows] + more)
+    ppo.finish({"num_attempts": 50})
+    section = results_markdown(copied).split("## Learners within 50 and 500 attempts")[1]
+    assert "Bit for bit: 1 of 1 shorter runs" in section
+    assert "| `ppo-features` | `curve` | > 50 [> 50, > 50] 0/1 |" in section
+    assert "| `fql-tuned` | `curve` | 1 [1, 1] 1/1 |" in section  # seed 0 succeeds at once
+    table = [line for line in section.splitlines() if line.startswith("| `")]
+    assert [line.split(" | ")[:2] for line in table] == [
+        ["| `ppo-features`", "`curve`"], ["| `fql-tuned`", "`curve`"]]  # s-curve: no learner

@@ -30,7 +30,7 @@ from evofql.experiments.statistics import AttemptsCell, CellStats, first_success
 BUDGET_PREFIX = "attempts-"
 HORIZONS = (50, 500)
 """The issue's horizons: successes within 50 and within 500 attempts."""
-LEARNER_ORDER = ("ppo-features", "ppo-image", "fql-paper", "fql-evofql")
+LEARNER_ORDER = ("ppo-features", "ppo-image", "fql-paper", "fql-tuned", "fql-evofql")
 """Rows in this order first; any other learner after them, by name."""
 
 
@@ -64,6 +64,25 @@ def learner_runs(root: Path) -> list[LearnerRun]:
             raise ValueError(f"{path}: not attempts-<B>/<learner>/<scenario>/seed-<NN>")
         found.append(LearnerRun(int(budget), path.parts[-3], path.parts[-2],
                                 int(path.name.removeprefix("seed-")), path))
+    return found
+
+
+def reproduction_runs(root: Path) -> list[LearnerRun]:
+    """The finished runs of R1 with evolution from scratch (the paper's proposed model) of an
+    exported reproduction in ``root``, as the learner ``fql-<preset>``: the FQL method's
+    runs of the reproduction's budget, beside the learner runs (the same seeds and settings
+    as ``evofql train --preset <preset>``)."""
+    from evofql.experiments.export import is_exported_finished, open_experiment
+
+    experiment = open_experiment(root)
+    found = []
+    for job in experiment.jobs:
+        if not job.is_main_model or not is_exported_finished(job, experiment.root):
+            continue
+        _, owner, group, _, _ = job.key.split("/")
+        if owner != "r0" and not group.startswith("transfer-"):
+            found.append(LearnerRun(job.num_attempts, f"fql-{owner}", group, job.seed,
+                                    Path(job.run_dir)))
     return found
 
 
@@ -114,13 +133,19 @@ def _learners(runs: Sequence[LearnerRun]) -> list[str]:
     return [n for n in LEARNER_ORDER if n in names] + sorted(names - set(LEARNER_ORDER))
 
 
-def learners_markdown(root: Path) -> list[str]:
-    """The section's lines for the runs under ``root``; none without finished runs."""
+def learners_markdown(root: Path, reproductions: Sequence[Path] = ()) -> list[str]:
+    """The section's lines for the runs under ``root``, with the FQL runs of the exported
+    ``reproductions`` (:func:`reproduction_runs`) on the scenarios the learner runs cover;
+    none without finished learner runs."""
     from evofql.experiments.jobs import SCENARIOS
 
     runs = learner_runs(root)
     if not runs:
         return []
+    covered = {run.scenario for run in runs}
+    borrowed = [run for path in reproductions for run in reproduction_runs(path)
+                if run.scenario in covered]
+    runs += borrowed
     scenarios = [s for s in SCENARIOS if any(r.scenario == s for r in runs)]
     scenarios += sorted({r.scenario for r in runs} - set(scenarios))
     budgets = sorted({r.budget for r in runs})
@@ -131,7 +156,10 @@ def learners_markdown(root: Path) -> list[str]:
              "that succeeded / seeds. Successes: per run within the horizon, median "
              "[bootstrap 95 % interval]. Each cell from the longest runs that cover its "
              "horizon (`evofql.experiments.learners_table`); budgets present: "
-             + ", ".join(map(str, budgets)) + ".", ""]
+             + ", ".join(map(str, budgets)) + "."
+             + (" The `fql-<preset>` runs of 50 attempts are the reproduction's R1 evo from "
+                "scratch (" + ", ".join(f"`results/{Path(p).name}`" for p in reproductions)
+                + ")." if borrowed else ""), ""]
     matching, compared = prefix_matches(runs)
     if compared:
         parts += [f"Bit for bit: {matching} of {compared} shorter runs have the same "

@@ -380,6 +380,6 @@ def results_markdown(results: Path) -> str:
     parts += comparison_section(collect(reproductions, others))
     for path in others:
         if has_learner_runs(path):
-            parts += learners_markdown(path)
+            parts += learners_markdown(path, reproductions)
     parts += _other_data_section(Path(results))
     return "\n".join(parts).rstrip("\n") + "\n"
