@@ -23,8 +23,8 @@ proposed model) on the same seeds, 50 attempts a run:
 Each target gets **met**, **missed** or **not measured** (its runs or evaluations are
 missing), with the figures and the test behind it; target 1 may also be **met by the
 medians, not significant**. Targets 1 and 3 give the log-rank test (two-sided, unadjusted,
-:data:`SIGNIFICANCE`). Item 4 of the issue (PPO) is measured elsewhere
-(``docs/ppo.md``); only the reproduction's data is judged here.
+:data:`SIGNIFICANCE`). Item 4 of the issue (PPO) has its own table
+(:mod:`~evofql.experiments.learners_table`); only the reproduction's data is judged here.
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+from evofql.evaluation_runs import SUCCESS_CRITERION
 from evofql.experiments.jobs import Job
 from evofql.experiments.statistics import (
     AttemptsCell,
@@ -51,7 +52,7 @@ FEWER_SCENARIOS = ("s-curve", "maze")
 NO_WORSE_SCENARIO = "curve"
 DISC_SCENARIO = "maze"
 DISC_SHARE = 0.5
-GREEDY_SHARE = 0.8
+GREEDY_SHARE = SUCCESS_CRITERION
 SIGNIFICANCE = 0.05
 FROZEN, DISC = RunDir.EVALUATION, RunDir.EVALUATION_DISC
 ONLINE, ONLINE_DISC = RunDir.EVALUATION_ONLINE, RunDir.EVALUATION_ONLINE_DISC
