@@ -14,7 +14,7 @@ from evofql.training.run_dir import RunDir
 
 SRC = Path(__file__).resolve().parents[2] / "src"
 REPRODUCE = ["reproduce", "--table", "3", "--presets", "tuned", "--scenarios", "curve",
-             "s-curve", "--seeds", "1", "--budget", "3", "--time-limit", "2", "--workers", "2",
+             "s-curve", "--seeds", "1", "--budget", "6", "--time-limit", "2", "--workers", "2",
              "--quiet"]
 
 
@@ -32,6 +32,12 @@ def checkpointed_runs(out: Path) -> dict[Path, int]:
         except RunFileError:
             continue
     return found
+
+
+def unfinished_runs(out: Path) -> dict[Path, int]:
+    """:func:`checkpointed_runs` that have not finished."""
+    return {run: rows for run, rows in checkpointed_runs(out).items()
+            if not RunDir(run).is_finished()}
 
 
 def process_group_is_gone(group: int, timeout_s: float) -> bool:
@@ -52,7 +58,9 @@ def test_ctrl_c_stops_the_workers_says_how_to_resume_and_resumes(tmp_path):
     process = subprocess.Popen(command, env=environment, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 300
-    while not checkpointed_runs(out) and time.monotonic() < deadline:
+    # A run under way: checkpointed, not finished (a finished run keeps its checkpoint, and a
+    # test process starved by a busy machine could see one only after the command ended).
+    while not unfinished_runs(out) and time.monotonic() < deadline:
         assert process.poll() is None, process.communicate()
         time.sleep(0.05)
     os.killpg(process.pid, signal.SIGINT)
@@ -61,8 +69,7 @@ def test_ctrl_c_stops_the_workers_says_how_to_resume_and_resumes(tmp_path):
     assert "resume with the same command" in err
     assert "Traceback" not in err
     assert process_group_is_gone(process.pid, 30), "a worker outlived Ctrl-C"
-    unfinished = {run: rows for run, rows in checkpointed_runs(out).items()
-                  if not RunDir(run).is_finished()}
+    unfinished = unfinished_runs(out)
     assert unfinished, "Ctrl-C came after every run had finished"
 
     again = subprocess.run(command, env=environment, capture_output=True, text=True,
