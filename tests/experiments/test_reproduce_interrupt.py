@@ -34,6 +34,13 @@ def checkpointed_runs(out: Path) -> dict[Path, int]:
     return found
 
 
+def _default_sigint() -> None:
+    """In the child, SIGINT's default action, as under a terminal: a process started in the
+    background of a non-interactive shell inherits SIGINT ignored, and Ctrl-C would do
+    nothing."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def unfinished_runs(out: Path) -> dict[Path, int]:
     """:func:`checkpointed_runs` that have not finished."""
     return {run: rows for run, rows in checkpointed_runs(out).items()
@@ -56,7 +63,8 @@ def test_ctrl_c_stops_the_workers_says_how_to_resume_and_resumes(tmp_path):
     command = [sys.executable, "-m", "evofql.cli", *REPRODUCE, "--out", str(out)]
     environment = {**os.environ, "PYTHONPATH": str(SRC), "MUJOCO_GL": "egl"}
     process = subprocess.Popen(command, env=environment, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+                               stderr=subprocess.PIPE, text=True, start_new_session=True,
+                               preexec_fn=_default_sigint)
     deadline = time.monotonic() + 300
     # A run under way: checkpointed, not finished (a finished run keeps its checkpoint, and a
     # test process starved by a busy machine could see one only after the command ended).
