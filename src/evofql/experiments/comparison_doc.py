@@ -103,8 +103,9 @@ def comparison_section(collected: list[Evaluated]) -> list[str]:
     rows = list(dict.fromkeys(e.row for e in evaluated))
     settings = sorted({settings_text(e.document) for e in evaluated})
     parts = ["## Baselines and learners, evaluated greedily", "",
-             "Every policy frozen (no learning, ε = 0) and driven from jittered starts "
-             "(`evofql evaluate`): the baselines that need no learning "
+             "Every policy driven greedily (ε = 0) from jittered starts (`evofql evaluate`), "
+             "frozen (no learning) unless its row says 'learning within each episode' "
+             "(`--learning online`): the baselines that need no learning "
              "([baselines.md](baselines.md)) beside the learners' final policies. Each "
              "cell: the success rate (mean over the runs evaluated, with their min–max "
              "where there are several), the collision rate and SPL (means).", "",
