@@ -144,6 +144,17 @@ def write_summary(out_dir: Path, document: dict[str, Any]) -> None:
     files.write_atomic(Path(out_dir) / SUMMARY_FILE, json.dumps(document, indent=1) + "\n")
 
 
+ONLINE_TEXT = ", learning within each episode"
+"""What names an evaluation whose table learned within each episode (``evofql evaluate
+--learning online``) beside its other settings or its row."""
+
+
+def learning_text(document: dict[str, Any]) -> str:
+    """:data:`ONLINE_TEXT` for an evaluation whose table learned within each episode, else
+    nothing."""
+    return ONLINE_TEXT if document.get("learning", "frozen") == "online" else ""
+
+
 def settings_text(document: dict[str, Any]) -> str:
     """How an ``evaluation.json`` was made, in words: its episodes, seed, jitter and, when
     they were not the defaults, its success rule and its learning."""
@@ -151,9 +162,7 @@ def settings_text(document: dict[str, Any]) -> str:
             f"{document['jitter_xy_m']:g} m and ±{document['jitter_yaw_deg']:g}°")
     if document.get("success", "scenario") == "disc":
         text += ", success only inside the target disc"
-    if document.get("learning", "frozen") == "online":
-        text += ", learning within each episode"
-    return text
+    return text + learning_text(document)
 
 
 def read_summary(out_dir: Path) -> dict[str, Any] | None:

@@ -10,8 +10,9 @@ that only succeeds while it learns is told apart from one that succeeds frozen.
 :func:`plan_evaluations` says what each run needs:
 
 - a run without ``finished.json`` (still training, or stopped) is skipped, ``not finished``;
-- a run whose ``evaluation.json`` was made with the same episodes, seed and jitter is
-  skipped, ``evaluated before`` (unless forced), so that a stopped command resumes;
+- a run whose ``evaluation.json`` was made with the same settings (episodes, seed, jitter,
+  success rule, learning) is skipped, ``evaluated before`` (unless forced), so that a
+  stopped command resumes;
 - the others are evaluated by :func:`evaluate_runs`: one after another in this process, or
   with ``workers`` > 1 that many at a time, each in a fresh process of its own
   (:func:`~evofql.experiments.own_process.call_in_own_process`). An evaluation depends only

@@ -134,4 +134,4 @@ class OnlineGreedyAgent(FQLAgent):
 
     def reset(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> None:
         super().reset(observation, info)
-        self.controller.set_q(self._trained.copy())
+        self.controller.set_q(self._trained)  # set_q keeps a copy

@@ -26,7 +26,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from evofql.evaluation import settings_text
+from evofql.evaluation import learning_text, settings_text
 from evofql.experiments.jobs import SCENARIOS
 
 
@@ -57,7 +57,7 @@ def collect(reproductions: Iterable[Path], others: Iterable[Path]) -> list[Evalu
             document = read_summary(path)
             if document is not None and not group.startswith("transfer-"):
                 found.append(Evaluated(f"`{preset}` R1 evo, after training ({root.name})"
-                                       + _learning(document) + _rule(document), group,
+                                       + learning_text(document) + _rule(document), group,
                                        document))
     for root in others:
         for summary in sorted(Path(root).rglob("evaluation.json")):
@@ -66,13 +66,6 @@ def collect(reproductions: Iterable[Path], others: Iterable[Path]) -> list[Evalu
                 found.append(Evaluated(f"`{document['policy']}` ({root.name})"
                                        + _rule(document), _scenario_name(document), document))
     return found
-
-
-def _learning(document: dict) -> str:
-    """What a trained run's row adds to its label for a table that learned within each
-    episode (a row of other data names it in its policy, ``fql-greedy-online``)."""
-    return (", learning within each episode" if document.get("learning", "frozen") == "online"
-            else "")
 
 
 def _rule(document: dict) -> str:

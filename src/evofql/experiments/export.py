@@ -10,7 +10,7 @@ directory, the layout of :class:`~evofql.training.run_dir.RunDir`): ``config.jso
 ``attempts.csv``, ``summary.json``, ``evolution.csv`` (where the run bred children),
 ``qtable.json`` (the final Q-table: Table V's runs start from it when the experiment is
 resumed from the export), ``finished.json`` and, where the run was evaluated (``evofql
-evaluate RUN_DIR``), its greedy evaluations (:data:`EVALUATION_DIRS`:
+evaluate RUN_DIR``), its greedy evaluations (:attr:`RunDir.EVALUATION_FOLDERS`:
 ``evaluation/evaluation.json`` and ``evaluation/episodes.csv``, both small, and the same in
 ``evaluation-disc/`` for ``--success disc``, ``evaluation-online/`` for ``--learning
 online`` and ``evaluation-online-disc/`` for both;
@@ -51,11 +51,6 @@ from evofql.training.run_dir import RunDir
 EXPORTED_FILES = (RunDir.ATTEMPTS, RunDir.SUMMARY, RunDir.EVOLUTION, RunDir.QTABLE)
 """The files of a finished run an export copies as they are, beside its ``config.json``
 (rewritten, see the module) and, last, ``finished.json``."""
-EVALUATION_DIRS = (RunDir.EVALUATION, RunDir.EVALUATION_DISC, RunDir.EVALUATION_ONLINE,
-                   RunDir.EVALUATION_ONLINE_DISC)
-"""A finished run's greedy evaluations (under the scenario's success rule, and with the
-target disc), each copied when it has one: its ``episodes.csv``, then its
-``evaluation.json`` with its ``run_dir`` made relative (:func:`portable_evaluation`)."""
 EXPORT_FILE = "export.json"
 """The provenance of the export and its counts of runs."""
 REPRODUCTION, ABLATION = "reproduction", "ablation"
@@ -151,9 +146,11 @@ def portable_evaluation(document: dict[str, Any], key: str, root: Path) -> dict[
 
 
 def _copy_evaluations(source: RunDir, target: RunDir, key: str, root: Path) -> None:
-    """Copy each of the run's evaluations (:data:`EVALUATION_DIRS`) where it has one, else
-    remove the target's; ``root`` is the source's experiment directory."""
-    for name in EVALUATION_DIRS:
+    """Copy each of the run's evaluations (:attr:`RunDir.EVALUATION_FOLDERS`) where it has
+    one, its ``episodes.csv``, then its ``evaluation.json`` with its ``run_dir`` made
+    relative (:func:`portable_evaluation`), else remove the target's; ``root`` is the
+    source's experiment directory."""
+    for name in RunDir.EVALUATION_FOLDERS:
         evaluation = read_summary(source.file(name))
         episodes, summary = (target.file(f"{name}/{file}")
                              for file in (EPISODES_FILE, SUMMARY_FILE))

@@ -25,7 +25,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from evofql.experiments.statistics import AttemptsCell, CellStats, first_success
+from evofql.experiments.statistics import (
+    AttemptsCell,
+    CellStats,
+    first_success,
+    successes_within,
+)
 
 BUDGET_PREFIX = "attempts-"
 HORIZONS = (50, 500)
@@ -77,36 +82,35 @@ def reproduction_runs(root: Path) -> list[LearnerRun]:
     experiment = open_experiment(root)
     found = []
     for job in experiment.jobs:
-        if not job.is_main_model or not is_exported_finished(job, experiment.root):
-            continue
-        _, owner, group, _, _ = job.key.split("/")
-        if owner != "r0" and not group.startswith("transfer-"):
+        if job.is_main_model and is_exported_finished(job, experiment.root):
+            _, owner, group, _, _ = job.key.split("/")
             found.append(LearnerRun(job.num_attempts, f"fql-{owner}", group, job.seed,
                                     Path(job.run_dir)))
     return found
 
 
-def _source(runs: Sequence[LearnerRun], learner: str, scenario: str, horizon: int
-            ) -> dict[int, LearnerRun]:
-    """Per seed, the run of the largest budget ≥ ``horizon``."""
-    chosen: dict[int, LearnerRun] = {}
+def _longest(runs: Sequence[LearnerRun], horizon: int = 0
+             ) -> dict[tuple[str, str, int], LearnerRun]:
+    """Per (learner, scenario, seed), the run of the largest budget, if it is ≥ ``horizon``."""
+    longest: dict[tuple[str, str, int], LearnerRun] = {}
     for run in runs:
-        if (run.learner == learner and run.scenario == scenario and run.budget >= horizon
-                and (run.seed not in chosen or run.budget > chosen[run.seed].budget)):
-            chosen[run.seed] = run
-    return chosen
+        key = (run.learner, run.scenario, run.seed)
+        if run.budget >= horizon and (key not in longest or run.budget > longest[key].budget):
+            longest[key] = run
+    return longest
 
 
 def cells(runs: Sequence[LearnerRun], learner: str, scenario: str, horizon: int
           ) -> tuple[AttemptsCell, CellStats] | None:
     """The first-success and successes cells of one learner on one scenario within
     ``horizon`` attempts; None without runs that long."""
-    chosen = _source(runs, learner, scenario, horizon)
+    chosen = sorted((seed, run) for (name, on, seed), run in _longest(runs, horizon).items()
+                    if (name, on) == (learner, scenario))
     if not chosen:
         return None
-    rows = [chosen[seed].attempts()[:horizon] for seed in sorted(chosen)]
+    rows = [run.attempts() for _, run in chosen]
     firsts = tuple(first_success(r, horizon) for r in rows)
-    counts = tuple(float(sum(row["outcome"] == "success" for row in r)) for r in rows)
+    counts = tuple(float(successes_within(r, horizon)) for r in rows)
     return (AttemptsCell(firsts, horizon),
             CellStats(counts, len(rows), sum(c > 0 for c in counts)))
 
@@ -115,11 +119,7 @@ def prefix_matches(runs: Sequence[LearnerRun]) -> tuple[int, int]:
     """(matching, compared): runs of a smaller budget whose ``attempts.csv`` equals the first
     rows of the longer run of the same learner, scenario and seed."""
     matching = compared = 0
-    longest: dict[tuple[str, str, int], LearnerRun] = {}
-    for run in runs:
-        key = (run.learner, run.scenario, run.seed)
-        if key not in longest or run.budget > longest[key].budget:
-            longest[key] = run
+    longest = _longest(runs)
     for run in runs:
         long = longest[(run.learner, run.scenario, run.seed)]
         if long.budget > run.budget:

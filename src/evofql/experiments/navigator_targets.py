@@ -40,13 +40,12 @@ from evofql.experiments.statistics import (
     first_success,
     logrank_test,
     mann_whitney_test,
+    successes_within,
 )
 from evofql.training.run_dir import RunDir
 
 NAVIGATOR, REFERENCE = "evofql", "paper"
 """The presets compared: ours against the paper's method."""
-VARIANT = "r1-evo"
-"""The runs compared: R1 with evolution from scratch (no fidelity row)."""
 FEWER_FACTOR = 2.0
 FEWER_SCENARIOS = ("s-curve", "maze")
 NO_WORSE_SCENARIO = "curve"
@@ -56,9 +55,10 @@ GREEDY_SHARE = SUCCESS_CRITERION
 SIGNIFICANCE = 0.05
 FROZEN, DISC = RunDir.EVALUATION, RunDir.EVALUATION_DISC
 ONLINE, ONLINE_DISC = RunDir.EVALUATION_ONLINE, RunDir.EVALUATION_ONLINE_DISC
-EVALUATION_FOLDERS = (FROZEN, DISC, ONLINE, ONLINE_DISC)
 """The run folders of ``evofql evaluate``: frozen or ``--learning online``, by the scenario's
 rule or ``--success disc`` (:meth:`~evofql.training.run_dir.RunDir.evaluation_folder`)."""
+BESIDE = "learning within each episode (not the target's measure): "
+"""What introduces an online evaluation's figure beside a target's."""
 MET, MISSED, NOT_MEASURED = "met", "missed", "not measured"
 MET_NOT_SIGNIFICANT = "met by the medians, not significant"
 
@@ -81,7 +81,7 @@ class PresetRuns:
     budget: int
     attempts: dict[int, list[dict[str, str]]]
     evaluations: dict[str, dict[int, dict]] = field(default_factory=dict)
-    """Per folder of :data:`EVALUATION_FOLDERS`, per seed, its ``evaluation.json``."""
+    """Per folder of :attr:`RunDir.EVALUATION_FOLDERS`, per seed, its ``evaluation.json``."""
 
     def evaluated(self, folder: str) -> dict[int, dict]:
         return self.evaluations.get(folder, {})
@@ -91,26 +91,25 @@ class PresetRuns:
                             self.budget)
 
     def successes(self, seeds: Sequence[int]) -> list[int]:
-        return [sum(row["outcome"] == "success" for row in self.attempts[s][:self.budget])
-                for s in seeds]
+        return [successes_within(self.attempts[s], self.budget) for s in seeds]
 
 
 def preset_runs(jobs: Sequence[Job], finished: Callable[[Job], bool]
                 ) -> dict[tuple[str, str], PresetRuns]:
-    """The finished R1-evo runs of :data:`NAVIGATOR` and :data:`REFERENCE`, by (preset,
-    scenario), with their evaluations where they have them."""
+    """The finished runs of R1 with evolution from scratch (:attr:`Job.is_main_model`) of
+    :data:`NAVIGATOR` and :data:`REFERENCE`, by (preset, scenario), with their evaluations
+    where they have them."""
     from evofql.evaluation import read_summary
 
     found: dict[tuple[str, str], PresetRuns] = {}
     for job in jobs:
-        _, owner, group, variant, _ = job.key.split("/")
-        if (owner not in (NAVIGATOR, REFERENCE) or variant != VARIANT or job.fidelity
-                or not job.is_main_model or not finished(job)):
+        _, owner, group, _, _ = job.key.split("/")
+        if owner not in (NAVIGATOR, REFERENCE) or not job.is_main_model or not finished(job):
             continue
         runs = found.setdefault((owner, group), PresetRuns(job.num_attempts, {}))
         run = RunDir(job.run_dir)
         runs.attempts[job.seed] = run.read_attempts()
-        for folder in EVALUATION_FOLDERS:
+        for folder in RunDir.EVALUATION_FOLDERS:
             document = read_summary(run.file(folder))
             if document is not None:
                 runs.evaluations.setdefault(folder, {})[job.seed] = document
@@ -211,8 +210,7 @@ def disc_reached(runs: dict[tuple[str, str], PresetRuns], scenario: str = DISC_S
     if reference is not None and reference.evaluated(DISC):
         detail.append(_disc_text(reference.evaluated(DISC), REFERENCE))
     if navigator.evaluated(ONLINE_DISC):
-        detail.append("learning within each episode (not the target's measure): "
-                      + _disc_text(navigator.evaluated(ONLINE_DISC), NAVIGATOR))
+        detail.append(BESIDE + _disc_text(navigator.evaluated(ONLINE_DISC), NAVIGATOR))
     documents, seeds = navigator.evaluated(DISC), len(navigator.attempts)
     if len(documents) < seeds:
         return Target(name, NOT_MEASURED, f"{len(documents)} of {seeds} runs evaluated so "
@@ -222,12 +220,10 @@ def disc_reached(runs: dict[tuple[str, str], PresetRuns], scenario: str = DISC_S
 
 
 def _disc_text(evaluations: dict[int, dict], preset: str) -> str:
-    documents = list(evaluations.values())
-    reached = sum(d["success_rate"] > 0 for d in documents)
-    episodes = sum(d["success_rate"] * d["num_episodes"] for d in documents)
-    total = sum(d["num_episodes"] for d in documents)
-    return (f"`{preset}`: {reached}/{len(documents)} seeds reach the disc in a greedy episode "
-            f"({episodes:.0f} of {total} episodes)")
+    reached = sum(d["success_rate"] > 0 for d in evaluations.values())
+    successes, total = _episodes(evaluations)
+    return (f"`{preset}`: {reached}/{len(evaluations)} seeds reach the disc in a greedy "
+            f"episode ({successes:.0f} of {total} episodes)")
 
 
 def greedy_success(runs: dict[tuple[str, str], PresetRuns], scenarios: Sequence[str]
@@ -249,8 +245,7 @@ def greedy_success(runs: dict[tuple[str, str], PresetRuns], scenarios: Sequence[
         if reference is not None and reference.evaluated(FROZEN):
             text += f" (`{REFERENCE}`: {_pooled_share(reference.evaluated(FROZEN)):.0%})"
         if navigator.evaluated(ONLINE):
-            text += (f"; learning within each episode (not the target's measure): "
-                     f"{_pooled_share(navigator.evaluated(ONLINE)):.0%} of "
+            text += (f"; {BESIDE}{_pooled_share(navigator.evaluated(ONLINE)):.0%} of "
                      f"{len(navigator.evaluated(ONLINE))} runs")
         parts.append(text)
         verdicts.append(MET if share >= GREEDY_SHARE else MISSED)
@@ -259,9 +254,15 @@ def greedy_success(runs: dict[tuple[str, str], PresetRuns], scenarios: Sequence[
     return Target(name, verdict, "; ".join(parts) + " (episodes of every seed pooled)")
 
 
+def _episodes(documents: dict[int, dict]) -> tuple[float, int]:
+    """(successful episodes, episodes) of the evaluations, every seed's pooled."""
+    return (sum(d["success_rate"] * d["num_episodes"] for d in documents.values()),
+            sum(d["num_episodes"] for d in documents.values()))
+
+
 def _pooled_share(documents: dict[int, dict]) -> float:
-    successes = sum(d["success_rate"] * d["num_episodes"] for d in documents.values())
-    return successes / sum(d["num_episodes"] for d in documents.values())
+    successes, total = _episodes(documents)
+    return successes / total
 
 
 def judge_targets(jobs: Sequence[Job], finished: Callable[[Job], bool],

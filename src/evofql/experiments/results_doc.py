@@ -26,7 +26,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from evofql.evaluation import settings_text
+from evofql.evaluation import ONLINE_TEXT, settings_text
 from evofql.experiments.comparison_doc import collect, comparison_section
 from evofql.experiments.export import (
     ABLATION,
@@ -166,8 +166,6 @@ def _ablation_flags(settings) -> str:
     return " ".join(flags)
 
 
-ONLINE_SUFFIX = "/online"
-"""Marks the evaluations with ``--learning online`` among a preset's rows."""
 NOTES_FILE = "README.md"
 """An experiment directory's notes, written by hand, quoted at the head of its section."""
 
@@ -288,13 +286,12 @@ def _evaluation_section(experiment: Experiment, finished) -> list[str]:
     from evofql.experiments.jobs import R0_SHARED_PRESETS
     from evofql.training.run_dir import RunDir
 
-    runs: dict[str, dict[tuple[str, str], list]] = {}
+    runs: dict[str, dict[tuple[str, tuple[str, bool]], list]] = {}
     for job in finished:
         _, owner, group, variant, _ = job.key.split("/")
-        for folder, suffix in ((RunDir.EVALUATION, ""),
-                               (RunDir.EVALUATION_ONLINE, ONLINE_SUFFIX)):
+        for folder, online in ((RunDir.EVALUATION, False), (RunDir.EVALUATION_ONLINE, True)):
             document = read_summary(RunDir(job.run_dir).file(folder))
-            runs.setdefault(owner, {}).setdefault((group, variant + suffix), []).append(
+            runs.setdefault(owner, {}).setdefault((group, (variant, online)), []).append(
                 document)
     documents = [d for cells in runs.values() for docs in cells.values() for d in docs if d]
     if not documents:
@@ -325,16 +322,14 @@ def _evaluation_section(experiment: Experiment, finished) -> list[str]:
         parts += [f"#### {title}", "",
                   "| Model | " + " | ".join(_group_label(g) for g in groups) + " |",
                   "|---" * (len(groups) + 1) + "|"]
-        for variant in variants:
+        for variant, online in variants:
             row = []
             for group in groups:
-                docs = cells.get((group, variant), [])
+                docs = cells.get((group, (variant, online)), [])
                 found = [d for d in docs if d]
                 row.append(_evaluation_cell(len(docs), found, None if uniform else "; ".join(
                     sorted({_settings(d) for d in found}))))
-            label = (_variant_label(variant.removesuffix(ONLINE_SUFFIX))
-                     + (", learning within each episode" if variant.endswith(ONLINE_SUFFIX)
-                        else ""))
+            label = _variant_label(variant) + (ONLINE_TEXT if online else "")
             parts.append(f"| {label} | " + " | ".join(row) + " |")
         parts.append("")
     return parts

@@ -75,6 +75,11 @@ def first_success(rows: Sequence[dict[str, str]], budget: int) -> int | None:
     return None
 
 
+def successes_within(rows: Sequence[dict[str, str]], budget: int) -> int:
+    """Successful attempts among the first ``budget`` rows of a run's ``attempts.csv``."""
+    return sum(row["outcome"] == "success" for row in rows[:budget])
+
+
 @dataclass(frozen=True)
 class CellStats:
     """One count per finished seed of one cell (Table IV: solutions per run)."""

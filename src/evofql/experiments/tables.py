@@ -52,7 +52,12 @@ from evofql.experiments.jobs import (
     transfer_group,
 )
 from evofql.experiments.paper_values import NOT_GIVEN, NOT_IN_PAPER, paper_value
-from evofql.experiments.statistics import AttemptsCell, CellStats, first_success
+from evofql.experiments.statistics import (
+    AttemptsCell,
+    CellStats,
+    first_success,
+    successes_within,
+)
 from evofql.training.run_dir import RunDir
 
 TITLES = {3: "Table III: attempts to reach a solution",
@@ -98,7 +103,7 @@ def solutions_cells(runs: Sequence[tuple[Job, list[dict[str, str]]]], *, distinc
     solutions, different = [], []
     for job, rows in runs:
         within = rows[:job.num_attempts]
-        solutions.append(float(sum(r["outcome"] == "success" for r in within)))
+        solutions.append(float(successes_within(within, job.num_attempts)))
         if distinct:
             different.append(float(count_distinct(success_trajectories(Path(job.run_dir),
                                                                        within))))

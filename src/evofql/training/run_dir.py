@@ -16,6 +16,8 @@ Layout (every file written atomically, :func:`evofql.training.files.write_atomic
     finished.json        written last, atomically: the run is finished
     evaluation/          what ``evofql evaluate`` found (episodes.csv, evaluation.json)
     evaluation-disc/     the same with success only inside the target disc (--success disc)
+    evaluation-online/   the same with the table learning within each episode (--learning
+                         online); evaluation-online-disc/ with both
 
 A run counts as finished only when ``finished.json`` exists (and, for a planned job, its
 ``config.json`` holds the job's settings): a run killed while writing its last attempt has
@@ -107,6 +109,9 @@ class RunDir:
     """``evofql evaluate --learning online``'s (under the scenario's rule)."""
     EVALUATION_ONLINE_DISC = "evaluation-online-disc"
     """``--learning online --success disc``'s."""
+    EVALUATION_FOLDERS = (EVALUATION, EVALUATION_DISC, EVALUATION_ONLINE,
+                          EVALUATION_ONLINE_DISC)
+    """Every folder ``evofql evaluate`` writes into."""
 
     @classmethod
     def evaluation_folder(cls, *, disc: bool, online: bool) -> str:
