@@ -171,6 +171,8 @@ def test_mutated_json_files_give_a_result_or_the_loaders_error(real_run, tmp_pat
             TrainingRun(TrainConfig.from_dict(loaded["config"]), tmp_path, resume=True)
         except CheckpointError as error:
             assert "other settings" in str(error)
+        except RunFileError as error:  # settings naming an initial Q-table that is not there
+            assert str(error).startswith(f"{loaded['config']['init_qtable']}: ")
 
 
 @FUZZ
