@@ -112,3 +112,15 @@ def test_the_online_evaluation_is_shown_beside_the_frozen_one_and_not_judged():
     assert target.verdict == nt.MISSED
     assert "`s-curve`: 50%; learning within each episode" in target.detail
     assert "100% of 2 runs" in target.detail
+
+
+def test_a_held_out_file_is_judged_by_the_factor_no_worse_and_the_greedy_share():
+    ours = runs([2] * 10, evaluation=[evaluation(0.9)] * 10)
+    theirs = runs([3] * 10, evaluation=[evaluation(0.5)] * 10)
+    targets = nt.targets_of({("evofql", "zigzag"): ours, ("paper", "zigzag"): theirs},
+                            [], ["zigzag"])
+    assert [t.name for t in targets] == [
+        "first success ≥ 2× fewer attempts on `zigzag`", "no worse on `zigzag`",
+        "greedy evaluation reaches the target in ≥ 80% of the episodes"]
+    assert [t.verdict for t in targets] == [nt.MISSED, nt.MET, nt.MET]
+    assert "`zigzag`: 90% (`paper`: 50%)" in targets[2].detail

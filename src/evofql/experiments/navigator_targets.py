@@ -20,6 +20,9 @@ proposed model) on the same seeds, 50 attempts a run:
    online`` (ε = 0, the table learning within each episode as in training), its share is
    shown beside, not judged.
 
+A reproduction of scenario files (``reproduce --scenarios heldout/*.yaml``, layouts nothing
+was chosen on) is judged on each file by targets 1 and 3, and each file joins target 4.
+
 Each target gets **met**, **missed** or **not measured** (its runs or evaluations are
 missing), with the figures and the test behind it; target 1 may also be **met by the
 medians, not significant**. Targets 1 and 3 give the log-rank test (two-sided, unadjusted,
@@ -266,15 +269,27 @@ def _pooled_share(documents: dict[int, dict]) -> float:
 
 
 def judge_targets(jobs: Sequence[Job], finished: Callable[[Job], bool],
-                  scenarios: Sequence[str]) -> list[Target]:
-    """Every target, in the issue's order, from the finished jobs of a reproduction."""
-    runs = preset_runs(jobs, finished)
+                  scenarios: Sequence[str], heldout: Sequence[str] = ()) -> list[Target]:
+    """Every target, in the issue's order, from the finished jobs of a reproduction.
+
+    ``scenarios`` are the shipped ones the plan holds; ``heldout`` the directories (stems) of
+    its scenario files, layouts nothing was chosen on (:func:`targets_of`)."""
+    return targets_of(preset_runs(jobs, finished), scenarios, heldout)
+
+
+def targets_of(runs: dict[tuple[str, str], PresetRuns], scenarios: Sequence[str],
+               heldout: Sequence[str] = ()) -> list[Target]:
+    """The targets of :func:`judge_targets` from :func:`preset_runs`' runs: on each held-out
+    scenario targets 1 and 3 (half the paper's attempts, and no worse), and each joins
+    target 4's scenarios."""
     targets = [fewer_attempts(runs, s) for s in FEWER_SCENARIOS if s in scenarios]
     if DISC_SCENARIO in scenarios:
         targets.append(disc_reached(runs))
     if NO_WORSE_SCENARIO in scenarios:
         targets.append(no_worse(runs))
-    targets.append(greedy_success(runs, scenarios))
+    for scenario in heldout:
+        targets += [fewer_attempts(runs, scenario), no_worse(runs, scenario)]
+    targets.append(greedy_success(runs, [*scenarios, *heldout]))
     return targets
 
 

@@ -217,14 +217,16 @@ def _targets_section(experiment: Experiment) -> list[str]:
     holds both presets compared."""
     from evofql.experiments import navigator_targets as targets
     from evofql.experiments.jobs import SCENARIOS
+    from evofql.experiments.scenario_files import is_scenario_file, scenario_group
 
     settings = experiment.settings
     if not {targets.NAVIGATOR, targets.REFERENCE} <= set(settings.presets):
         return []
     scenarios = [s for s in settings.scenarios if s in SCENARIOS]
+    heldout = [scenario_group(s) for s in settings.scenarios if is_scenario_file(s)]
     judged = targets.judge_targets(
         list(experiment.jobs), lambda job: is_exported_finished(job, experiment.root),
-        scenarios)
+        scenarios, heldout)
     return targets.targets_markdown(judged)
 
 
