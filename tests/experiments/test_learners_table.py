@@ -109,3 +109,17 @@ def test_export_of_a_directory_that_is_neither_kind_says_so(tmp_path):
 
     with pytest.raises(ValueError, match="neither an experiment directory nor"):
         export_learner_runs(tmp_path, tmp_path / "out")
+
+
+def test_only_the_reproductions_that_lend_runs_are_named(tmp_path, monkeypatch):
+    write_run(tmp_path / "learners", 50, "ppo-image", "curve", 0, set())
+    lent = write_run(tmp_path / "lent", 50, "fql-paper", "curve", 0, {2})
+    other = write_run(tmp_path / "other", 50, "fql-paper", "zigzag", 0, {2})
+    lenders = {tmp_path / "tables": [lt.LearnerRun(50, "fql-paper", "curve", 0, lent)],
+               tmp_path / "heldout": [lt.LearnerRun(50, "fql-paper", "zigzag", 0, other)]}
+    monkeypatch.setattr(lt, "reproduction_runs", lambda path: lenders[path])
+    lines = lt.learners_markdown(tmp_path / "learners", list(lenders))
+    legend = next(line for line in lines if "budgets present" in line)
+    assert "(`results/tables`)." in legend and "heldout" not in legend
+    assert "| `fql-paper` | `curve` | 2 [2, 2] 1/1 | 1 [1, 1] 1/1 | – | – |" in lines
+    assert not any("`zigzag`" in line for line in lines)

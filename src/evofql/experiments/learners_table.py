@@ -143,9 +143,10 @@ def learners_markdown(root: Path, reproductions: Sequence[Path] = ()) -> list[st
     if not runs:
         return []
     covered = {run.scenario for run in runs}
-    borrowed = [run for path in reproductions for run in reproduction_runs(path)
-                if run.scenario in covered]
-    runs += borrowed
+    lenders = {Path(path): [run for run in reproduction_runs(path) if run.scenario in covered]
+               for path in reproductions}
+    lenders = {path: lent for path, lent in lenders.items() if lent}
+    runs += [run for lent in lenders.values() for run in lent]
     scenarios = [s for s in SCENARIOS if any(r.scenario == s for r in runs)]
     scenarios += sorted({r.scenario for r in runs} - set(scenarios))
     budgets = sorted({r.budget for r in runs})
@@ -158,8 +159,8 @@ def learners_markdown(root: Path, reproductions: Sequence[Path] = ()) -> list[st
              "horizon (`evofql.experiments.learners_table`); budgets present: "
              + ", ".join(map(str, budgets)) + "."
              + (" The `fql-<preset>` runs of 50 attempts are the reproduction's R1 evo from "
-                "scratch (" + ", ".join(f"`results/{Path(p).name}`" for p in reproductions)
-                + ")." if borrowed else ""), ""]
+                "scratch (" + ", ".join(f"`results/{path.name}`" for path in lenders)
+                + ")." if lenders else ""), ""]
     matching, compared = prefix_matches(runs)
     if compared:
         parts += [f"Bit for bit: {matching} of {compared} shorter runs have the same "
