@@ -143,10 +143,10 @@ def learners_markdown(root: Path, reproductions: Sequence[Path] = ()) -> list[st
     if not runs:
         return []
     covered = {run.scenario for run in runs}
-    lenders = {Path(path): [run for run in reproduction_runs(path) if run.scenario in covered]
-               for path in reproductions}
-    lenders = {path: lent for path, lent in lenders.items() if lent}
-    runs += [run for lent in lenders.values() for run in lent]
+    lent = {Path(path): [run for run in reproduction_runs(path) if run.scenario in covered]
+            for path in reproductions}
+    lenders = [path for path, borrowed in lent.items() if borrowed]
+    runs += [run for borrowed in lent.values() for run in borrowed]
     scenarios = [s for s in SCENARIOS if any(r.scenario == s for r in runs)]
     scenarios += sorted({r.scenario for r in runs} - set(scenarios))
     budgets = sorted({r.budget for r in runs})

@@ -35,6 +35,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+from evofql.evaluation import ONLINE_TEXT, read_summary
 from evofql.evaluation_runs import SUCCESS_CRITERION
 from evofql.experiments.jobs import Job
 from evofql.experiments.statistics import (
@@ -60,7 +61,7 @@ FROZEN, DISC = RunDir.EVALUATION, RunDir.EVALUATION_DISC
 ONLINE, ONLINE_DISC = RunDir.EVALUATION_ONLINE, RunDir.EVALUATION_ONLINE_DISC
 """The run folders of ``evofql evaluate``: frozen or ``--learning online``, by the scenario's
 rule or ``--success disc`` (:meth:`~evofql.training.run_dir.RunDir.evaluation_folder`)."""
-BESIDE = "learning within each episode (not the target's measure): "
+BESIDE = ONLINE_TEXT.removeprefix(", ") + " (not the target's measure): "
 """What introduces an online evaluation's figure beside a target's."""
 MET, MISSED, NOT_MEASURED = "met", "missed", "not measured"
 MET_NOT_SIGNIFICANT = "met by the medians, not significant"
@@ -102,8 +103,6 @@ def preset_runs(jobs: Sequence[Job], finished: Callable[[Job], bool]
     """The finished runs of R1 with evolution from scratch (:attr:`Job.is_main_model`) of
     :data:`NAVIGATOR` and :data:`REFERENCE`, by (preset, scenario), with their evaluations
     where they have them."""
-    from evofql.evaluation import read_summary
-
     found: dict[tuple[str, str], PresetRuns] = {}
     for job in jobs:
         _, owner, group, _, _ = job.key.split("/")

@@ -102,11 +102,10 @@ def solutions_cells(runs: Sequence[tuple[Job, list[dict[str, str]]]], *, distinc
     without ``distinct``."""
     solutions, different = [], []
     for job, rows in runs:
-        within = rows[:job.num_attempts]
-        solutions.append(float(successes_within(within, job.num_attempts)))
+        solutions.append(float(successes_within(rows, job.num_attempts)))
         if distinct:
-            different.append(float(count_distinct(success_trajectories(Path(job.run_dir),
-                                                                       within))))
+            different.append(float(count_distinct(success_trajectories(
+                Path(job.run_dir), rows[:job.num_attempts]))))
     succeeded = sum(s > 0 for s in solutions)
     cells = (CellStats(tuple(solutions), len(runs), succeeded),)
     return (*cells, CellStats(tuple(different), len(runs), succeeded)) if distinct else cells
