@@ -3,6 +3,7 @@
 import concurrent.futures as cf
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
@@ -10,7 +11,9 @@ from evofql.cli import build_parser
 from evofql.commands.reproduce import settings_from_args
 from evofql.experiments.executor import run_jobs
 from evofql.experiments.jobs import PlanSettings, fidelity_by_default, plan_jobs, run_key
-from evofql.experiments.reproduction import PLAN_FILE
+from evofql.experiments.reproduction import PLAN_FILE, read_plan
+
+COMMITTED_EXPERIMENT = Path(__file__).resolve().parents[2] / "results" / "tables"
 
 
 def test_both_presets_share_the_r0_runs(tmp_path):
@@ -133,3 +136,11 @@ class RecordingExecutor(cf.Executor):
         future = cf.Future()
         future.set_result({"status": "done"})
         return future
+
+
+def test_the_default_plan_is_the_committed_full_experiment(tmp_path):
+    """``evofql reproduce --table all`` with no other flags reruns what ``results/tables``
+    holds (issue 12: the numbers describe the package users get)."""
+    committed = read_plan(COMMITTED_EXPERIMENT / PLAN_FILE)
+    assert _reproduce_settings("--out", str(tmp_path)) == committed
+    assert committed.num_seeds >= 10 and set(committed.presets) == {"paper", "tuned", "evofql"}

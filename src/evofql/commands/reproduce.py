@@ -2,14 +2,15 @@
 
 Example::
 
-    evofql reproduce --table all --seeds 5 --out runs/tables   # the full default, ~3 h
+    evofql reproduce --table all --out runs/tables   # the full default, ~9 h on 2 cores
     evofql reproduce --quick --out runs/quick                   # every cell, a few minutes
     evofql export runs/tables results/tables                    # its results, as data
     evofql reproduce --table 3 --presets paper evofql --seeds 10 \
         --scenarios heldout/zigzag.yaml heldout/pillars.yaml --out runs/heldout  # held out
 
-Every table is produced for both presets (``paper`` and ``tuned``, DESIGN.md) and printed
-beside the paper's values; ``DIR/tables/tables.csv`` and ``tables.md`` hold them, and
+Every table is produced for each preset (``paper`` and ``tuned``, DESIGN.md, and our
+navigator ``evofql``, docs/navigator.md; ``--presets`` picks) and printed beside the paper's
+values; ``DIR/tables/tables.csv`` and ``tables.md`` hold them, and
 ``evofql report DIR`` makes the HTML page. Tables III and IV share their runs (attempts to
 the first success and solutions within the budget come from the same attempts); Table V's
 runs start from the final Q-table of the R1 run, same preset, seed and evolution variant, on
@@ -53,23 +54,22 @@ data between client, scheduler and workers, unauthenticated unless TLS is config
 reaches the scheduler's port can run code on the workers and answer this command. Keep the
 cluster on loopback (``dask scheduler --host 127.0.0.1``) or a private network.
 
-Size of the default (measured on the 2-core development machine, MuJoCo, software GL):
-one control step takes 4.4–6.2 ms on one core with the runs sharing the machine; attempts
-average 150 (R0, preset ``paper``: early collisions) to 600 (preset ``tuned``) steps, about
-2.5 s of wall time per attempt on average. The default plan is 26 sets of runs (2 presets ×
-(3 scenarios × 2 R1 models + 2 transfers × 2 models), plus 3 scenarios × 2 R0 models that
-both presets share) × 5 seeds × 50 attempts = 6500 attempts. A measured smaller plan (3
-seeds × 20 attempts, 96 runs before the R0 runs were shared, 1920 attempts) took 32.5 min
-on 2 workers, 1.6 core-seconds per attempt, which puts the default at 1.5–2.5 hours on 2
-cores (the longer runs have more of the long, successful attempts). ``--budget 100``
-(DESIGN.md's Table IV budget) doubles that. The fidelity rows add 6 sets (3 scenarios × 2
-R1 models) × 5 seeds × 50 attempts = 1500 attempts whose steps cost about twice the others'
-(classic HS on 256²: 300 steps of ``paper`` R1 on ``curve`` took 19–20 s against 10–12 s
-with the default flow, process start included, on the loaded 2-core machine): some half as
-much time again as the default.
-``--quick`` (2 seeds, 5 attempts of at most 60 s, 52 runs) took 3 min 17 s on 2 workers;
-curve cells reach the target within it, the others mostly do not (measured without the
-fidelity rows, which add 12 runs).
+Size of the default, the full experiment of ``results/tables`` (issue 12): 42 sets of runs
+(3 presets × (3 scenarios × 2 R1 models + 2 transfers × 2 models), plus 3 scenarios × 2 R0
+models for ``evofql`` and as many that ``paper`` and ``tuned`` share) × 10 seeds × 50
+attempts = 420 runs, 21000 attempts, plus the fidelity rows: 6 sets (3 scenarios × 2 R1
+models of ``paper``) × 10 seeds = 60 runs whose steps cost about twice the others' (classic
+HS on the full 256² frame). Measured on the shared 2-core development machine (MuJoCo,
+software GL, one job per core, other work beside them): the 420 runs took 17.5 run-hours
+by their files' times, median 1.9 min a run of Tables III–IV and 2.8 min of Table V (its
+runs start from a table that already succeeds, so their attempts are longer), about 9 h on
+2 workers; ``--seeds 5`` halves that. ``--budget 100`` (DESIGN.md's Table IV budget)
+doubles it.
+``--quick`` (2 seeds, 5 attempts of at most 60 s: 84 runs and 12 of the fidelity rows) took
+16 min 52 s on 2 workers with three other CPU-bound jobs on the same 2 cores (its 52 runs
+of ``paper`` and ``tuned`` alone, without the fidelity rows, took 3 min 17 s on the idle
+machine); the R1 cells of ``curve`` reach the target in one or both seeds, the others mostly
+in none.
 """
 
 from __future__ import annotations
@@ -100,7 +100,7 @@ def register(subparsers) -> None:
     parser.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                         help="simulated seconds per attempt (default: the scenario's, 120)")
     parser.add_argument("--presets", nargs="+", choices=PRESETS, default=None,
-                        help="presets (default: paper and tuned)")
+                        help="presets (default: paper, tuned and evofql)")
     parser.add_argument("--scenarios", nargs="+", default=None, metavar="SCENARIO",
                         help=f"scenarios: the paper's ({', '.join(SCENARIOS)}; default: all "
                              "three) and scenario files (YAML, Tables III-IV only; loaded "
@@ -114,7 +114,7 @@ def register(subparsers) -> None:
                              "among the presets and runs another flow)")
     parser.add_argument("--quick", action="store_true",
                         help=f"{QUICK.num_seeds} seeds, {QUICK.num_attempts} attempts of at "
-                             f"most {QUICK.time_limit_s:g} s: every cell in a few minutes "
+                             f"most {QUICK.time_limit_s:g} s: every cell in minutes "
                              "(other flags override)")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="local worker processes (default: one per core)")

@@ -7,7 +7,7 @@
   A scenario file's runs are in ``runs/<preset>/<stem>/…`` and name the experiment's copy of
   it as their scenario (:mod:`~evofql.experiments.scenario_files`).
   R0 reads none of the R1 settings that tell ``paper`` and ``tuned`` apart, so these two
-  share one set of R0 runs, in ``runs/r0/…`` (saving a fifth of the default plan); the
+  share one set of R0 runs, in ``runs/r0/…`` (saving 6 of the default plan's 48 sets); the
   ``evofql`` preset also changes the perception, the camera and more, so its R0 runs are
   its own, in ``runs/evofql/…``.
 - Table V: R1 with and without evolution on scenario k+1, started from the final Q-table of
@@ -96,14 +96,17 @@ class Job:
 
 @dataclass(frozen=True)
 class PlanSettings:
-    """What ``evofql reproduce`` runs; saved as ``plan.json`` beside the runs."""
+    """What ``evofql reproduce`` runs; saved as ``plan.json`` beside the runs. The defaults
+    are the full experiment committed in ``results/tables`` (issue 12: every preset, 10
+    seeds × 50 attempts, the fidelity rows)."""
 
     tables: tuple[int, ...] = (3, 4, 5)
-    presets: tuple[str, ...] = ("paper", "tuned")
+    presets: tuple[str, ...] = ("paper", "tuned", "evofql")
     scenarios: tuple[str, ...] = SCENARIOS
     """The paper's (:data:`SCENARIOS`) and scenario files, as given (Tables III and IV only,
     :mod:`~evofql.experiments.scenario_files`)."""
-    num_seeds: int = 5
+    num_seeds: int = 10
+    """Seeds per cell: a learning claim needs at least 10 (docs/results.md's statistics)."""
     num_attempts: int = 50
     """Attempts per run for Tables III and IV (the budget)."""
     num_transfer_attempts: int = 50
