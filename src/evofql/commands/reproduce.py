@@ -3,7 +3,7 @@
 Example::
 
     evofql reproduce --table all --out runs/tables   # the full default, ~9 h on 2 cores
-    evofql reproduce --quick --out runs/quick                   # every cell, a few minutes
+    evofql reproduce --quick --out runs/quick                   # every cell, minutes
     evofql export runs/tables results/tables                    # its results, as data
     evofql reproduce --table 3 --presets paper evofql --seeds 10 \
         --scenarios heldout/zigzag.yaml heldout/pillars.yaml --out runs/heldout  # held out
@@ -58,13 +58,13 @@ Size of the default, the full experiment of ``results/tables`` (issue 12): 42 se
 (3 presets × (3 scenarios × 2 R1 models + 2 transfers × 2 models), plus 3 scenarios × 2 R0
 models for ``evofql`` and as many that ``paper`` and ``tuned`` share) × 10 seeds × 50
 attempts = 420 runs, 21000 attempts, plus the fidelity rows: 6 sets (3 scenarios × 2 R1
-models of ``paper``) × 10 seeds = 60 runs whose steps cost about twice the others' (classic
-HS on the full 256² frame). Measured on the shared 2-core development machine (MuJoCo,
-software GL, one job per core, other work beside them): the 420 runs took 17.5 run-hours
-by their files' times, median 1.9 min a run of Tables III–IV and 2.8 min of Table V (its
-runs start from a table that already succeeds, so their attempts are longer), about 9 h on
-2 workers; ``--seeds 5`` halves that. ``--budget 100`` (DESIGN.md's Table IV budget)
-doubles it.
+models of ``paper``) × 10 seeds = 60 runs of classic HS on the full 256² frame. Measured on
+the shared 2-core development machine (MuJoCo, software GL, one job per core, other work
+beside them), by the runs' file times: the 420 runs took 17.5 run-hours, median 1.9 min a
+run of Tables III–IV and 2.8 min of Table V (for as many steps: medians 24352 and 24710 a
+run), about 9 h on 2 workers; ``--seeds 5`` halves that, ``--budget 100`` (DESIGN.md's
+Table IV budget) about doubles it. The first 10 fidelity runs took a median 11.1 min for
+1.35× the steps of a default run (32892): about 4× the time a step.
 ``--quick`` (2 seeds, 5 attempts of at most 60 s: 84 runs and 12 of the fidelity rows) took
 16 min 52 s on 2 workers with three other CPU-bound jobs on the same 2 cores (its 52 runs
 of ``paper`` and ``tuned`` alone, without the fidelity rows, took 3 min 17 s on the idle

@@ -106,7 +106,7 @@ class PlanSettings:
     """The paper's (:data:`SCENARIOS`) and scenario files, as given (Tables III and IV only,
     :mod:`~evofql.experiments.scenario_files`)."""
     num_seeds: int = 10
-    """Seeds per cell: a learning claim needs at least 10 (docs/results.md's statistics)."""
+    """Seeds per cell: the project asks at least 10 of a learning claim."""
     num_attempts: int = 50
     """Attempts per run for Tables III and IV (the budget)."""
     num_transfer_attempts: int = 50
