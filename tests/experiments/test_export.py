@@ -21,7 +21,7 @@ from evofql.experiments.reproduction import read_plan, reproduce
 from evofql.experiments.tables import build_tables
 
 RUN_FILES = {"config.json", "attempts.csv", "summary.json", "evolution.csv", "qtable.json",
-             "finished.json"}
+             "timing.json", "finished.json"}
 TRANSFER = "runs/tuned/transfer-curve-to-s-curve/r1-evo/seed-00"
 
 

@@ -59,12 +59,13 @@ Size of the default, the full experiment of ``results/tables`` (issue 12): 42 se
 models for ``evofql`` and as many that ``paper`` and ``tuned`` share) × 10 seeds × 50
 attempts = 420 runs, 21000 attempts, plus the fidelity rows: 6 sets (3 scenarios × 2 R1
 models of ``paper``) × 10 seeds = 60 runs of classic HS on the full 256² frame. Measured on
-the shared 2-core development machine (MuJoCo, software GL, one job per core, other work
-beside them), by the runs' file times: the 420 runs took 17.5 run-hours, median 1.9 min a
-run of Tables III–IV and 2.8 min of Table V (for as many steps: medians 24352 and 24710 a
-run), about 9 h on 2 workers; ``--seeds 5`` halves that, ``--budget 100`` (DESIGN.md's
-Table IV budget) about doubles it. The first 10 fidelity runs took a median 11.1 min for
-1.35× the steps of a default run (32892): about 4× the time a step.
+the shared 2-core development machine (MuJoCo, software GL, 2 workers, other work beside
+them) by the runs' file times (:mod:`~evofql.experiments.wall_time`, the "Wall time" table
+of docs/results.md): the 420 runs took 17.0 run-hours, median 1.9 min a run of Tables
+III–IV and 2.7 min of Table V (for as many steps: medians 24352 and 24710 a run; 5.4 and
+6.6 ms a control step), about 8.5 h on 2 workers; ``--seeds 5`` halves that, ``--budget
+100`` (DESIGN.md's Table IV budget) about doubles it. The first 16 fidelity runs took a
+median 11.9 min for 1.35× the steps of a default run (32892): 20.6 ms a step, about 4×.
 ``--quick`` (2 seeds, 5 attempts of at most 60 s: 84 runs and 12 of the fidelity rows) took
 16 min 52 s on 2 workers with three other CPU-bound jobs on the same 2 cores (its 52 runs
 of ``paper`` and ``tuned`` alone, without the fidelity rows, took 3 min 17 s on the idle

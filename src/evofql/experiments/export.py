@@ -9,11 +9,13 @@ its runs were made on), and per finished run (:data:`EXPORTED_FILES`, in the run
 directory, the layout of :class:`~evofql.training.run_dir.RunDir`): ``config.json``,
 ``attempts.csv``, ``summary.json``, ``evolution.csv`` (where the run bred children),
 ``qtable.json`` (the final Q-table: Table V's runs start from it when the experiment is
-resumed from the export), ``finished.json`` and, where the run was evaluated (``evofql
-evaluate RUN_DIR``), its greedy evaluations (:attr:`RunDir.EVALUATION_FOLDERS`:
-``evaluation/evaluation.json`` and ``evaluation/episodes.csv``, both small, and the same in
-``evaluation-disc/`` for ``--success disc``, ``evaluation-online/`` for ``--learning
-online`` and ``evaluation-online-disc/`` for both;
+resumed from the export), ``timing.json`` (the run's wall time, measured from the times of
+the files left behind, :mod:`~evofql.experiments.wall_time`), ``finished.json`` and, where
+the run was evaluated (``evofql evaluate RUN_DIR``), its greedy evaluations
+(:attr:`RunDir.EVALUATION_FOLDERS`: ``evaluation/evaluation.json`` and
+``evaluation/episodes.csv``, both small, and the same in ``evaluation-disc/`` for
+``--success disc``, ``evaluation-online/`` for ``--learning online`` and
+``evaluation-online-disc/`` for both;
 ``docs/results.md`` shows them). Not the trajectories, the attempt starts nor the
 checkpoints: those make a run's directory megabytes, these a few kilobytes. Without the
 trajectories, Table IV's distinct solutions (:mod:`~evofql.experiments.frechet`) cannot be
@@ -45,6 +47,7 @@ from typing import Any
 from evofql.evaluation import EPISODES_FILE, SUMMARY_FILE, read_summary, write_summary
 from evofql.experiments.jobs import Job
 from evofql.experiments.scenario_files import copy_scenario_files
+from evofql.experiments.wall_time import measure_run, read_timing, write_timing
 from evofql.training.files import write_atomic
 from evofql.training.run_dir import RunDir
 
@@ -165,8 +168,10 @@ def _copy_evaluations(source: RunDir, target: RunDir, key: str, root: Path) -> N
 
 def copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
              root: Path) -> None:
-    """Copy a finished run's compact files, ``config`` as its settings, its evaluation
-    (named by ``key``; ``root`` the source's experiment directory), the marker last."""
+    """Copy a finished run's compact files, ``config`` as its settings, its wall time
+    (measured from the source's files, or the source's own ``timing.json`` where it is an
+    export), its evaluation (named by ``key``; ``root`` the source's experiment directory),
+    the marker last."""
     target.clear_finished()
     target.path.mkdir(parents=True, exist_ok=True)
     document = json.loads(source.file(RunDir.CONFIG).read_text())
@@ -176,6 +181,7 @@ def copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
             shutil.copyfile(source.file(name), target.file(name))
         else:
             target.file(name).unlink(missing_ok=True)
+    write_timing(target, measure_run(source) or read_timing(source))
     _copy_evaluations(source, target, key, root)
     shutil.copyfile(source.file(RunDir.FINISHED), target.file(RunDir.FINISHED))
 

@@ -6,7 +6,8 @@ Every experiment directory of ``results/`` (sorted by name) gets a section: a re
 tests behind it, :mod:`~evofql.experiments.claims`) or an ablation (its table,
 :mod:`~evofql.experiments.ablation_table`); each with the commands that produce and resume
 it, how many of its planned runs are finished, the perception each preset's runs used, the
-attempts and simulated time they add up to, and the provenance. Nothing in the document
+attempts and simulated time they add up to, the wall time they took
+(:mod:`~evofql.experiments.wall_time`), and the provenance. Nothing in the document
 depends on where ``results/`` lies or when it is generated, so the committed document can be
 checked against the committed data.
 
@@ -104,6 +105,27 @@ def _totals(experiment: Experiment, finished) -> str:
             f"{seconds / 3600:.2f} h of simulated time.")
 
 
+def _wall_time(finished) -> list[str]:
+    """The wall time of the finished runs, by kind: Tables III–IV, Table V (a run that starts
+    from another's Q-table), the fidelity rows."""
+    from evofql.experiments.wall_time import METHOD, read_timing, wall_time_markdown
+    from evofql.training.run_dir import RunDir
+
+    groups: dict[str, list] = {"Tables III–IV": [], "Table V": [], "fidelity rows": []}
+    for job in finished:
+        group = ("fidelity rows" if job.fidelity else
+                 "Table V" if job.depends_on is not None else "Tables III–IV")
+        groups[group].append(read_timing(RunDir(job.run_dir)))
+    table = wall_time_markdown({label: runs for label, runs in groups.items() if runs})
+    if not table:
+        return []
+    return ["Wall time of the finished runs, from their " + METHOD + ", breaks where a "
+            "run was stopped and resumed left out. Run-hours add up each run's own time: "
+            "with W runs at a time the experiment took about run-hours / W, on the machine "
+            "and under the load it ran with (which the notes state, where there are any):",
+            "", *table, ""]
+
+
 def _perception(finished) -> list[str]:
     """One line per directory of runs (a preset, or ``r0``: the R0 runs that the presets of
     :data:`~evofql.experiments.jobs.R0_SHARED_PRESETS` share), its fidelity rows' runs apart:
@@ -195,7 +217,7 @@ def _reproduction_section(experiment: Experiment) -> list[str]:
              f"Runs finished: **{done} of {planned}**"
              + ("." if done == planned else " (INCOMPLETE: the tables and tests cover the "
                                            "finished runs only)."),
-             _totals(experiment, finished), "",
+             _totals(experiment, finished), "", *_wall_time(finished),
              "Produced, resumed and exported by:", "", "```",
              f"evofql reproduce {flags} --out DIR --from-results results/{name}",
              f"evofql export DIR results/{name}", COMMAND, "```", "",

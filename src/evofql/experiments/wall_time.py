@@ -1,0 +1,121 @@
+"""How long an experiment's runs took on the machine that ran them (issue 12, item 4: the whole
+experiment's wall time stated in the results), measured from the run directories' own files.
+
+A training run writes ``config.json`` when it starts and, for each attempt, the agent's state
+as the attempt begins (``starts/attempt-NNNN.json``) and its trajectory as it ends
+(``trajectories/attempt-NNNN.csv``, :class:`~evofql.training.run_dir.RunDir`). By the files'
+modification times, attempt *i* took the time from its start record to its trajectory
+(simulation, rendering, perception, learning, the evolutionary correction, the writing of its
+files) plus the time *before* it: from attempt *i − 1*'s trajectory (for the first attempt,
+``config.json``) to its start record, the reset and first observation, for the first attempt
+the making of the simulator. Measuring from the files keeps every other file of the run as it
+is (same-seed runs still match bit for bit) and times runs made before this module as well.
+
+A time before an attempt longer than :data:`MAX_BREAK_S` is a break, not work: the run was
+stopped and resumed later (a kill, the end of a session) and the attempt rerun from its
+checkpoint, which rewrote its start record. The break is left out and counted
+(``num_breaks``); so is what the stopped process had done of that attempt, which makes a total
+with breaks a slight underestimate. On the 436 runs of ``results/tables`` (Tables III–V and
+the first fidelity rows) the time before an attempt was at most 1.3 s for the first attempt
+and 0.7 s for the others, and the eight breaks 247–267 s.
+
+:func:`measure_run` gives a run's :data:`TIMING_FILE` document; :func:`~evofql.experiments.
+export.copy_run` writes it into the export (where the trajectories and start records, and so
+the times, are left behind), and :func:`wall_time_markdown` sums the exported documents for
+``docs/results.md``. A run without start records (a PPO run) is not timed. The figures
+describe the machine and its load (how many runs shared its cores), which the experiment's
+notes must state.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from evofql.training import files
+from evofql.training.run_dir import RunDir
+
+TIMING_FILE = "timing.json"
+"""A finished run's wall time in an export (:func:`measure_run`)."""
+MAX_BREAK_S = 60.0
+"""The longest time before an attempt still counted as work (s); more is a break."""
+METHOD = "file modification times (evofql.experiments.wall_time)"
+
+
+def measure_run(run: RunDir, *, max_break_s: float = MAX_BREAK_S) -> dict[str, Any] | None:
+    """The wall time of the run in ``run`` from its files' modification times: a document
+    with ``wall_time_s`` (the attempts' sum, breaks left out), ``num_attempts``,
+    ``num_breaks``, ``num_steps`` (the attempts' control steps) and ``method``; None when
+    the run lacks a trajectory or start record to time (e.g. an export, a PPO run)."""
+    attempts = run.read_attempts()
+    numbers = [int(row["attempt"]) for row in attempts]
+    records = [(run.start_file(n), run.trajectory_file(n)) for n in numbers]
+    if not attempts or not all(a.exists() and b.exists() for a, b in records):
+        return None
+    seconds, breaks = 0.0, 0
+    previous = run.file(RunDir.CONFIG).stat().st_mtime_ns
+    for start, trajectory in records:
+        began, ended = start.stat().st_mtime_ns, trajectory.stat().st_mtime_ns
+        before_s, during_s = (began - previous) / 1e9, (ended - began) / 1e9
+        if during_s < 0:
+            return None  # files copied or touched since: their times say nothing
+        if before_s > max_break_s:
+            breaks += 1
+        else:
+            seconds += max(before_s, 0.0)
+        seconds += during_s
+        previous = ended
+    return {"wall_time_s": round(seconds, 3), "num_attempts": len(attempts),
+            "num_breaks": breaks,
+            "num_steps": sum(int(row["num_steps"]) for row in attempts), "method": METHOD}
+
+
+def write_timing(run: RunDir, document: dict[str, Any] | None) -> None:
+    """Write ``document`` as the run's :data:`TIMING_FILE`; with None, remove it."""
+    path = run.file(TIMING_FILE)
+    if document is None:
+        path.unlink(missing_ok=True)
+    else:
+        files.write_atomic(path, json.dumps(document, indent=1) + "\n")
+
+
+def read_timing(run: RunDir) -> dict[str, Any] | None:
+    """The run's :data:`TIMING_FILE` document, None if it has none."""
+    path = run.file(TIMING_FILE)
+    if not path.exists():
+        return None
+    document = files.read_json(path, "run timing")
+    names = ("wall_time_s", "num_attempts", "num_breaks", "num_steps")
+    if not all(isinstance(document.get(name), (int, float)) and document[name] >= 0
+               for name in names):
+        raise files.RunFileError(f"{path}: damaged run timing (expected {', '.join(names)})")
+    return document
+
+
+def wall_time_markdown(groups: Mapping[str, Sequence[dict[str, Any] | None]]) -> list[str]:
+    """A table of the wall time of each group of finished runs (label → each run's timing
+    document, None for a run without one): runs timed, breaks left out, run-hours, the
+    median run's minutes and milliseconds a control step; then the total. Empty when no run
+    is timed."""
+    every = [document for documents in groups.values() for document in documents]
+    if not any(every):
+        return []
+    rows = [_row(label, documents) for label, documents in groups.items()]
+    return ["| Runs | timed | breaks left out | run-hours | median run (min) "
+            "| ms a control step |", "|---|---|---|---|---|---|", *rows,
+            _row("all", every)]
+
+
+def _row(label: str, documents: Sequence[dict[str, Any] | None]) -> str:
+    timed = [document for document in documents if document]
+    if not timed:
+        return f"| {label} | 0 of {len(documents)} | – | – | – | – |"
+    seconds = sum(d["wall_time_s"] for d in timed)
+    steps = sum(d["num_steps"] for d in timed)
+    median = statistics.median(d["wall_time_s"] for d in timed) / 60
+    per_step = f"{1000 * seconds / steps:.1f}" if steps else "–"
+    return (f"| {label} | {len(timed)} of {len(documents)} | "
+            f"{sum(d['num_breaks'] for d in timed)} | {seconds / 3600:.1f} | {median:.1f} "
+            f"| {per_step} |")
