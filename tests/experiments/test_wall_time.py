@@ -119,3 +119,8 @@ def test_the_export_carries_each_runs_wall_time_and_the_document_sums_it(
     assert "| Runs | timed | breaks left out | run-hours |" in document
     assert "| Tables III–IV | 8 of 8 | 0 |" in document
     assert "| Table V | 2 of 2 | 0 |" in document and "| all | 10 of 10 | 0 |" in document
+    from evofql.report.page import write_report
+
+    page = write_report(target, max_videos=0).read_text(encoding="utf-8")
+    assert "<h2>Wall time</h2>" in page
+    assert "<tr><td>all</td><td>10 of 10</td><td>0</td>" in page

@@ -47,7 +47,7 @@ from typing import Any
 from evofql.evaluation import EPISODES_FILE, SUMMARY_FILE, read_summary, write_summary
 from evofql.experiments.jobs import Job
 from evofql.experiments.scenario_files import copy_scenario_files
-from evofql.experiments.wall_time import measure_run, read_timing, write_timing
+from evofql.experiments.wall_time import run_timing, write_timing
 from evofql.training.files import write_atomic
 from evofql.training.run_dir import RunDir
 
@@ -181,7 +181,7 @@ def copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
             shutil.copyfile(source.file(name), target.file(name))
         else:
             target.file(name).unlink(missing_ok=True)
-    write_timing(target, measure_run(source) or read_timing(source))
+    write_timing(target, run_timing(source))
     _copy_evaluations(source, target, key, root)
     shutil.copyfile(source.file(RunDir.FINISHED), target.file(RunDir.FINISHED))
 

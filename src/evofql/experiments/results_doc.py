@@ -106,17 +106,13 @@ def _totals(experiment: Experiment, finished) -> str:
 
 
 def _wall_time(finished) -> list[str]:
-    """The wall time of the finished runs, by kind: Tables III–IV, Table V (a run that starts
-    from another's Q-table), the fidelity rows."""
-    from evofql.experiments.wall_time import METHOD, read_timing, wall_time_markdown
+    """The wall time of the finished runs, by kind (:func:`~evofql.experiments.wall_time.
+    job_groups`)."""
+    from evofql.experiments.wall_time import METHOD, job_groups, read_timing, wall_time_markdown
     from evofql.training.run_dir import RunDir
 
-    groups: dict[str, list] = {"Tables III–IV": [], "Table V": [], "fidelity rows": []}
-    for job in finished:
-        group = ("fidelity rows" if job.fidelity else
-                 "Table V" if job.depends_on is not None else "Tables III–IV")
-        groups[group].append(read_timing(RunDir(job.run_dir)))
-    table = wall_time_markdown({label: runs for label, runs in groups.items() if runs})
+    table = wall_time_markdown({label: [read_timing(RunDir(job.run_dir)) for job in jobs]
+                                for label, jobs in job_groups(finished).items()})
     if not table:
         return []
     return ["Wall time of the finished runs, from their " + METHOD + ", breaks where a "

@@ -21,10 +21,10 @@ and 0.7 s for the others, and the eight breaks 247–267 s.
 
 :func:`measure_run` gives a run's :data:`TIMING_FILE` document; :func:`~evofql.experiments.
 export.copy_run` writes it into the export (where the trajectories and start records, and so
-the times, are left behind), and :func:`wall_time_markdown` sums the exported documents for
-``docs/results.md``. A run without start records (a PPO run) is not timed. The figures
-describe the machine and its load (how many runs shared its cores), which the experiment's
-notes must state.
+the times, are left behind), and :func:`wall_time_rows` sums the documents for
+``docs/results.md`` and the HTML report (``evofql report``). A run without start records (a
+PPO run) is not timed. The figures describe the machine and its load (how many runs shared
+its cores), which the experiment's notes must state.
 """
 
 from __future__ import annotations
@@ -34,6 +34,7 @@ import statistics
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from evofql.experiments.jobs import Job
 from evofql.training import files
 from evofql.training.run_dir import RunDir
 
@@ -94,28 +95,56 @@ def read_timing(run: RunDir) -> dict[str, Any] | None:
     return document
 
 
-def wall_time_markdown(groups: Mapping[str, Sequence[dict[str, Any] | None]]) -> list[str]:
-    """A table of the wall time of each group of finished runs (label → each run's timing
-    document, None for a run without one): runs timed, breaks left out, run-hours, the
-    median run's minutes and milliseconds a control step; then the total. Empty when no run
-    is timed."""
+def run_timing(run: RunDir) -> dict[str, Any] | None:
+    """The run's wall time: measured from its files (:func:`measure_run`) where they are
+    there, else its :data:`TIMING_FILE` (an export's), else None."""
+    return measure_run(run) or read_timing(run)
+
+
+def job_groups(jobs: Sequence[Job]) -> dict[str, list[Job]]:
+    """A reproduction's finished ``jobs`` by kind, kinds without a job left out: Tables
+    III–IV, Table V (a run that starts from another's Q-table), the fidelity rows."""
+    groups: dict[str, list[Job]] = {"Tables III–IV": [], "Table V": [], "fidelity rows": []}
+    for job in jobs:
+        group = ("fidelity rows" if job.fidelity else
+                 "Table V" if job.depends_on is not None else "Tables III–IV")
+        groups[group].append(job)
+    return {label: members for label, members in groups.items() if members}
+
+
+WALL_TIME_HEADER = ("Runs", "timed", "breaks left out", "run-hours", "median run (min)",
+                    "ms a control step")
+
+
+def wall_time_rows(groups: Mapping[str, Sequence[dict[str, Any] | None]]) -> list[list[str]]:
+    """The wall time of each group of finished runs (label → each run's timing document,
+    None for a run without one), one row of :data:`WALL_TIME_HEADER` each: runs timed,
+    breaks left out, run-hours, the median run's minutes and milliseconds a control step;
+    then the total. Empty when no run is timed."""
     every = [document for documents in groups.values() for document in documents]
     if not any(every):
         return []
-    rows = [_row(label, documents) for label, documents in groups.items()]
-    return ["| Runs | timed | breaks left out | run-hours | median run (min) "
-            "| ms a control step |", "|---|---|---|---|---|---|", *rows,
+    return [*(_row(label, documents) for label, documents in groups.items()),
             _row("all", every)]
 
 
-def _row(label: str, documents: Sequence[dict[str, Any] | None]) -> str:
+def wall_time_markdown(groups: Mapping[str, Sequence[dict[str, Any] | None]]) -> list[str]:
+    """:func:`wall_time_rows` as the lines of a Markdown table; empty when no run is timed."""
+    rows = wall_time_rows(groups)
+    if not rows:
+        return []
+    return ["| " + " | ".join(WALL_TIME_HEADER) + " |",
+            "|" + "---|" * len(WALL_TIME_HEADER), *("| " + " | ".join(row) + " |"
+                                                   for row in rows)]
+
+
+def _row(label: str, documents: Sequence[dict[str, Any] | None]) -> list[str]:
     timed = [document for document in documents if document]
     if not timed:
-        return f"| {label} | 0 of {len(documents)} | – | – | – | – |"
+        return [label, f"0 of {len(documents)}", "–", "–", "–", "–"]
     seconds = sum(d["wall_time_s"] for d in timed)
     steps = sum(d["num_steps"] for d in timed)
     median = statistics.median(d["wall_time_s"] for d in timed) / 60
-    per_step = f"{1000 * seconds / steps:.1f}" if steps else "–"
-    return (f"| {label} | {len(timed)} of {len(documents)} | "
-            f"{sum(d['num_breaks'] for d in timed)} | {seconds / 3600:.1f} | {median:.1f} "
-            f"| {per_step} |")
+    return [label, f"{len(timed)} of {len(documents)}", str(sum(d["num_breaks"] for d in timed)),
+            f"{seconds / 3600:.1f}", f"{median:.1f}",
+            f"{1000 * seconds / steps:.1f}" if steps else "–"]

@@ -17,6 +17,13 @@ from evofql.experiments.failure_modes import OVERSHOOT, SIDE_SCRAPE, find_failur
 from evofql.experiments.jobs import PlanSettings, is_finished, jobs_by_key, plan_jobs
 from evofql.experiments.reproduction import PLAN_FILE
 from evofql.experiments.tables import CELL_LEGEND, Table, build_tables, has_trajectories
+from evofql.experiments.wall_time import (
+    METHOD,
+    WALL_TIME_HEADER,
+    job_groups,
+    run_timing,
+    wall_time_rows,
+)
 from evofql.experiments.worker import ERROR_FILE
 from evofql.report import figures
 from evofql.report.provenance import check_provenance, provenance_html
@@ -67,6 +74,23 @@ def table_html(table: Table) -> str:
             f"<table><tr><th>Model</th>{head}</tr>{''.join(rows)}</table>")
 
 
+def _wall_time_html(finished) -> list[str]:
+    """The wall time of the finished runs by kind (:mod:`evofql.experiments.wall_time`), as
+    a table; nothing when no run is timed."""
+    groups = job_groups(finished)
+    rows = wall_time_rows({label: [run_timing(RunDir(job.run_dir)) for job in jobs]
+                           for label, jobs in groups.items()})
+    if not rows:
+        return []
+    head = "".join(f"<th>{html.escape(name)}</th>" for name in WALL_TIME_HEADER)
+    cells = "".join("<tr>" + "".join(f"<td>{html.escape(cell)}</td>" for cell in row)
+                    + "</tr>" for row in rows)
+    return [f"<h2>Wall time</h2><p>From the runs' {html.escape(METHOD)}, breaks where a run "
+            "was stopped and resumed left out; with W runs at a time the experiment took "
+            "about run-hours / W on the machine that ran them, under its load then.</p>",
+            f"<table><tr>{head}</tr>{cells}</table>"]
+
+
 def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 1,
                  on_video: Callable[[VideoResult], None] | None = None) -> Path:
     """Write ``out_dir/report/index.html``, its PNGs and videos from the runs in ``out_dir``.
@@ -106,6 +130,7 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
             f"{settings.time_limit_s or 'the scenario’s'} s.</p>",
             provenance_html(check_provenance(plan.get("provenance"),
                                              {j.key: RunDir(j.run_dir) for j in finished})),
+            *_wall_time_html(finished),
             f"<p>{html.escape(CELL_LEGEND)}</p>", "<h2>Tables</h2>"]
     body += [table_html(t) for t in tables]
     body.append("<h2>The paper’s claims against ours</h2><ul>")
