@@ -158,7 +158,12 @@ def test_an_exported_reproduction_with_fidelity_rows_shows_them_apart(tmp_path):
     assert "- `paper`, fidelity rows (the paper's perception): flow_method `classic`" in document
     assert "| R1 evo, classic HS flow (the paper's perception) | 1 [1, 2] 2/2 | not given |" \
         in document
-    assert "classic" not in document.split("### The paper's claims")[1]
+    claims, fidelity = document.split("### The paper's claims")[1].split(
+        "### The paper's perception against the preset's (fidelity rows)")
+    assert "classic" not in claims
+    # the fabricated classic runs succeed as the preset's own: nothing to tell apart
+    assert ("| Scenario 1 (curve), R1 evo: classic HS against the preset's flow | 2 + 2 runs, "
+            "4 successes | z = 0.00 | 1 | 1 | HR 1.00;") in fidelity
 
 
 def _evaluate(results, key, rates, *, episodes=20, folder="evaluation"):

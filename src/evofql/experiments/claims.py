@@ -16,7 +16,8 @@ comparisons of one claim for one preset (the chance of any false "significant" a
 at most :data:`SIGNIFICANCE`; claims and presets are not adjusted for each other). A
 comparison where a cell has no finished run is listed and not tested. The fidelity rows of
 Tables III–IV (preset ``paper`` with the paper's own flow) are shown, not tested: each claim
-compares the main rows only. So are the columns of scenario files
+compares the main rows only (:mod:`~evofql.experiments.fidelity` compares them with the
+preset's own rows). So are the columns of scenario files
 (:mod:`~evofql.experiments.scenario_files`): the claims are the paper's, about its scenarios,
 and are tested on those only; a table without any of them tests no claim, and a claim's
 detail names the files' columns it left out.
@@ -168,7 +169,8 @@ def _comparisons(table: Table) -> list[Comparison]:
     return found
 
 
-def _with_power(comparison: Comparison, adjusted_p: float, level: float) -> Comparison:
+def with_power(comparison: Comparison, adjusted_p: float, level: float) -> Comparison:
+    """``comparison`` with its Holm-adjusted p-value and its power figures at ``level``."""
     result = comparison.result
     if isinstance(result, SurvivalComparison):
         detectable = detectable_hazard_ratio(result.num_events, alpha=level, power=POWER)
@@ -215,7 +217,7 @@ def judge_claim(table: Table) -> Claim:
     tested = [c for c in found if c.result is not None]
     level = SIGNIFICANCE / max(len(tested), 1)
     adjusted = iter(holm_adjusted([c.result.p_value for c in tested]))
-    found = [c if c.result is None else _with_power(c, next(adjusted), level) for c in found]
+    found = [c if c.result is None else with_power(c, next(adjusted), level) for c in found]
     tested = [c for c in found if c.result is not None]
     significant = [c for c in tested if c.significant]
     yes = sum(c.for_claim is True for c in significant)

@@ -33,6 +33,13 @@ def table_markdown(table: Table) -> str:
     return "\n".join(lines) + "\n"
 
 
+def comparisons_markdown(comparisons: Sequence[Comparison]) -> list[str]:
+    """The lines of a table of ``comparisons``, one row each (:data:`COMPARISON_COLUMNS`)."""
+    return ["| " + " | ".join(COMPARISON_COLUMNS) + " |",
+            "|" + "---|" * len(COMPARISON_COLUMNS),
+            *("| " + " | ".join(_comparison_cells(c)) + " |" for c in comparisons)]
+
+
 def _comparison_cells(comparison: Comparison) -> list[str]:
     result = comparison.result
     if result is None:
@@ -73,17 +80,18 @@ def claims_markdown(claims: Sequence[Claim], *, heading: str = "###") -> str:
                   f"{claim.detail}.", ""]
         if claim.power_note:
             parts += [f"Power: {claim.power_note}.", ""]
-        parts += ["| " + " | ".join(COMPARISON_COLUMNS) + " |",
-                  "|" + "---|" * len(COMPARISON_COLUMNS)]
-        parts += ["| " + " | ".join(_comparison_cells(c)) + " |" for c in claim.comparisons]
-        parts.append("")
+        parts += [*comparisons_markdown(claim.comparisons), ""]
     return "\n".join(parts)
 
 
 def tables_markdown(tables: Sequence[Table], claims: Sequence[Claim]) -> str:
-    """The whole document: the legend, every table, then the claims tested."""
+    """The whole document: the legend, every table, then the claims tested and the fidelity
+    rows against the preset's (:mod:`~evofql.experiments.fidelity`)."""
+    from evofql.experiments.fidelity import fidelity_markdown
+
     parts = ["# Tables III–V reproduced", "", CELL_LEGEND, ""]
     parts += [table_markdown(t) for t in tables]
     if tables:
         parts += ["## The paper's claims against ours", "", claims_markdown(claims)]
+        parts += fidelity_markdown(tables, heading="##")
     return "\n".join(parts).rstrip("\n") + "\n"

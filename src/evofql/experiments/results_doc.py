@@ -200,6 +200,7 @@ def _notes(experiment: Experiment) -> list[str]:
 
 def _reproduction_section(experiment: Experiment) -> list[str]:
     from evofql.experiments.claims import check_claims
+    from evofql.experiments.fidelity import fidelity_markdown
     from evofql.experiments.markdown_tables import claims_markdown, table_markdown
     from evofql.experiments.tables import CELL_LEGEND, build_tables
 
@@ -225,6 +226,7 @@ def _reproduction_section(experiment: Experiment) -> list[str]:
     parts += [table_markdown(table).replace("### ", "#### ", 1) for table in tables]
     parts += ["### The paper's claims", "", claims_markdown(check_claims(tables),
                                                             heading="####")]
+    parts += fidelity_markdown(tables)
     parts += _targets_section(experiment)
     parts += _evaluation_section(experiment, finished)
     return parts
