@@ -164,6 +164,12 @@ def test_an_exported_reproduction_with_fidelity_rows_shows_them_apart(tmp_path):
     # the fabricated classic runs succeed as the preset's own: nothing to tell apart
     assert ("| Scenario 1 (curve), R1 evo: classic HS against the preset's flow | 2 + 2 runs, "
             "4 successes | z = 0.00 | 1 | 1 | HR 1.00;") in fidelity
+    from evofql.report.page import write_report
+
+    page = write_report(tmp_path / "results" / "fidelity", max_videos=0).read_text()
+    assert "<h2>The paper’s perception against the preset’s (fidelity rows)</h2>" in page
+    assert ("<li>Table 3, Scenario 1 (curve), R1 evo: classic HS against the preset&#x27;s "
+            "flow: HR 1.00, log-rank p 1, Holm p 1</li>") in page
 
 
 def _evaluate(results, key, rates, *, episodes=20, folder="evaluation"):

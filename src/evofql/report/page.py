@@ -11,9 +11,10 @@ import json
 from collections.abc import Callable
 from pathlib import Path
 
-from evofql.experiments.claims import NO_CLAIMS, check_claims
+from evofql.experiments.claims import MANN_WHITNEY, NO_CLAIMS, check_claims
 from evofql.experiments.export import EXPORT_FILE, is_exported_finished
 from evofql.experiments.failure_modes import OVERSHOOT, SIDE_SCRAPE, find_failure_examples
+from evofql.experiments.fidelity import fidelity_comparisons
 from evofql.experiments.jobs import PlanSettings, is_finished, jobs_by_key, plan_jobs
 from evofql.experiments.reproduction import PLAN_FILE
 from evofql.experiments.tables import CELL_LEGEND, Table, build_tables, has_trajectories
@@ -72,6 +73,28 @@ def table_html(table: Table) -> str:
         rows.append(f"<tr><th>{html.escape(row.label)}</th>{cells}</tr>")
     return (f'<h3 id="table{table.number}-{table.preset}">{html.escape(table.title)}</h3>'
             f"<table><tr><th>Model</th>{head}</tr>{''.join(rows)}</table>")
+
+
+def _fidelity_html(tables) -> list[str]:
+    """The fidelity rows against the preset's own (:mod:`evofql.experiments.fidelity`), one
+    item per comparison; nothing without fidelity rows."""
+    items = []
+    for table in tables:
+        for c in fidelity_comparisons(table) if table.number in (3, 4) else []:
+            if c.result is None:
+                items.append(f"<li>{html.escape(c.label)}: no runs</li>")
+                continue
+            effect = (f"r = {c.effect:+.2f}" if c.test == MANN_WHITNEY else
+                      "HR —" if c.effect is None else f"HR {c.effect:.2f}")
+            items.append(f"<li>Table {table.number}, {html.escape(c.label)}: {effect}, "
+                         f"{html.escape(c.test)} p {c.result.p_value:.3g}, Holm p "
+                         f"{c.adjusted_p:.3g}</li>")
+    if not items:
+        return []
+    return ["<h2>The paper’s perception against the preset’s (fidelity rows)</h2><p>Not a "
+            "claim of the paper: HR &gt; 1 or r &gt; 0 where the paper’s classic Horn–Schunck "
+            "does better (<code>evofql.experiments.fidelity</code>).</p><ul>", *items,
+            "</ul>"]
 
 
 def _wall_time_html(finished) -> list[str]:
@@ -138,6 +161,7 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
              f'<b class="{c.verdict.split()[0]}">{html.escape(c.verdict)}</b> '
              f"({html.escape(c.detail)})</li>" for c in claims]
     body.append("</ul>" if claims else f"</ul><p>{html.escape(NO_CLAIMS)}</p>")
+    body += _fidelity_html(tables)
     if failed:
         body.append("<h2>Failed runs</h2><ul>")
         body += [f"<li>{html.escape(j.key)}: "
