@@ -2,6 +2,7 @@
 committed pair checked whenever the repository holds results/."""
 
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -13,7 +14,7 @@ from evofql.experiments.ablation import AblationSettings, plan_ablation, save_ab
 from evofql.experiments.export import export_experiment
 from evofql.experiments.jobs import PlanSettings, plan_jobs
 from evofql.experiments.reproduction import save_plan
-from evofql.experiments.results_doc import _variant_label, results_markdown
+from evofql.experiments.results_doc import COMMAND, _variant_label, results_markdown
 from evofql.training.run_dir import ATTEMPT_FIELDS, RunDir
 
 REPOSITORY = Path(__file__).resolve().parents[2]
@@ -106,6 +107,11 @@ def test_results_command_writes_and_checks_the_document(results, tmp_path, capsy
     doc = tmp_path / "docs" / "results.md"
     assert main(["results", str(results), "--markdown", str(doc)]) == 0
     assert doc.read_text() == results_markdown(results)
+    # the figure the document shows is written beside it; the ablation has none
+    assert "](figures/tables-first-success.png)" in doc.read_text()
+    assert [p.name for p in (doc.parent / "figures").iterdir()] == ["tables-first-success.png"]
+    assert (doc.parent / "figures" / "tables-first-success.png").read_bytes()[:8] == (
+        b"\x89PNG\r\n\x1a\n")
     assert main(["results", str(results), "--markdown", str(doc), "--check"]) == 0
     doc.write_text(doc.read_text() + "edited by hand\n")
     assert main(["results", str(results), "--markdown", str(doc), "--check"]) == 1
@@ -131,6 +137,16 @@ def test_the_committed_document_is_what_the_committed_results_generate():
                                        "--markdown docs/results.md")
     for plan in committed.rglob("*.json"):
         json.loads(plan.read_text())  # every committed JSON file is readable
+
+
+def test_the_committed_documents_figures_are_there():
+    document = REPOSITORY / "docs" / "results.md"
+    if not (REPOSITORY / "results").is_dir():
+        pytest.skip("the repository holds no results/ yet")
+    links = re.findall(r"\]\((figures/[^)]+\.png)\)", document.read_text(encoding="utf-8"))
+    assert links, "docs/results.md shows no figure"
+    for link in links:
+        assert (document.parent / link).is_file(), f"{link}: rerun {COMMAND}"
 
 
 def test_an_exported_ablation_seeds_a_fresh_directory(results, tmp_path):

@@ -1,8 +1,10 @@
 """``evofql results results --markdown docs/results.md``: the results document, generated
 from the experiments exported into ``results/`` (``evofql export``).
 
-With ``--check``, writes nothing and fails (exit status 1) when the document differs from
-what the data generates: the committed ``docs/results.md`` must be regenerated.
+Beside the document it writes the figures the document shows (``figures/``: per reproduction
+Table III as Kaplan–Meier curves). With ``--check``, writes nothing and fails (exit status 1)
+when the document differs from what the data generates: the committed ``docs/results.md``
+must be regenerated.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from evofql.experiments.results_doc import results_markdown
+    from evofql.experiments.results_doc import results_markdown, write_figures
 
     document = results_markdown(args.results)
     if args.check:
@@ -35,5 +37,7 @@ def run(args) -> int:
         return 0
     args.markdown.parent.mkdir(parents=True, exist_ok=True)
     args.markdown.write_text(document, encoding="utf-8")
-    print(f"wrote {args.markdown} ({len(document.splitlines())} lines)")
+    figures = write_figures(args.results, args.markdown)
+    print(f"wrote {args.markdown} ({len(document.splitlines())} lines) and "
+          f"{len(figures)} figure{'s' * (len(figures) != 1)} beside it")
     return 0

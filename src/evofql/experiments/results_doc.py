@@ -45,6 +45,13 @@ EARLIER = "results-2026-12-earlier.md"
 """The measurements made before results were committed as data, beside this document."""
 PERCEPTION_SHOWN = ("flow_method", "ego_motion", "densities", "num_regions")
 """The perception settings named per preset."""
+FIGURES = "figures"
+"""The directory beside the document that holds its figures (:func:`write_figures`)."""
+
+
+def first_success_figure(name: str) -> str:
+    """The path, relative to the document, of reproduction ``name``'s Table III figure."""
+    return f"{FIGURES}/{name}-first-success.png"
 
 
 def experiment_dirs(results: Path) -> list[Path]:
@@ -223,6 +230,10 @@ def _reproduction_section(experiment: Experiment) -> list[str]:
     parts += ["", _provenance(experiment, finished), "### Tables", "", CELL_LEGEND, "",
               "Table IV shows the solutions only: the distinct ones need the trajectories, "
               "which results/ does not keep (`evofql reproduce` counts them in DIR).", ""]
+    if any(table.number == 3 for table in tables):
+        parts += [f"![Table III as a picture: the share of runs with a first success by each "
+                  f"attempt (Kaplan–Meier, censored at the budget), per preset and scenario]"
+                  f"({first_success_figure(name)})", ""]
     parts += [table_markdown(table).replace("### ", "#### ", 1) for table in tables]
     parts += ["### The paper's claims", "", claims_markdown(check_claims(tables),
                                                             heading="####")]
@@ -370,6 +381,26 @@ def _ablation_section(experiment: Experiment) -> list[str]:
             f"evofql ablate {_ablation_flags(settings)} --out DIR",
             f"evofql export DIR results/{name}", COMMAND, "```", "",
             _provenance(experiment, finished).rstrip("\n"), *body, ""]
+
+
+def write_figures(results: Path, markdown: Path) -> list[Path]:
+    """Write the figures that the document ``markdown`` shows (:func:`first_success_figure`
+    of each reproduction with a Table III) beside it; the paths written."""
+    from evofql.experiments.tables import build_tables
+    from evofql.report.figures import plot_first_successes
+
+    written = []
+    for path in experiment_dirs(results):
+        experiment = open_experiment(path)
+        if experiment.kind == ABLATION:
+            continue
+        tables = build_tables(experiment.settings, list(experiment.jobs), distinct=False,
+                              finished=lambda job, root=path: is_exported_finished(job, root))
+        target = Path(markdown).parent / first_success_figure(path.name)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        if plot_first_successes(tables, target) is not None:
+            written.append(target)
+    return written
 
 
 def results_markdown(results: Path) -> str:

@@ -1,7 +1,8 @@
-"""Figures of the report: learning curves with seed bands, successful trajectories (Fig. 8),
-failure modes (Fig. 9), reward responses (Figs. 5–6), memberships (Fig. 3), a flow field
-(Fig. 1b). Each function writes one PNG and returns its path; figures are drawn on the Agg
-canvas directly (no pyplot state), except where an existing plot function is reused.
+"""Figures of the report: learning curves with seed bands, the first successes of Table III
+(Kaplan–Meier), successful trajectories (Fig. 8), failure modes (Fig. 9), reward responses
+(Figs. 5–6), memberships (Fig. 3), a flow field (Fig. 1b). Each function writes one PNG and
+returns its path; figures are drawn on the Agg canvas directly (no pyplot state), except
+where an existing plot function is reused.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from evofql.experiments.cells import ModelRow, ScenarioColumn, scenario_name
 from evofql.experiments.failure_modes import FailureExample
 from evofql.experiments.jobs import MODELS, Job, is_finished, run_key
 from evofql.experiments.scenario_files import run_scenario, scenario_group
-from evofql.experiments.tables import success_trajectories
+from evofql.experiments.tables import Table, success_trajectories
 from evofql.plots.scenario import draw_scenario
 from evofql.scenario import load_scenario
 from evofql.training.run_dir import RunDir
@@ -133,3 +134,40 @@ def plot_flow_field(path: Path, *, scenario: str = "curve", action: int = 1,
     finally:
         env.close()
     return plot_flow_comparison(snapshot, path)
+
+
+def plot_first_successes(tables: Sequence[Table], path: Path) -> Path | None:
+    """Table III as a picture: per preset (a row of panels) and scenario (a panel), the
+    share of runs that have succeeded by each attempt, 1 − S(t) of the Kaplan–Meier estimate
+    that the table's medians come from (a run without a success counts until the budget:
+    censored, not dropped), one line per model (without evolution the wider), the fidelity
+    rows dashed. None when ``tables`` has no Table III."""
+    tables = [table for table in tables if table.number == 3]
+    if not tables:
+        return None
+    columns = tables[0].columns
+    figure = Figure(figsize=(4.2 * len(columns), 3.0 * len(tables)), layout="constrained")
+    grid = figure.subplots(len(tables), len(columns), squeeze=False, sharey=True)
+    for axes, table in zip(grid, tables, strict=True):
+        for ax, column in zip(axes, table.columns, strict=True):
+            for row in table.rows:
+                cell = table.cells[(row, column)][0]
+                if not cell.seeds:
+                    continue
+                km = cell.km
+                label = row.label.replace(" (the paper's perception)", "")
+                attempts = [0, *km.times, cell.budget]
+                share = [0.0, *(1.0 - s for s in km.survival)]
+                share.append(share[-1])
+                ax.step(attempts, share, where="post", lw=1.2 if row.evolution else 2.2,
+                        color=MODEL_COLOURS[(row.reward, row.evolution)],
+                        ls="--" if row.flow_method else "-",
+                        label=f"{label} ({cell.succeeded}/{cell.seeds})")
+            ax.set_title(f"{column.label}, preset '{table.preset}'", fontsize=9)
+            ax.set_xlabel("attempt")
+            ax.set_xlim(0, max(table.cells[(r, column)][0].budget for r in table.rows))
+            ax.set_ylim(0, 1.02)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=6, loc="best")
+        axes[0].set_ylabel("runs with a first success")
+    return _save(figure, path)

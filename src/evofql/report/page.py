@@ -156,6 +156,9 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
             *_wall_time_html(finished),
             f"<p>{html.escape(CELL_LEGEND)}</p>", "<h2>Tables</h2>"]
     body += [table_html(t) for t in tables]
+    body.append(_image(figures.plot_first_successes(tables, report / "first-success.png"),
+                       "Table III as a picture: the share of runs with a first success by "
+                       "each attempt (Kaplan–Meier, censored at the budget)"))
     body.append("<h2>The paper’s claims against ours</h2><ul>")
     body += [f'<li><b>{html.escape(c.preset)}</b>: {html.escape(c.claim)}: '
              f'<b class="{c.verdict.split()[0]}">{html.escape(c.verdict)}</b> '
