@@ -270,3 +270,14 @@ def test_learner_runs_get_their_table_with_the_reproductions_fql_runs_beside(res
     table = [line for line in section.splitlines() if line.startswith("| `")]
     assert [line.split(" | ")[:2] for line in table] == [
         ["| `ppo-features`", "`curve`"], ["| `fql-tuned`", "`curve`"]]  # s-curve: no learner
+    assert "](figures/learners-first-success.png)" in section
+    from evofql.experiments.learners_table import first_success_cells
+    from evofql.experiments.results_doc import write_figures
+
+    cells = first_success_cells(learners, [copied / "tables"])
+    assert [(learner, cell.first_successes) for learner, cell in cells[(50, "curve")]] == [
+        ("ppo-features", (None,)), ("fql-tuned", (1,))]
+    assert cells[(500, "curve")] == []  # no run of 500 attempts
+    written = write_figures(copied, tmp_path / "docs" / "results.md")
+    assert sorted(p.name for p in written) == [
+        "learners-first-success.png", "tables-first-success.png"]

@@ -133,15 +133,14 @@ def _learners(runs: Sequence[LearnerRun]) -> list[str]:
     return [n for n in LEARNER_ORDER if n in names] + sorted(names - set(LEARNER_ORDER))
 
 
-def learners_markdown(root: Path, reproductions: Sequence[Path] = ()) -> list[str]:
-    """The section's lines for the runs under ``root``, with the FQL runs of the exported
-    ``reproductions`` (:func:`reproduction_runs`) on the scenarios the learner runs cover;
-    none without finished learner runs."""
+def _with_reproductions(root: Path, reproductions: Sequence[Path]
+                        ) -> tuple[list[LearnerRun], list[Path], list[str]]:
+    """The finished runs under ``root`` with the FQL runs of the exported ``reproductions``
+    (:func:`reproduction_runs`) on the scenarios the learner runs cover; the reproductions
+    that lent runs; the scenarios, the paper's first."""
     from evofql.experiments.jobs import SCENARIOS
 
     runs = learner_runs(root)
-    if not runs:
-        return []
     covered = {run.scenario for run in runs}
     lent = {Path(path): [run for run in reproduction_runs(path) if run.scenario in covered]
             for path in reproductions}
@@ -149,6 +148,35 @@ def learners_markdown(root: Path, reproductions: Sequence[Path] = ()) -> list[st
     runs += [run for borrowed in lent.values() for run in borrowed]
     scenarios = [s for s in SCENARIOS if any(r.scenario == s for r in runs)]
     scenarios += sorted({r.scenario for r in runs} - set(scenarios))
+    return runs, lenders, scenarios
+
+
+def first_success_cells(root: Path, reproductions: Sequence[Path] = ()
+                        ) -> dict[tuple[int, str], list[tuple[str, AttemptsCell]]]:
+    """Per (horizon, scenario), each learner's attempts-to-first-success cell within the
+    horizon (:func:`cells`), for :func:`~evofql.report.figures.plot_learners`; empty without
+    finished learner runs."""
+    runs, _, scenarios = _with_reproductions(root, reproductions)
+    if not learner_runs(root):
+        return {}
+    found = {}
+    for horizon in HORIZONS:
+        for scenario in scenarios:
+            found[(horizon, scenario)] = [
+                (learner, cell[0]) for learner in _learners(runs)
+                if (cell := cells(runs, learner, scenario, horizon)) is not None]
+    return found
+
+
+def learners_markdown(root: Path, reproductions: Sequence[Path] = (), *,
+                      figure: str | None = None) -> list[str]:
+    """The section's lines for the runs under ``root``, with the FQL runs of the exported
+    ``reproductions`` (:func:`reproduction_runs`) on the scenarios the learner runs cover,
+    and the picture of their first successes at ``figure`` (a path relative to the
+    document), if given; none without finished learner runs."""
+    if not learner_runs(root):
+        return []
+    runs, lenders, scenarios = _with_reproductions(root, reproductions)
     budgets = sorted({r.budget for r in runs})
     parts = [f"## Learners within {' and '.join(map(str, HORIZONS))} attempts "
              f"(`results/{Path(root).name}`)", "",
@@ -165,6 +193,10 @@ def learners_markdown(root: Path, reproductions: Sequence[Path] = ()) -> list[st
     if compared:
         parts += [f"Bit for bit: {matching} of {compared} shorter runs have the same "
                   "attempts.csv as the first attempts of the longer run of their seed.", ""]
+    if figure:
+        parts += [f"![The share of runs with a first success by each attempt (Kaplan–Meier), "
+                  f"per learner, within {' and within '.join(map(str, HORIZONS))} attempts]"
+                  f"({figure})", ""]
     header = ["learner", "scenario"]
     for horizon in HORIZONS:
         header += [f"first success within {horizon}", f"successes within {horizon}"]

@@ -50,7 +50,8 @@ FIGURES = "figures"
 
 
 def first_success_figure(name: str) -> str:
-    """The path, relative to the document, of reproduction ``name``'s Table III figure."""
+    """The path, relative to the document, of the first successes' figure of
+    ``results/<name>`` (a reproduction's Table III, or learner runs)."""
     return f"{FIGURES}/{name}-first-success.png"
 
 
@@ -384,23 +385,36 @@ def _ablation_section(experiment: Experiment) -> list[str]:
 
 
 def write_figures(results: Path, markdown: Path) -> list[Path]:
-    """Write the figures that the document ``markdown`` shows (:func:`first_success_figure`
-    of each reproduction with a Table III) beside it; the paths written."""
+    """Write the figures that the document ``markdown`` shows beside it: Table III of each
+    reproduction and the first successes of each directory of learner runs (both
+    :func:`first_success_figure`); the paths written."""
+    from evofql.experiments.learners_table import first_success_cells
     from evofql.experiments.tables import build_tables
-    from evofql.report.figures import plot_first_successes
+    from evofql.report.figures import plot_first_successes, plot_learners
 
-    written = []
+    def target(relative: str) -> Path:
+        path = Path(markdown).parent / relative
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return path
+
+    written, reproductions = [], []
     for path in experiment_dirs(results):
         experiment = open_experiment(path)
         if experiment.kind == ABLATION:
             continue
+        reproductions.append(path)
         tables = build_tables(experiment.settings, list(experiment.jobs), distinct=False,
                               finished=lambda job, root=path: is_exported_finished(job, root))
-        target = Path(markdown).parent / first_success_figure(path.name)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        if plot_first_successes(tables, target) is not None:
-            written.append(target)
-    return written
+        written.append(plot_first_successes(tables, target(first_success_figure(path.name))))
+    for path in _other_dirs(Path(results)):
+        if has_learner_runs(path):
+            written.append(plot_learners(first_success_cells(path, reproductions),
+                                         target(first_success_figure(path.name))))
+    return [path for path in written if path is not None]
+
+
+def _other_dirs(results: Path) -> list[Path]:
+    return sorted(p for p in results.iterdir() if p.is_dir() and _is_other_data(p))
 
 
 def results_markdown(results: Path) -> str:
@@ -424,10 +438,10 @@ def results_markdown(results: Path) -> str:
             reproductions.append(path)
         parts += (_ablation_section(experiment) if experiment.kind == ABLATION
                   else _reproduction_section(experiment))
-    others = sorted(p for p in Path(results).iterdir() if p.is_dir() and _is_other_data(p))
+    others = _other_dirs(Path(results))
     parts += comparison_section(collect(reproductions, others))
     for path in others:
         if has_learner_runs(path):
-            parts += learners_markdown(path, reproductions)
+            parts += learners_markdown(path, reproductions, figure=first_success_figure(path.name))
     parts += _other_data_section(Path(results))
     return "\n".join(parts).rstrip("\n") + "\n"

@@ -1,13 +1,13 @@
 """Figures of the report: learning curves with seed bands, the first successes of Table III
-(Kaplan–Meier), successful trajectories (Fig. 8), failure modes (Fig. 9), reward responses
-(Figs. 5–6), memberships (Fig. 3), a flow field (Fig. 1b). Each function writes one PNG and
-returns its path; figures are drawn on the Agg canvas directly (no pyplot state), except
-where an existing plot function is reused.
+and of the learners (Kaplan–Meier), successful trajectories (Fig. 8), failure modes (Fig.
+9), reward responses (Figs. 5–6), memberships (Fig. 3), a flow field (Fig. 1b). Each
+function writes one PNG and returns its path; figures are drawn on the Agg canvas directly
+(no pyplot state), except where an existing plot function is reused.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +18,7 @@ from evofql.experiments.cells import ModelRow, ScenarioColumn, scenario_name
 from evofql.experiments.failure_modes import FailureExample
 from evofql.experiments.jobs import MODELS, Job, is_finished, run_key
 from evofql.experiments.scenario_files import run_scenario, scenario_group
+from evofql.experiments.statistics import AttemptsCell
 from evofql.experiments.tables import Table, success_trajectories
 from evofql.plots.scenario import draw_scenario
 from evofql.scenario import load_scenario
@@ -136,6 +137,53 @@ def plot_flow_field(path: Path, *, scenario: str = "curve", action: int = 1,
     return plot_flow_comparison(snapshot, path)
 
 
+def _first_success_step(ax, cell: AttemptsCell, label: str, **style) -> None:
+    """1 − S(t) of ``cell``'s Kaplan–Meier estimate as a step line up to its budget, its
+    label with the seeds that succeeded."""
+    km = cell.km
+    share = [0.0, *(1.0 - s for s in km.survival)]
+    ax.step([0, *km.times, cell.budget], [*share, share[-1]], where="post",
+            label=f"{label} ({cell.succeeded}/{cell.seeds})", **style)
+
+
+def _first_success_axes(ax, title: str, budget: int) -> None:
+    ax.set_title(title, fontsize=9)
+    ax.set_xlabel("attempt")
+    ax.set_xlim(0, budget)
+    ax.set_ylim(0, 1.02)
+    ax.grid(alpha=0.3)
+    if ax.get_lines():
+        ax.legend(fontsize=6, loc="best")
+
+
+def plot_learners(cells: Mapping[tuple[int, str], Sequence[tuple[str, AttemptsCell]]],
+                  path: Path) -> Path | None:
+    """The learners' first successes (:func:`~evofql.experiments.learners_table.
+    first_success_cells`): per horizon (a row of panels) and scenario (a panel), the share
+    of runs that have succeeded by each attempt, one line per learner, its colour the same in
+    every panel (PPO dashed); None without any cell."""
+    horizons = sorted({h for (h, _), found in cells.items() if found})
+    scenarios = list(dict.fromkeys(s for (_, s) in cells))
+    if not horizons:
+        return None
+    figure = Figure(figsize=(4.2 * len(scenarios), 3.0 * len(horizons)), layout="constrained")
+    learners = list(dict.fromkeys(name for found in cells.values() for name, _ in found))
+    grid = figure.subplots(len(horizons), len(scenarios), squeeze=False, sharey="row")
+    for axes, horizon in zip(grid, horizons, strict=True):
+        for ax, scenario in zip(axes, scenarios, strict=True):
+            found = cells.get((horizon, scenario), ())
+            for learner, cell in found:
+                _first_success_step(ax, cell, learner, lw=1.6,
+                                    color=f"C{learners.index(learner)}",
+                                    ls="--" if learner.startswith("ppo") else "-")
+            _first_success_axes(ax, f"{scenario}, within {horizon} attempts", horizon)
+            if not found:
+                ax.text(0.5, 0.5, f"no runs of {horizon} attempts", ha="center",
+                        transform=ax.transAxes, fontsize=8, color="#777")
+        axes[0].set_ylabel("runs with a first success")
+    return _save(figure, path)
+
+
 def plot_first_successes(tables: Sequence[Table], path: Path) -> Path | None:
     """Table III as a picture: per preset (a row of panels) and scenario (a panel), the
     share of runs that have succeeded by each attempt, 1 − S(t) of the Kaplan–Meier estimate
@@ -154,20 +202,11 @@ def plot_first_successes(tables: Sequence[Table], path: Path) -> Path | None:
                 cell = table.cells[(row, column)][0]
                 if not cell.seeds:
                     continue
-                km = cell.km
-                label = row.label.replace(" (the paper's perception)", "")
-                attempts = [0, *km.times, cell.budget]
-                share = [0.0, *(1.0 - s for s in km.survival)]
-                share.append(share[-1])
-                ax.step(attempts, share, where="post", lw=1.2 if row.evolution else 2.2,
-                        color=MODEL_COLOURS[(row.reward, row.evolution)],
-                        ls="--" if row.flow_method else "-",
-                        label=f"{label} ({cell.succeeded}/{cell.seeds})")
-            ax.set_title(f"{column.label}, preset '{table.preset}'", fontsize=9)
-            ax.set_xlabel("attempt")
-            ax.set_xlim(0, max(table.cells[(r, column)][0].budget for r in table.rows))
-            ax.set_ylim(0, 1.02)
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=6, loc="best")
+                _first_success_step(ax, cell, row.label.replace(" (the paper's perception)", ""),
+                                    lw=1.2 if row.evolution else 2.2,
+                                    color=MODEL_COLOURS[(row.reward, row.evolution)],
+                                    ls="--" if row.flow_method else "-")
+            _first_success_axes(ax, f"{column.label}, preset '{table.preset}'",
+                                max(table.cells[(r, column)][0].budget for r in table.rows))
         axes[0].set_ylabel("runs with a first success")
     return _save(figure, path)
