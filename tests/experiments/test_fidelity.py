@@ -56,3 +56,14 @@ def test_a_table_without_fidelity_rows_has_no_comparisons():
     cells = {(row, c): (AttemptsCell((1,), 3),) for row in rows for c in (CURVE, S_CURVE)}
     assert fidelity_comparisons(_table(3, cells, rows)) == []
     assert fidelity_markdown([_table(3, cells, rows)]) == []
+
+
+def test_a_reproductions_tables_md_ends_with_the_fidelity_comparisons():
+    from evofql.experiments.markdown_tables import tables_markdown
+
+    cells = {(row, c): (AttemptsCell((1, None), 3),) for row in (R0, OWN, CLASSIC)
+             for c in (CURVE, S_CURVE)}
+    markdown = tables_markdown([_table(3, cells)], [])
+    head, tail = markdown.split("## The paper's perception against the preset's (fidelity rows)")
+    assert "### Table III" in head
+    assert "### Table III: attempts to reach a solution, preset 'paper': classic HS" in tail
