@@ -188,3 +188,28 @@ def test_its_export_and_results_document_name_no_path_of_this_machine(
         REPOSITORY / CORRIDOR).read_bytes()
     again = reproduce(TINY_FILE, tmp_path / "seeded", workers=1)
     assert [r.status for r in again.results] == ["skipped"] * 4
+
+
+def test_a_file_given_by_an_absolute_path_is_named_by_its_copy_in_the_export(tmp_path):
+    from evofql.experiments.reproduction import read_plan, save_plan
+
+    given = tmp_path / "machine" / "room.yaml"
+    given.parent.mkdir()
+    given.write_bytes((REPOSITORY / CORRIDOR).read_bytes())
+    settings = PlanSettings(tables=(3,), presets=("tuned",), scenarios=("curve", str(given)),
+                            num_seeds=1, num_attempts=2)
+    out = tmp_path / "out"
+    save_plan(settings, out)
+    for path, data in new_copies(settings.scenarios, out).items():
+        write_atomic(path, data)
+    target = tmp_path / "results" / "heldout"
+    export_experiment(out, target)
+    assert str(tmp_path) not in (target / "plan.json").read_text()
+    assert read_plan(target / "plan.json").scenarios == ("curve", "scenarios/room.yaml")
+    assert (target / SCENARIO_DIR / "room.yaml").read_bytes() == given.read_bytes()
+    export_experiment(out, target)  # the same experiment again: not "another" one
+    seeded = tmp_path / "seeded"
+    seed_from_results(target, seeded)
+    export_experiment(seeded, target)  # and from the directory seeded from the export
+    assert "| Model | Scenario 1 (curve) ours" in results_markdown(target.parent)
+    assert "room (scenarios/room.yaml)" in results_markdown(target.parent)

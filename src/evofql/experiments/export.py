@@ -29,14 +29,17 @@ of the exporting machine in the repository, :func:`portable_config`), and
 :func:`seed_from_results` copies the scenario files back and writes the absolute paths in
 the directory it seeds, so that ``evofql reproduce`` there counts the run as finished, its
 Table V runs find their Q-tables and its runs on files find the layout they were made on.
-Likewise an ``evaluation.json`` names the run it evaluated as given to ``evofql evaluate``
-and its scenario as the run's config does: the export names the run by its directory
-relative to the experiment's and the scenario relative to the experiment
-(:func:`portable_evaluation`), and so does the directory seeded back.
+A scenario file that the plan names by an absolute path is named in the export's plan by
+that copy, ``scenarios/<stem>.yaml`` (:func:`portable_settings`; a relative path stays as it
+was given, as in the plan). Likewise an ``evaluation.json`` names the run it evaluated as
+given to ``evofql evaluate`` and its scenario as the run's config does: the export names the
+run by its directory relative to the experiment's and the scenario relative to the
+experiment (:func:`portable_evaluation`), and so does the directory seeded back.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import shutil
 from collections.abc import Sequence
@@ -46,7 +49,11 @@ from typing import Any
 
 from evofql.evaluation import EPISODES_FILE, SUMMARY_FILE, read_summary, write_summary
 from evofql.experiments.jobs import Job
-from evofql.experiments.scenario_files import copy_scenario_files
+from evofql.experiments.scenario_files import (
+    copy_scenario_files,
+    is_scenario_file,
+    scenario_copy,
+)
 from evofql.experiments.wall_time import run_timing, write_timing
 from evofql.training.files import write_atomic
 from evofql.training.run_dir import RunDir
@@ -82,6 +89,28 @@ class Experiment:
         from evofql.experiments.reproduction import PLAN_FILE
 
         return self.root / (PLAN_FILE if self.kind == REPRODUCTION else ABLATION_PLAN)
+
+
+def portable_settings(settings: Any) -> Any:
+    """A reproduction's settings with each scenario file given by an absolute path (a path of
+    the machine that planned it) named instead by the experiment's copy of it, relative to
+    the experiment (``scenarios/<stem>.yaml``, the layout its runs were made on); other
+    settings, and an ablation's, unchanged. An export's plan holds these."""
+    scenarios = getattr(settings, SCENARIO + "s", None)
+    if scenarios is None or not any(Path(s).is_absolute() for s in scenarios):
+        return settings
+    return dataclasses.replace(settings, scenarios=tuple(
+        Path(scenario_copy(Path(), s)).as_posix() if is_scenario_file(s)
+        and Path(s).is_absolute() else s for s in scenarios))
+
+
+def _write_portable_plan(experiment: Experiment, target: Path) -> None:
+    """Copy ``experiment``'s plan into ``target`` with :func:`portable_settings`."""
+    document = json.loads(experiment.plan_file.read_text(encoding="utf-8"))
+    portable = portable_settings(experiment.settings)
+    if portable is not experiment.settings:
+        document[SCENARIO + "s"] = list(portable.scenarios)
+    write_atomic(target / experiment.plan_file.name, json.dumps(document, indent=2) + "\n")
 
 
 def open_experiment(root: Path) -> Experiment:
@@ -209,7 +238,7 @@ def _holds_plan_of(directory: Path, experiment: Experiment, *, other: str, advic
     if not (directory / experiment.plan_file.name).exists():
         return False
     held = open_experiment(directory)
-    if held.settings != experiment.settings:
+    if portable_settings(held.settings) != portable_settings(experiment.settings):
         raise ValueError(f"{directory} holds {other} {held.kind} ({held.plan_file}) than "
                          f"{experiment.root}; {advice}")
     return True
@@ -232,7 +261,7 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
     _holds_plan_of(target, experiment, other="an export of another",
                    advice="export to another directory")
     target.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(experiment.plan_file, target / experiment.plan_file.name)
+    _write_portable_plan(experiment, target)
     copy_scenario_files(experiment.settings.scenarios, source, target)
     copied = 0
     for job in experiment.jobs:
