@@ -121,7 +121,10 @@ class Claim:
     """Where the claim is not shown: what these comparisons could have detected."""
 
 
-def _survival(label: str, a, b, for_claim_when_faster: bool) -> Comparison:
+def survival_comparison(label: str, a, b, for_claim_when_faster: bool) -> Comparison:
+    """The log-rank test of two :class:`AttemptsCell` s, ``a`` against ``b``; it goes the
+    claim's way when ``a`` succeeds sooner, if ``for_claim_when_faster``. Untested (no
+    result) where a cell has no finished run."""
     if not a.seeds or not b.seeds:
         return Comparison(label, LOGRANK, None, None)
     result = logrank_test(a.first_successes, a.budget, b.first_successes, b.budget)
@@ -130,7 +133,9 @@ def _survival(label: str, a, b, for_claim_when_faster: bool) -> Comparison:
     return Comparison(label, LOGRANK, result, direction)
 
 
-def _counts(label: str, a, b) -> Comparison:
+def count_comparison(label: str, a, b) -> Comparison:
+    """The Mann–Whitney U test of two :class:`CellStats`, ``a`` against ``b``; it goes the
+    claim's way when ``a`` has more. Untested where a cell has no finished run."""
     if not a.seeds or not b.seeds:
         return Comparison(label, MANN_WHITNEY, None, None)
     result = mann_whitney_test(a.values, b.values)
@@ -149,18 +154,19 @@ def _comparisons(table: Table) -> list[Comparison]:
     for column in _tested_columns(table):
         if table.number == 3:
             for evolution in (False, True):
-                found.append(_survival(
+                found.append(survival_comparison(
                     f"{column.label}, {'evo' if evolution else 'non evo'}: R1 against R0",
                     table.cells[(ModelRow("r1", evolution), column)][0],
                     table.cells[(ModelRow("r0", evolution), column)][0], True))
         elif table.number == 4:
             for reward in ("r0", "r1"):
-                found.append(_counts(f"{column.label}, {reward.upper()}: evo against non evo",
-                                     table.cells[(ModelRow(reward, True), column)][0],
-                                     table.cells[(ModelRow(reward, False), column)][0]))
+                found.append(count_comparison(
+                    f"{column.label}, {reward.upper()}: evo against non evo",
+                    table.cells[(ModelRow(reward, True), column)][0],
+                    table.cells[(ModelRow(reward, False), column)][0]))
         else:
             for evolution in (False, True):
-                found.append(_survival(
+                found.append(survival_comparison(
                     f"{column.label}, {'evo' if evolution else 'non evo'}: transferred "
                     "against from scratch",
                     table.cells[(ModelRow("r1", evolution), column)][0],
@@ -169,8 +175,16 @@ def _comparisons(table: Table) -> list[Comparison]:
     return found
 
 
-def with_power(comparison: Comparison, adjusted_p: float, level: float) -> Comparison:
-    """``comparison`` with its Holm-adjusted p-value and its power figures at ``level``."""
+def holm_with_power(found: Sequence[Comparison]) -> list[Comparison]:
+    """``found`` with the tested ones' p-values Holm-adjusted together and their power
+    figures at α/m (:func:`_with_power`); the untested as they are."""
+    tested = [c for c in found if c.result is not None]
+    level = SIGNIFICANCE / max(len(tested), 1)
+    adjusted = iter(holm_adjusted([c.result.p_value for c in tested]))
+    return [c if c.result is None else _with_power(c, next(adjusted), level) for c in found]
+
+
+def _with_power(comparison: Comparison, adjusted_p: float, level: float) -> Comparison:
     result = comparison.result
     if isinstance(result, SurvivalComparison):
         detectable = detectable_hazard_ratio(result.num_events, alpha=level, power=POWER)
@@ -213,12 +227,9 @@ def _power_note(tested: Sequence[Comparison], level: float) -> str:
 
 def judge_claim(table: Table) -> Claim:
     """The claim of ``table`` (:data:`CLAIMS`) for its preset, with its comparisons."""
-    found = _comparisons(table)
+    found = holm_with_power(_comparisons(table))
     tested = [c for c in found if c.result is not None]
     level = SIGNIFICANCE / max(len(tested), 1)
-    adjusted = iter(holm_adjusted([c.result.p_value for c in tested]))
-    found = [c if c.result is None else with_power(c, next(adjusted), level) for c in found]
-    tested = [c for c in found if c.result is not None]
     significant = [c for c in tested if c.significant]
     yes = sum(c.for_claim is True for c in significant)
     no = sum(c.for_claim is False for c in significant)

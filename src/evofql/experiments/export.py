@@ -95,21 +95,19 @@ def portable_settings(settings: Any) -> Any:
     """A reproduction's settings with each scenario file given by an absolute path (a path of
     the machine that planned it) named instead by the experiment's copy of it, relative to
     the experiment (``scenarios/<stem>.yaml``, the layout its runs were made on); other
-    settings, and an ablation's, unchanged. An export's plan holds these."""
-    scenarios = getattr(settings, SCENARIO + "s", None)
-    if scenarios is None or not any(Path(s).is_absolute() for s in scenarios):
-        return settings
-    return dataclasses.replace(settings, scenarios=tuple(
-        Path(scenario_copy(Path(), s)).as_posix() if is_scenario_file(s)
-        and Path(s).is_absolute() else s for s in scenarios))
+    settings, and an ablation's (shipped scenarios only), unchanged. An export's plan holds
+    these."""
+    scenarios = tuple(scenario_copy(Path(), s).as_posix()
+                      if is_scenario_file(s) and Path(s).is_absolute() else s
+                      for s in settings.scenarios)
+    return settings if scenarios == settings.scenarios else dataclasses.replace(
+        settings, scenarios=scenarios)
 
 
 def _write_portable_plan(experiment: Experiment, target: Path) -> None:
     """Copy ``experiment``'s plan into ``target`` with :func:`portable_settings`."""
     document = json.loads(experiment.plan_file.read_text(encoding="utf-8"))
-    portable = portable_settings(experiment.settings)
-    if portable is not experiment.settings:
-        document[SCENARIO + "s"] = list(portable.scenarios)
+    document["scenarios"] = list(portable_settings(experiment.settings).scenarios)
     write_atomic(target / experiment.plan_file.name, json.dumps(document, indent=2) + "\n")
 
 

@@ -18,9 +18,14 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from evofql.experiments.cells import ModelRow
-from evofql.experiments.claims import LOGRANK, MANN_WHITNEY, SIGNIFICANCE, Comparison, with_power
+from evofql.experiments.claims import (
+    SIGNIFICANCE,
+    Comparison,
+    count_comparison,
+    holm_with_power,
+    survival_comparison,
+)
 from evofql.experiments.jobs import PAPER_FLOW_METHOD
-from evofql.experiments.statistics import holm_adjusted, logrank_test, mann_whitney_test
 from evofql.experiments.tables import Table
 
 
@@ -35,21 +40,10 @@ def fidelity_comparisons(table: Table) -> list[Comparison]:
         for column in table.columns:
             label = (f"{column.label}, {own.label}: {PAPER_FLOW_METHOD} HS against the "
                      "preset's flow")
-            found.append(_compare(table.number, label, table.cells[(row, column)][0],
-                                  table.cells[(own, column)][0]))
-    tested = [c for c in found if c.result is not None]
-    level = SIGNIFICANCE / max(len(tested), 1)
-    adjusted = iter(holm_adjusted([c.result.p_value for c in tested]))
-    return [c if c.result is None else with_power(c, next(adjusted), level) for c in found]
-
-
-def _compare(number: int, label: str, classic, own) -> Comparison:
-    if not classic.seeds or not own.seeds:
-        return Comparison(label, LOGRANK if number == 3 else MANN_WHITNEY, None, None)
-    if number == 3:
-        return Comparison(label, LOGRANK, logrank_test(
-            classic.first_successes, classic.budget, own.first_successes, own.budget), None)
-    return Comparison(label, MANN_WHITNEY, mann_whitney_test(classic.values, own.values), None)
+            classic, mine = table.cells[(row, column)][0], table.cells[(own, column)][0]
+            found.append(survival_comparison(label, classic, mine, True) if table.number == 3
+                         else count_comparison(label, classic, mine))
+    return holm_with_power(found)
 
 
 def fidelity_markdown(tables: Sequence[Table], *, heading: str = "###") -> list[str]:

@@ -137,10 +137,13 @@ def _with_reproductions(root: Path, reproductions: Sequence[Path]
                         ) -> tuple[list[LearnerRun], list[Path], list[str]]:
     """The finished runs under ``root`` with the FQL runs of the exported ``reproductions``
     (:func:`reproduction_runs`) on the scenarios the learner runs cover; the reproductions
-    that lent runs; the scenarios, the paper's first."""
+    that lent runs; the scenarios, the paper's first. All empty without finished learner
+    runs under ``root``."""
     from evofql.experiments.jobs import SCENARIOS
 
     runs = learner_runs(root)
+    if not runs:
+        return [], [], []
     covered = {run.scenario for run in runs}
     lent = {Path(path): [run for run in reproduction_runs(path) if run.scenario in covered]
             for path in reproductions}
@@ -157,8 +160,6 @@ def first_success_cells(root: Path, reproductions: Sequence[Path] = ()
     horizon (:func:`cells`), for :func:`~evofql.report.figures.plot_learners`; empty without
     finished learner runs."""
     runs, _, scenarios = _with_reproductions(root, reproductions)
-    if not learner_runs(root):
-        return {}
     found = {}
     for horizon in HORIZONS:
         for scenario in scenarios:
@@ -174,9 +175,9 @@ def learners_markdown(root: Path, reproductions: Sequence[Path] = (), *,
     ``reproductions`` (:func:`reproduction_runs`) on the scenarios the learner runs cover,
     and the picture of their first successes at ``figure`` (a path relative to the
     document), if given; none without finished learner runs."""
-    if not learner_runs(root):
-        return []
     runs, lenders, scenarios = _with_reproductions(root, reproductions)
+    if not runs:
+        return []
     budgets = sorted({r.budget for r in runs})
     parts = [f"## Learners within {' and '.join(map(str, HORIZONS))} attempts "
              f"(`results/{Path(root).name}`)", "",
