@@ -2,7 +2,9 @@
 ``evofql evaluate`` reads, and is reproducible bit for bit."""
 
 import dataclasses
+import io
 import json
+import zipfile
 
 import numpy as np
 import pytest
@@ -18,6 +20,7 @@ from evofql.learners.ppo_config import PPOConfig, PPOSettings
 from evofql.learners.ppo_run import PPOTrainingRun
 from evofql.rollout import Callback, rollout
 from evofql.training.config import preset_config
+from evofql.training.files import CheckpointError
 from evofql.training.run import make_env
 from evofql.training.run_dir import RunDir
 
@@ -120,8 +123,103 @@ def test_a_ppo_run_is_reproducible_bit_for_bit(finished_ppo_run, tmp_path):
 
 def test_a_ppo_run_refuses_a_directory_that_holds_a_run(finished_ppo_run):
     directory, _ = finished_ppo_run
-    with pytest.raises(FileExistsError, match="cannot be resumed"):
+    with pytest.raises(FileExistsError, match="continue it with --resume"):
         PPOTrainingRun(tiny_config(), directory)
+
+
+class StopAfter(Callback):
+    """Stops the run (as Ctrl-C does) once attempt ``attempt`` has ended and been written."""
+
+    def __init__(self, attempt):
+        self.attempt = attempt
+
+    def on_attempt_end(self, result):
+        if result.attempt == self.attempt:
+            raise KeyboardInterrupt
+
+
+def model_parameters(directory):
+    return parameters(PPOAgent(tiny_config(), greedy=True,
+                               model=RunDir(directory).load_ppo_model()))
+
+
+@pytest.mark.parametrize("stop_after", [1, 2])
+def test_a_resumed_ppo_run_ends_as_one_that_never_stopped(finished_ppo_run, tmp_path,
+                                                          stop_after):
+    directory, summary = finished_ppo_run
+    with pytest.raises(KeyboardInterrupt):
+        PPOTrainingRun(tiny_config(), tmp_path).run([StopAfter(stop_after)])
+    stopped = PPOTrainingRun(tiny_config(), tmp_path, resume=True)
+    # Attempts of at most 25 steps and an update every 16: the buffer is part-filled at the
+    # stop, so what is resumed is PPO's state within an update, not only the model.
+    assert stopped.num_attempts_done == stop_after and 0 < stopped.agent.buffer.pos < 16
+    assert stopped.run() == summary
+    names = ["attempts.csv", *(f"trajectories/attempt-{k:04d}.csv" for k in (1, 2, 3))]
+    for name in names:
+        assert (tmp_path / name).read_bytes() == (directory / name).read_bytes(), name
+    assert torch.equal(model_parameters(tmp_path), model_parameters(directory))
+    assert RunDir(tmp_path).is_finished()
+
+
+def test_a_resumed_image_run_goes_on_from_the_frames_it_saved_as_bytes(tmp_path):
+    config = tiny_config("image", num_attempts=2)
+    PPOTrainingRun(config, tmp_path / "straight").run()
+    with pytest.raises(KeyboardInterrupt):
+        PPOTrainingRun(config, tmp_path / "stopped").run([StopAfter(1)])
+    with zipfile.ZipFile(tmp_path / "stopped" / "ppo-checkpoint.zip") as archive:
+        arrays = np.load(io.BytesIO(archive.read("arrays.npz")))
+    assert arrays["buffer.observations"].dtype == np.uint8
+    resumed = PPOTrainingRun(config, tmp_path / "stopped", resume=True)
+    assert 0 < resumed.agent.buffer.pos < 16
+    resumed.run()
+    for name in ("attempts.csv", "trajectories/attempt-0002.csv"):
+        assert (tmp_path / "stopped" / name).read_bytes() == \
+            (tmp_path / "straight" / name).read_bytes()
+    models = [PPOAgent(config, greedy=True, model=RunDir(tmp_path / d).load_ppo_model())
+              for d in ("straight", "stopped")]
+    assert torch.equal(*map(parameters, models))
+
+
+def test_a_ppo_checkpoint_holds_what_the_agent_goes_on_from(finished_ppo_run):
+    directory, _ = finished_ppo_run
+    training = PPOTrainingRun(tiny_config(), directory, resume=True)
+    rows = RunDir(directory).read_attempts()
+    assert training.num_attempts_done == 3 and training.agent.greedy is False
+    assert training.agent.model.num_timesteps == sum(int(r["num_steps"]) for r in rows)
+    assert training.agent.num_updates == training.agent.model.num_timesteps // 16
+    assert training.agent.buffer.pos == training.agent.model.num_timesteps % 16
+    assert torch.equal(parameters(training.agent), model_parameters(directory))
+
+
+def test_a_ppo_run_resumed_with_other_settings_is_refused(finished_ppo_run):
+    directory, _ = finished_ppo_run
+    with pytest.raises(CheckpointError, match=r"other settings .*seed"):
+        PPOTrainingRun(tiny_config(seed=6), directory, resume=True)
+
+
+def test_a_damaged_ppo_checkpoint_is_refused_with_its_name(finished_ppo_run, tmp_path):
+    directory, _ = finished_ppo_run
+    for name in ("config.json", "ppo-checkpoint.zip"):
+        (tmp_path / name).write_bytes((directory / name).read_bytes())
+    checkpoint = tmp_path / "ppo-checkpoint.zip"
+    checkpoint.write_bytes(checkpoint.read_bytes()[:1000])
+    with pytest.raises(CheckpointError, match=r"ppo-checkpoint\.zip: not a readable PPO"):
+        PPOTrainingRun(tiny_config(), tmp_path, resume=True)
+    with zipfile.ZipFile(directory / "ppo-checkpoint.zip") as archive:
+        state = json.loads(archive.read("checkpoint.json"))
+        members = {name: archive.read(name) for name in archive.namelist()}
+    state["rows"][1]["attempt"] = 7
+    with zipfile.ZipFile(checkpoint, "w") as archive:
+        for name, content in members.items():
+            archive.writestr(name, json.dumps(state) if name == "checkpoint.json" else content)
+    with pytest.raises(CheckpointError, match=r"rows\[1\]\.attempt: expected 2, got 7"):
+        PPOTrainingRun(tiny_config(), tmp_path, resume=True)
+
+
+def test_resume_without_a_ppo_checkpoint_starts_afresh(tmp_path, capsys):
+    PPOTrainingRun(tiny_config(num_attempts=1), tmp_path, resume=True).run()
+    assert "starting the run afresh" in capsys.readouterr().err
+    assert RunDir(tmp_path).is_finished()
 
 
 def test_the_image_observation_trains_a_cnn_on_the_downsampled_frame():
@@ -155,11 +253,16 @@ def test_the_learners_bench_times_every_learner_on_the_same_number_of_steps():
 
 def test_train_learner_ppo_runs_from_the_command_line(tmp_path, capsys):
     out = tmp_path / "run"
-    assert main(["train", "--learner", "ppo", "--ppo-observation", "image",
-                 "--ppo-reward-scale", "1e5", "--scenario", "curve", "--preset", "paper",
-                 "--seed", "2", "--attempts", "2", "--time-limit", "1", "--out", str(out),
-                 "--quiet"]) == 0
+    command = ["train", "--learner", "ppo", "--ppo-observation", "image",
+               "--ppo-reward-scale", "1e5", "--scenario", "curve", "--preset", "paper",
+               "--seed", "2", "--attempts", "2", "--time-limit", "1", "--out", str(out),
+               "--quiet"]
+    assert main(command) == 0
     assert "2 attempts" in capsys.readouterr().out
+    attempts = (out / "attempts.csv").read_bytes()
+    assert main([*command, "--resume"]) == 0  # a finished run: nothing left to do
+    assert "2 attempts" in capsys.readouterr().out
+    assert (out / "attempts.csv").read_bytes() == attempts
     config = PPOConfig.from_dict(RunDir(out).read_settings())
     assert (config.observation, config.ppo.reward_scale, config.preset) == ("image", 1e5,
                                                                            "paper")

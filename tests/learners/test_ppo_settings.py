@@ -32,7 +32,7 @@ def test_bad_ppo_settings_are_refused_with_the_reason(settings, message):
         PPOConfig.from_dict(data)
 
 
-@pytest.mark.parametrize("flags", [["--learning-rate", "0.1"], ["--resume"],
+@pytest.mark.parametrize("flags", [["--learning-rate", "0.1"], ["--patience", "3"],
                                    ["--safety-distance", "0.3"]])
 def test_train_refuses_fql_flags_for_ppo(flags, tmp_path, capsys):
     assert main(["train", "--learner", "ppo", "--out", str(tmp_path / "run"), *flags]) == 2

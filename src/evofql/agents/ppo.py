@@ -20,6 +20,13 @@ SB3's PPO object is built on a stand-in env that only carries the spaces (the re
 the rollout's), and logs into a logger without outputs. The model is saved with SB3's
 ``save`` (a zip of its parameters and settings); ``PPO.load`` unpickles parts of that
 file, so load only models you made yourself.
+
+Between two attempts, what the agent's next steps depend on beyond the saved model is the
+part of the rollout buffer filled so far, the step and update counts, and the states of the
+random streams that PPO draws from (torch's, for the sampled actions; NumPy's global one,
+for the minibatches): :meth:`PPOAgent.learning_state` gives them and
+:meth:`PPOAgent.restore_learning_state` puts them back, so that a run resumed from its
+checkpoint (:mod:`evofql.learners.ppo_checkpoint`) goes on bit for bit.
 """
 
 from __future__ import annotations
@@ -43,6 +50,7 @@ except ImportError as error:  # the optional extra
 from evofql import robot
 from evofql.agents.perceiving import AgentPerception
 from evofql.features import downsampled_gray, flow_feature_vector
+from evofql.learners.ppo_checkpoint import BUFFER_FIELDS
 from evofql.learners.ppo_config import PPOConfig
 from evofql.rollout import Transition
 
@@ -199,6 +207,55 @@ class PPOAgent:
 
     def step_details(self) -> dict[str, Any]:
         return self.encoder.details()
+
+    def learning_state(self) -> dict[str, Any]:
+        """Between attempts, all that the next attempt depends on beyond the model: the
+        filled part of the rollout buffer (``BUFFER_FIELDS``, NumPy arrays; the observations
+        in the observation space's type), the counts
+        (``num_updates``, ``num_timesteps``) and the random streams' states (``torch_rng``,
+        a uint8 array; ``numpy_rng``, NumPy's legacy global state as a JSON-able dict)."""
+        filled = self.buffer.pos
+        # SB3's minibatches draw from NumPy's legacy global stream, so that is what to keep.
+        kind, keys, position, has_gauss, cached = np.random.get_state()  # noqa: NPY002
+        return {
+            "buffer": {name: getattr(self.buffer, name)[:filled].astype(self._dtype(name))
+                       for name in BUFFER_FIELDS},
+            "num_updates": self.num_updates, "num_timesteps": self.model.num_timesteps,
+            "torch_rng": torch.get_rng_state().numpy().copy(),
+            "numpy_rng": {"kind": kind, "keys": keys.tolist(), "position": int(position),
+                          "has_gauss": int(has_gauss), "cached_gaussian": float(cached)},
+        }
+
+    def _dtype(self, name: str) -> np.dtype:
+        """The type a buffer field is saved as: the observation space's for the observations
+        (SB3 holds them as float32; an image's are bytes, a quarter of the size, exactly),
+        SB3's own for the others."""
+        return self.encoder.space.dtype if name == "observations" \
+            else getattr(self.buffer, name).dtype
+
+    def restore_learning_state(self, state: dict[str, Any]) -> None:
+        """Put back what :meth:`learning_state` gave (after ``PPO.load``, which reseeds the
+        streams). Raises ValueError if the buffer's arrays do not fit this agent's."""
+        self.buffer.reset()
+        lengths = {len(state["buffer"][name]) for name in BUFFER_FIELDS}
+        if len(lengths) != 1 or lengths.pop() >= self.buffer.buffer_size:
+            raise ValueError(f"the saved rollout buffer's fields differ in length or fill "
+                             f"it (n_steps is {self.buffer.buffer_size})")
+        for name in BUFFER_FIELDS:
+            saved, mine = state["buffer"][name], getattr(self.buffer, name)
+            if saved.shape[1:] != mine.shape[1:] or saved.dtype != self._dtype(name):
+                raise ValueError(f"the saved rollout buffer's {name} are {saved.dtype} "
+                                 f"{saved.shape[1:]}, this agent's {self._dtype(name)} "
+                                 f"{mine.shape[1:]}")
+            mine[:len(saved)] = saved
+        self.buffer.pos = len(state["buffer"]["rewards"])
+        self.num_updates = state["num_updates"]
+        self.model.num_timesteps = state["num_timesteps"]
+        torch.set_rng_state(torch.from_numpy(state["torch_rng"]))
+        rng = state["numpy_rng"]
+        saved = (rng["kind"], np.asarray(rng["keys"], np.uint32), rng["position"],
+                 rng["has_gauss"], rng["cached_gaussian"])
+        np.random.set_state(saved)  # noqa: NPY002
 
     def save_model(self) -> bytes:
         """The model as SB3's ``save`` writes it (a zip; without the rollout buffer)."""

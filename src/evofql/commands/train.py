@@ -153,6 +153,16 @@ def report_finished_run(scenario, out: Path, summary, *, learned: str, files: st
           f"config.json; figures: {', '.join(str(f) for f in figures)}")
 
 
+def open_run(make_run, backend):
+    """``make_run()``, the training run on ``backend``; a directory or checkpoint it refuses
+    releases the simulator before the error goes on."""
+    try:
+        return make_run()
+    except BaseException:
+        backend.close()
+        raise
+
+
 def run(args) -> int:
     if args.learner == "ppo":
         from evofql.learners.ppo_cli import run_ppo
@@ -165,11 +175,8 @@ def run(args) -> int:
     config = config_from_args(args)
     scenario = training_scenario(config)
     backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
-    try:
-        training = TrainingRun(config, args.out, resume=args.resume, backend=backend)
-    except BaseException:  # a refused directory or checkpoint: release the simulator
-        backend.close()
-        raise
+    training = open_run(lambda: TrainingRun(config, args.out, resume=args.resume,
+                                            backend=backend), backend)
     label = f"{scenario.name} {config.reward} " \
             f"{'evo' if config.evolution.enabled else 'non-evo'} {config.preset} seed {config.seed}"
     watchers = []

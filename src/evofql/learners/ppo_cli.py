@@ -5,16 +5,18 @@ Example::
 
     evofql train --learner ppo --ppo-observation features --scenario curve --seed 0 \\
         --attempts 50 --out runs/ppo-curve
+    evofql train --learner ppo ... --resume     # the same command: continues a stopped run
     evofql evaluate runs/ppo-curve --episodes 20
 """
 
 from __future__ import annotations
 
+import sys
+
 FQL_ONLY_FLAGS = {"init_qtable": "--init-qtable", "learning_rate": "--learning-rate",
                   "discount": "--discount", "exploration": "--exploration",
-                  "patience": "--patience", "safety_distance": "--safety-distance",
-                  "resume": "--resume"}
-"""Flags of ``evofql train`` that a PPO run cannot honour (PPO runs are not resumable)."""
+                  "patience": "--patience", "safety_distance": "--safety-distance"}
+"""Flags of ``evofql train`` that a PPO run cannot honour (the FQL method's settings)."""
 
 
 def run_ppo(args, train_config) -> int:
@@ -22,9 +24,8 @@ def run_ppo(args, train_config) -> int:
     :func:`evofql.commands.train.config_from_args`); print what it achieved."""
     given = [flag for name, flag in FQL_ONLY_FLAGS.items() if getattr(args, name)]
     if given:
-        raise ValueError(f"{', '.join(given)}: not for --learner ppo (FQL settings, or a "
-                         "resume, which PPO runs do not support)")
-    from evofql.commands.train import report_finished_run
+        raise ValueError(f"{', '.join(given)}: not for --learner ppo (FQL settings)")
+    from evofql.commands.train import open_run, report_finished_run
     from evofql.learners.ppo_config import PPOConfig, PPOSettings
     from evofql.learners.ppo_run import PPOTrainingRun
     from evofql.sim.factory import backend_from_args
@@ -35,17 +36,23 @@ def run_ppo(args, train_config) -> int:
         train_config, observation=args.ppo_observation,
         ppo=PPOSettings(reward_scale=args.ppo_reward_scale))
     scenario = training_scenario(train_config)
-    training = PPOTrainingRun(config, args.out, backend=backend_from_args(
-        args, scenario, camera_fov_deg=config.camera_fov_deg))
+    backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
+    training = open_run(lambda: PPOTrainingRun(config, args.out, resume=args.resume,
+                                               backend=backend), backend)
     label = f"{scenario.name} {config.reward} ppo-{config.observation} {config.preset} " \
             f"seed {config.seed}"
     try:
-        with attempt_progress(label, config.num_attempts, [], disable=args.quiet) as progress:
+        with attempt_progress(label, config.num_attempts, training.rows,
+                              disable=args.quiet) as progress:
             summary = training.run([progress])
     except KeyboardInterrupt:
-        print(f"\nstopped after attempt {training.num_attempts_done}; PPO runs cannot be "
-              f"resumed: {args.out} holds the attempts so far and the last model")
+        print(f"\nstopped after attempt {training.num_attempts_done}; the run is saved in "
+              f"{args.out}; continue with the same command and --resume")
         return 130
+    except OSError as error:  # a write that failed, e.g. a full disk (files.write_atomic)
+        print(f"evofql: error: {error.strerror or error}; the last checkpoint is intact: free "
+              "some space, then continue with the same command and --resume", file=sys.stderr)
+        return 2
     report_finished_run(scenario, args.out, summary,
                         learned=f"{training.agent.num_updates} PPO updates",
                         files="ppo-model.zip")

@@ -6,11 +6,14 @@ updates every ``n_steps`` steps within them. The files (:class:`~evofql.training
 are a FQL run's, less what only the FQL method has: ``config.json`` (:class:`PPOConfig`,
 ``"learner": "ppo"``, with torch's and SB3's versions in the provenance), ``attempts.csv``
 (``evolved`` and ``num_safety_steps`` are 0), ``trajectories/``, ``ppo-model.zip`` (after
-every attempt in which PPO updated, and at the end), ``summary.json`` and ``finished.json``.
-``evofql evaluate`` evaluates the saved model greedily.
+every attempt in which PPO updated, and at the end), ``ppo-checkpoint.zip`` (after every
+attempt, the other files first), ``summary.json`` and ``finished.json``. ``evofql evaluate``
+evaluates the saved model greedily.
 
-There is no resume: SB3 saves neither its rollout buffer nor its random streams' states, so
-a stopped run would not continue bit for bit; a stopped run is started again.
+Resume: SB3's ``save`` keeps neither the rollout buffer nor the random streams' states, so the
+checkpoint (:mod:`evofql.learners.ppo_checkpoint`) holds them beside the model; a run resumed
+from it (``--resume``) continues with the next attempt and ends with the same rows,
+trajectories and model parameters, bit for bit, as one that never stopped.
 Reproducibility: a run is bit-for-bit reproducible for the same seed, library versions and
 ``num_threads``.
 """
@@ -18,6 +21,7 @@ Reproducibility: a run is bit-for-bit reproducible for the same seed, library ve
 from __future__ import annotations
 
 import importlib.metadata
+import json
 import math
 from collections.abc import Sequence
 from dataclasses import asdict
@@ -26,13 +30,14 @@ from typing import Any
 
 from evofql.agents.ppo import PPOAgent
 from evofql.env import NavigationEnv
+from evofql.learners import ppo_checkpoint
 from evofql.learners.ppo_config import PPOConfig
 from evofql.metrics import shortest_path_length, success_weighted_by_path_length
 from evofql.provenance import provenance
 from evofql.rollout import AttemptResult, Callback, rollout
 from evofql.sim.backend import Backend
 from evofql.training.run import RunSummary, TrajectoryRecorder, make_env, training_scenario
-from evofql.training.run_dir import RunDir
+from evofql.training.run_dir import ATTEMPT_FIELDS, ATTEMPT_INTEGERS, RunDir
 
 RL_LIBRARIES = ("torch", "stable-baselines3")
 """Libraries whose versions can change a PPO run's numbers, beside the simulator's."""
@@ -50,24 +55,42 @@ class PPOTrainingRun(Callback):
     ----------
     config : PPOConfig
     out_dir : Path
-        Refused if it already holds a run.
+    resume : bool
+        Continue from ``out_dir``'s checkpoint (as :class:`~evofql.training.run.TrainingRun`
+        does: without it a directory that holds a run is refused; with it and no checkpoint
+        yet, the run starts afresh).
     backend : Backend, optional
         A ready backend; default: ``config.backend`` built here.
     """
 
-    def __init__(self, config: PPOConfig, out_dir: Path, *, backend: Backend | None = None):
+    def __init__(self, config: PPOConfig, out_dir: Path, *, resume: bool = False,
+                 backend: Backend | None = None):
         self.config = config
         self.run_dir = RunDir(out_dir)
-        if self.run_dir.holds_run():
-            raise FileExistsError(f"{self.run_dir.path} already holds a training run; a PPO "
-                                  "run cannot be resumed: choose another --out")
-        self.run_dir.write_config(config.to_dict(), rl_provenance())
-        self.agent = PPOAgent(config)
-        self.rows: list[dict[str, Any]] = []
+        checkpoint = self.run_dir.open(config.to_dict(), rl_provenance(), resume=resume,
+                                       checkpoint=RunDir.PPO_CHECKPOINT,
+                                       load=self._load_checkpoint)
+        if checkpoint is None:
+            self.agent = PPOAgent(config)
+            self.rows: list[dict[str, Any]] = []
+        else:
+            self.agent = PPOAgent(config, model=checkpoint["model"])
+            try:
+                self.agent.restore_learning_state(checkpoint["learning_state"])
+            except ValueError as error:
+                raise ppo_checkpoint.CheckpointError(
+                    f"{self.run_dir.file(RunDir.PPO_CHECKPOINT)}: {error}") from None
+            self.rows = checkpoint["rows"]
         self._backend = backend
         self._env: NavigationEnv | None = None
         self._trajectory = TrajectoryRecorder()
-        self._saved_updates = -1
+        self._saved_updates = self.agent.num_updates if checkpoint else -1
+
+    def _load_checkpoint(self) -> dict[str, Any]:
+        return ppo_checkpoint.load(
+            self.run_dir.file(RunDir.PPO_CHECKPOINT), row_integers=ATTEMPT_INTEGERS,
+            row_numbers=[n for n in ATTEMPT_FIELDS if n not in ATTEMPT_INTEGERS
+                         and n != "outcome"])
 
     @property
     def num_attempts_done(self) -> int:
@@ -80,22 +103,25 @@ class PPOTrainingRun(Callback):
         return self._env
 
     def run(self, callbacks: Sequence[Callback] = ()) -> RunSummary:
-        """Do the attempts; ``callbacks`` see every step and every attempt's end after the
-        run has written that attempt's files."""
+        """Do the remaining attempts; ``callbacks`` see every step and every attempt's end
+        after the run has written that attempt's files."""
+        remaining = self.config.num_attempts - self.num_attempts_done
         try:
-            rollout(self.env, self.agent, num_attempts=self.config.num_attempts,
-                    seed=self.config.seed, callbacks=[self._trajectory, self, *callbacks])
+            if remaining > 0:
+                rollout(self.env, self.agent, num_attempts=remaining,
+                        first_attempt=self.num_attempts_done + 1, seed=self.config.seed,
+                        callbacks=[self._trajectory, self, *callbacks])
         finally:
             if self._env is not None:
                 self._env.close()
-        self._save_model()
         summary = self.summary()
         if self.num_attempts_done >= self.config.num_attempts:
             self.run_dir.finish(asdict(summary))
         return summary
 
     def on_attempt_end(self, result: AttemptResult) -> None:
-        """Write the attempt's row and trajectory, and the model if PPO updated."""
+        """Write the attempt's row and trajectory, the model if PPO updated, then the
+        checkpoint."""
         self.rows.append({
             "attempt": result.attempt, "outcome": result.outcome,
             "num_steps": result.num_steps, "sim_time_s": result.sim_time_s,
@@ -106,12 +132,13 @@ class PPOTrainingRun(Callback):
         })
         self.run_dir.write_trajectory(result.attempt, self._trajectory.rows)
         self.run_dir.write_attempts(self.rows)
-        self._save_model()
-
-    def _save_model(self) -> None:
+        model = self.agent.save_model()
         if self.agent.num_updates != self._saved_updates:
-            self.run_dir.save_ppo_model(self.agent.save_model())
+            self.run_dir.save_ppo_model(model)
             self._saved_updates = self.agent.num_updates
+        ppo_checkpoint.save(self.run_dir.file(RunDir.PPO_CHECKPOINT),
+                            json.loads(json.dumps(self.config.to_dict())), self.rows, model,
+                            self.agent.learning_state())
 
     def summary(self) -> RunSummary:
         successes = [r["attempt"] for r in self.rows if r["outcome"] == "success"]

@@ -98,9 +98,19 @@ def check_checkpoint(document: dict[str, Any], path: Path, *, row_integers: Sequ
             np.random.PCG64().state = rng[name]
         except (TypeError, ValueError, KeyError, OverflowError) as error:
             raise part.fail(f"rng.{name}", f"not a PCG64 state ({error})") from None
-    rows = part.items(document["rows"], "rows")
-    if len(rows) > config.num_attempts:
-        raise part.fail("rows", f"{len(rows)} attempts, more than the run's {config.num_attempts}")
+    check_rows(document["rows"], path, config.num_attempts, row_integers=row_integers,
+               row_numbers=row_numbers)
+
+
+def check_rows(rows: Any, path: Path, num_attempts: int, *, row_integers: Sequence[str],
+               row_numbers: Sequence[str]) -> None:
+    """Raise :class:`CheckpointError` naming ``path`` unless ``rows`` are the rows of
+    ``attempts.csv`` of at most ``num_attempts`` attempts, numbered from 1 (columns as for
+    :func:`check_checkpoint`); a PPO checkpoint's rows are checked by it too."""
+    part = _Part(path)
+    rows = part.items(rows, "rows")
+    if len(rows) > num_attempts:
+        raise part.fail("rows", f"{len(rows)} attempts, more than the run's {num_attempts}")
     for index, row in enumerate(rows):
         key = f"rows[{index}]"
         row = part.mapping(row, key, ("outcome", *row_integers, *row_numbers))

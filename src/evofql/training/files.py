@@ -255,16 +255,26 @@ def save_checkpoint(path: Path, state: dict[str, Any]) -> None:
 def load_checkpoint(path: Path) -> dict[str, Any]:
     """Read and check a checkpoint; raise :class:`CheckpointError` if it cannot be used."""
     document = read_json(Path(path), "checkpoint")
-    if document.get("format") != CHECKPOINT_FORMAT:
-        raise CheckpointError(f"{path}: not an evofql checkpoint (format is "
-                              f"{document.get('format')!r}, expected {CHECKPOINT_FORMAT!r})")
-    if document.get("version") != CHECKPOINT_VERSION:
-        raise CheckpointError(f"{path}: checkpoint version {document.get('version')!r}, this "
-                              f"evofql reads version {CHECKPOINT_VERSION}")
-    missing = [part for part in CHECKPOINT_PARTS if part not in document]
-    if missing:
-        raise CheckpointError(f"{path}: damaged checkpoint, missing {', '.join(missing)}")
+    check_checkpoint_header(document, path, name="checkpoint", format=CHECKPOINT_FORMAT,
+                            version=CHECKPOINT_VERSION, parts=CHECKPOINT_PARTS)
     return document
+
+
+def check_checkpoint_header(document: Any, path: Path, *, name: str, format: str,
+                            version: int, parts: tuple[str, ...]) -> None:
+    """Raise :class:`CheckpointError` naming ``path`` unless ``document`` (a checkpoint
+    read from JSON) is an object of this ``format`` and ``version`` with every one of
+    ``parts``; ``name`` is what the messages call it ("checkpoint", "PPO checkpoint")."""
+    found = document.get("format") if isinstance(document, dict) else None
+    if found != format:
+        raise CheckpointError(f"{path}: not an evofql {name} (format is {found!r}, expected "
+                              f"{format!r})")
+    if document.get("version") != version:
+        raise CheckpointError(f"{path}: {name} version {document.get('version')!r}, this "
+                              f"evofql reads version {version}")
+    missing = [part for part in parts if part not in document]
+    if missing:
+        raise CheckpointError(f"{path}: damaged {name}, missing {', '.join(missing)}")
 
 
 def read_text(path: Path, what: str) -> str:

@@ -20,7 +20,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import sys
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -153,35 +152,9 @@ class TrainingRun(Callback):
 
     def _open(self, resume: bool) -> dict[str, Any] | None:
         """Check the run directory; return the checkpoint to resume from, if any."""
-        run_dir, settings = self.run_dir, self.config.to_dict()
-        if resume:
-            run_dir.remove_partial_writes()
-        if resume and run_dir.has_checkpoint():
-            checkpoint = run_dir.load_checkpoint()
-            saved, mine = checkpoint["config"], json.loads(json.dumps(settings))
-            if saved != mine:
-                differ = sorted(k for k in set(saved) | set(mine)
-                                if saved.get(k) != mine.get(k))
-                raise files.CheckpointError(
-                    f"{run_dir.file(RunDir.CHECKPOINT)}: the run was started with other "
-                    f"settings ({', '.join(differ)} differ); resume with the same command")
-            return checkpoint
-        if not resume and run_dir.holds_run():
-            raise FileExistsError(
-                f"{self.out_dir} already holds a training run; continue it with --resume "
-                "or choose another --out")
-        if resume:
-            saved = run_dir.read_settings() if run_dir.file(RunDir.CONFIG).exists() else None
-            if saved is not None and saved != json.loads(json.dumps(settings)):
-                raise files.CheckpointError(
-                    f"{run_dir.file(RunDir.CONFIG)}: the run was started with other settings "
-                    "and has no checkpoint yet; resume with the same command or choose "
-                    "another --out")
-            print(f"{self.out_dir}: no checkpoint yet, starting the run afresh",
-                  file=sys.stderr)
-        run_dir.clear_finished()
-        run_dir.write_config(settings, provenance())
-        return None
+        return self.run_dir.open(self.config.to_dict(), provenance(), resume=resume,
+                                 checkpoint=RunDir.CHECKPOINT,
+                                 load=self.run_dir.load_checkpoint)
 
     @property
     def env(self) -> NavigationEnv:

@@ -12,6 +12,7 @@ Layout (every file written atomically, :func:`evofql.training.files.write_atomic
     qtable.json          the Q-table after the last attempt
     ppo-model.zip        instead of the Q-table, a PPO run's model (SB3's ``save``)
     checkpoint.json      the state to resume from, written after each attempt's other files
+    ppo-checkpoint.zip   instead, a PPO run's (:mod:`evofql.learners.ppo_checkpoint`)
     summary.json         what the run achieved, when it is finished
     finished.json        written last, atomically: the run is finished
     evaluation/          what ``evofql evaluate`` found (episodes.csv, evaluation.json)
@@ -35,7 +36,8 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
+import sys
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -99,6 +101,7 @@ class RunDir:
     QTABLE = "qtable.json"
     PPO_MODEL = "ppo-model.zip"
     CHECKPOINT = "checkpoint.json"
+    PPO_CHECKPOINT = "ppo-checkpoint.zip"
     SUMMARY = "summary.json"
     FINISHED = "finished.json"
     EVALUATION = "evaluation"
@@ -138,7 +141,50 @@ class RunDir:
 
     def holds_run(self) -> bool:
         """Whether a run was started here (a config or a checkpoint exists)."""
-        return self.file(self.CONFIG).exists() or self.file(self.CHECKPOINT).exists()
+        return any(self.file(name).exists()
+                   for name in (self.CONFIG, self.CHECKPOINT, self.PPO_CHECKPOINT))
+
+    def open(self, settings: dict[str, Any], provenance: dict[str, Any], *, resume: bool,
+             checkpoint: str, load: Callable[[], dict[str, Any]]) -> dict[str, Any] | None:
+        """Make the directory ready for a run of ``settings``; return the checkpoint to
+        resume from, if any (``load()``: the checkpoint file ``checkpoint``, read and
+        checked, with the run's settings under ``"config"``).
+
+        Without ``resume``, a directory that already holds a run is refused
+        (FileExistsError), so nothing is overwritten by mistake. With it, the partial writes
+        of a kill are removed; a checkpoint of other settings is refused
+        (:class:`~evofql.training.files.CheckpointError`); a directory with no checkpoint
+        yet (a run stopped during its first attempt, or none at all) starts the run afresh,
+        and says so on stderr. A fresh run gets its ``config.json`` here.
+        """
+        mine = json.loads(json.dumps(settings))
+        if resume:
+            self.remove_partial_writes()
+        if resume and self.file(checkpoint).exists():
+            document = load()
+            saved = document["config"]
+            if saved != mine:
+                differ = sorted(k for k in set(saved) | set(mine)
+                                if saved.get(k) != mine.get(k))
+                raise files.CheckpointError(
+                    f"{self.file(checkpoint)}: the run was started with other settings "
+                    f"({', '.join(differ)} differ); resume with the same command")
+            return document
+        if not resume and self.holds_run():
+            raise FileExistsError(
+                f"{self.path} already holds a training run; continue it with --resume "
+                "or choose another --out")
+        if resume:
+            saved = self.read_settings() if self.file(self.CONFIG).exists() else None
+            if saved is not None and saved != mine:
+                raise files.CheckpointError(
+                    f"{self.file(self.CONFIG)}: the run was started with other settings "
+                    "and has no checkpoint yet; resume with the same command or choose "
+                    "another --out")
+            print(f"{self.path}: no checkpoint yet, starting the run afresh", file=sys.stderr)
+        self.clear_finished()
+        self.write_config(settings, provenance)
+        return None
 
     def write_config(self, settings: dict[str, Any], provenance: dict[str, Any]) -> None:
         document = {**settings, PROVENANCE_KEY: provenance}
