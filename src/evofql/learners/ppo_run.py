@@ -6,7 +6,7 @@ updates every ``n_steps`` steps within them. The files (:class:`~evofql.training
 are a FQL run's, less what only the FQL method has: ``config.json`` (:class:`PPOConfig`,
 ``"learner": "ppo"``, with torch's and SB3's versions in the provenance), ``attempts.csv``
 (``evolved`` and ``num_safety_steps`` are 0), ``trajectories/``, ``ppo-model.zip`` (after
-every attempt in which PPO updated, and at the end), ``ppo-checkpoint.zip`` (after every
+the first attempt and every attempt in which PPO updated), ``ppo-checkpoint.zip`` (after every
 attempt, the other files first), ``summary.json`` and ``finished.json``. ``evofql evaluate``
 evaluates the saved model greedily.
 
@@ -36,8 +36,9 @@ from evofql.metrics import shortest_path_length, success_weighted_by_path_length
 from evofql.provenance import provenance
 from evofql.rollout import AttemptResult, Callback, rollout
 from evofql.sim.backend import Backend
+from evofql.training.files import CheckpointError
 from evofql.training.run import RunSummary, TrajectoryRecorder, make_env, training_scenario
-from evofql.training.run_dir import ATTEMPT_FIELDS, ATTEMPT_INTEGERS, RunDir
+from evofql.training.run_dir import ATTEMPT_INTEGERS, ATTEMPT_NUMBERS, RunDir
 
 RL_LIBRARIES = ("torch", "stable-baselines3")
 """Libraries whose versions can change a PPO run's numbers, beside the simulator's."""
@@ -78,7 +79,7 @@ class PPOTrainingRun(Callback):
             try:
                 self.agent.restore_learning_state(checkpoint["learning_state"])
             except ValueError as error:
-                raise ppo_checkpoint.CheckpointError(
+                raise CheckpointError(
                     f"{self.run_dir.file(RunDir.PPO_CHECKPOINT)}: {error}") from None
             self.rows = checkpoint["rows"]
         self._backend = backend
@@ -87,10 +88,8 @@ class PPOTrainingRun(Callback):
         self._saved_updates = self.agent.num_updates if checkpoint else -1
 
     def _load_checkpoint(self) -> dict[str, Any]:
-        return ppo_checkpoint.load(
-            self.run_dir.file(RunDir.PPO_CHECKPOINT), row_integers=ATTEMPT_INTEGERS,
-            row_numbers=[n for n in ATTEMPT_FIELDS if n not in ATTEMPT_INTEGERS
-                         and n != "outcome"])
+        return ppo_checkpoint.load(self.run_dir.file(RunDir.PPO_CHECKPOINT),
+                                   row_integers=ATTEMPT_INTEGERS, row_numbers=ATTEMPT_NUMBERS)
 
     @property
     def num_attempts_done(self) -> int:

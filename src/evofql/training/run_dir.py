@@ -66,6 +66,9 @@ EVOLUTION_FIELDS = ("bred_after_attempt", "parent_attempts", "parent_scores_m")
 attempt numbers and scores (closest approaches, m), space-separated."""
 ATTEMPT_INTEGERS = ("attempt", "num_steps", "evolved", "num_safety_steps")
 """The integer columns of ``attempts.csv``; ``outcome`` is text, the others numbers."""
+ATTEMPT_NUMBERS = tuple(n for n in ATTEMPT_FIELDS
+                        if n not in ATTEMPT_INTEGERS and n != "outcome")
+"""The number columns of ``attempts.csv``."""
 ATTEMPT_COLUMNS: dict[str, files.Column] = {
     name: files.integer if name in ATTEMPT_INTEGERS
     else files.one_of(OUTCOMES) if name == "outcome" else files.number
@@ -305,8 +308,8 @@ class RunDir:
         """The checkpoint, every part checked (:mod:`evofql.training.checkpoint_checks`)."""
         path = self.file(self.CHECKPOINT)
         document = files.load_checkpoint(path)
-        check_checkpoint(document, path, row_integers=ATTEMPT_INTEGERS, row_numbers=[
-            n for n in ATTEMPT_FIELDS if n not in ATTEMPT_INTEGERS and n != "outcome"])
+        check_checkpoint(document, path, row_integers=ATTEMPT_INTEGERS,
+                         row_numbers=ATTEMPT_NUMBERS)
         return document
 
     def remove_partial_writes(self) -> None:
