@@ -64,9 +64,9 @@ them) by the runs' file times (:mod:`~evofql.experiments.wall_time`, the "Wall t
 of docs/results.md): the 420 runs took 17.0 run-hours, median 1.9 min a run of Tables
 III–IV and 2.7 min of Table V (for as many steps: medians 24352 and 24710 a run; 5.4 and
 6.6 ms a control step), about 8.5 h on 2 workers; ``--seeds 5`` halves that, ``--budget
-100`` (DESIGN.md's Table IV budget) about doubles it. The first 49 fidelity runs took a
-median 12.0 min for 1.4× the steps of a default run (34814 against 24352): 19.1 ms a
-step, 3.5×.
+100`` (DESIGN.md's Table IV budget) about doubles it. The 60 fidelity runs took 11.9
+run-hours, a median 11.7 min for 1.4× the steps of a default run (34660 against 24352):
+18.6 ms a step, 3.4×.
 ``--quick`` (2 seeds, 5 attempts of at most 60 s: 84 runs and 12 of the fidelity rows) took
 16 min 52 s on 2 workers with three other CPU-bound jobs on the same 2 cores (its 52 runs
 of ``paper`` and ``tuned`` alone, without the fidelity rows, took 3 min 17 s on the idle
