@@ -32,15 +32,21 @@ def package_version() -> str:
 
 @functools.cache
 def git_commit() -> str | None:
-    """The commit of the checkout evofql is imported from, if it is one (None otherwise);
-    ``-dirty`` is appended when tracked files differ from it. Read once per process (see
-    the module)."""
-    source = Path(__file__).resolve().parent
+    """:func:`checkout_commit` of the package evofql is imported from, read once per
+    process (see the module)."""
+    return checkout_commit(Path(__file__).resolve().parent)
+
+
+def checkout_commit(package: Path) -> str | None:
+    """The commit of the git checkout that holds the directory ``package`` (None if none
+    does); ``-dirty`` is appended when tracked files under ``package`` differ from it. Only
+    the code counts: a checkout whose results, docs or tests differ (an export into the
+    repository's own ``results/``, say) still runs the commit's code."""
     try:
-        commit = subprocess.run(["git", "-C", str(source), "rev-parse", "HEAD"],
+        commit = subprocess.run(["git", "-C", str(package), "rev-parse", "HEAD"],
                                 capture_output=True, text=True, timeout=10, check=True)
-        status = subprocess.run(["git", "-C", str(source), "status", "--porcelain",
-                                 "--untracked-files=no"],
+        status = subprocess.run(["git", "-C", str(package), "status", "--porcelain",
+                                 "--untracked-files=no", "--", "."],
                                 capture_output=True, text=True, timeout=10, check=True)
     except (OSError, subprocess.SubprocessError):
         return None
