@@ -50,7 +50,7 @@ except ImportError as error:  # the optional extra
 from evofql import robot
 from evofql.agents.perceiving import AgentPerception
 from evofql.features import downsampled_gray, flow_feature_vector
-from evofql.learners.ppo_checkpoint import BUFFER_FIELDS
+from evofql.learners.ppo_checkpoint import BUFFER_FIELDS, numpy_state
 from evofql.learners.ppo_config import PPOConfig
 from evofql.rollout import Transition
 
@@ -252,10 +252,7 @@ class PPOAgent:
         self.num_updates = state["num_updates"]
         self.model.num_timesteps = state["num_timesteps"]
         torch.set_rng_state(torch.from_numpy(state["torch_rng"]))
-        rng = state["numpy_rng"]
-        saved = (rng["kind"], np.asarray(rng["keys"], np.uint32), rng["position"],
-                 rng["has_gauss"], rng["cached_gaussian"])
-        np.random.set_state(saved)  # noqa: NPY002
+        np.random.set_state(numpy_state(state["numpy_rng"]))  # noqa: NPY002
 
     def save_model(self) -> bytes:
         """The model as SB3's ``save`` writes it (a zip; without the rollout buffer)."""

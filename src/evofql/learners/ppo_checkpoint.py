@@ -29,6 +29,7 @@ from evofql.learners.ppo_config import PPOConfig
 from evofql.training import files
 from evofql.training.checkpoint_checks import check_rows
 from evofql.training.files import CheckpointError
+from evofql.training.run_dir import ATTEMPT_INTEGERS, ATTEMPT_NUMBERS
 
 BUFFER_FIELDS = ("observations", "actions", "rewards", "episode_starts", "values", "log_probs")
 """The fields of SB3's rollout buffer that :meth:`~evofql.agents.ppo.PPOAgent.observe` fills
@@ -41,6 +42,13 @@ PARTS = ("config", "rows", "num_updates", "num_timesteps", "numpy_rng")
 """The keys of its ``checkpoint.json`` beside the format and version."""
 _DATE = (1980, 1, 1, 0, 0, 0)
 """Every member's time stamp (the zip's earliest), so that equal states give equal files."""
+
+
+def numpy_state(saved: dict[str, Any]) -> tuple:
+    """The tuple ``np.random.set_state`` takes, from the JSON-able dict of
+    :meth:`~evofql.agents.ppo.PPOAgent.learning_state`'s ``numpy_rng``."""
+    return (saved["kind"], np.asarray(saved["keys"], np.uint32), saved["position"],
+            saved["has_gauss"], saved["cached_gaussian"])
 
 
 def save(path: Path, config: dict[str, Any], rows: list[dict[str, Any]], model: bytes,
@@ -60,13 +68,12 @@ def save(path: Path, config: dict[str, Any], rows: list[dict[str, Any]], model: 
     files.write_atomic(path, data.getvalue())
 
 
-def load(path: Path, *, row_integers, row_numbers) -> dict[str, Any]:
+def load(path: Path) -> dict[str, Any]:
     """The checkpoint at ``path``: ``checkpoint.json``'s keys, ``model`` (bytes) and
     ``learning_state`` (for :meth:`~evofql.agents.ppo.PPOAgent.restore_learning_state`).
 
     Raises :class:`~evofql.training.files.CheckpointError` naming ``path`` and what is wrong
-    when it is not a PPO checkpoint of this version or a part is damaged (``row_integers``
-    and ``row_numbers``: the columns of a row, as for :func:`check_rows`)."""
+    when it is not a PPO checkpoint of this version or a part is damaged."""
     try:
         with zipfile.ZipFile(path) as archive:
             members = {name: archive.read(name) for name in archive.namelist()}
@@ -86,7 +93,7 @@ def load(path: Path, *, row_integers, row_numbers) -> dict[str, Any]:
     model = members[MODEL]
     files.check_checkpoint_header(state, path, name="PPO checkpoint", format=FORMAT,
                                   version=VERSION, parts=PARTS)
-    _check(path, state, arrays, row_integers=row_integers, row_numbers=row_numbers)
+    _check(path, state, arrays)
     learning_state = {
         "buffer": {name: arrays[f"buffer.{name}"] for name in BUFFER_FIELDS},
         "torch_rng": arrays["torch_rng"],
@@ -94,8 +101,9 @@ def load(path: Path, *, row_integers, row_numbers) -> dict[str, Any]:
     return {**state, "model": model, "learning_state": learning_state}
 
 
-def _check(path: Path, state: dict[str, Any], arrays: dict[str, np.ndarray], *,
-           row_integers, row_numbers) -> None:
+def _check(path: Path, state: dict[str, Any], arrays: dict[str, np.ndarray]) -> None:
+    """The parts' types; whether the buffer fits the agent is
+    :meth:`~evofql.agents.ppo.PPOAgent.restore_learning_state`'s to say."""
     def fail(key: str, reason: str) -> CheckpointError:
         return CheckpointError(f"{path}: damaged PPO checkpoint ({key}: {reason})")
 
@@ -104,16 +112,13 @@ def _check(path: Path, state: dict[str, Any], arrays: dict[str, np.ndarray], *,
     except (ValueError, TypeError, AttributeError) as error:
         raise fail("config", str(error)) from None
     check_rows(state["rows"], path, config.num_attempts,
-               row_integers=row_integers, row_numbers=row_numbers)
+               row_integers=ATTEMPT_INTEGERS, row_numbers=ATTEMPT_NUMBERS)
     for key in ("num_updates", "num_timesteps"):
         value = state[key]
         if isinstance(value, bool) or not isinstance(value, int) or value < 0:
             raise fail(key, f"expected a count, got {value!r}")
-    rng = state["numpy_rng"]
     try:
-        np.random.RandomState().set_state((rng["kind"], np.asarray(rng["keys"], np.uint32),
-                                           rng["position"], rng["has_gauss"],
-                                           rng["cached_gaussian"]))
+        np.random.RandomState().set_state(numpy_state(state["numpy_rng"]))
     except (TypeError, ValueError, KeyError, OverflowError) as error:
         raise fail("numpy_rng", f"not a NumPy random state ({error})") from None
     names = ["torch_rng", *(f"buffer.{name}" for name in BUFFER_FIELDS)]
@@ -122,6 +127,3 @@ def _check(path: Path, state: dict[str, Any], arrays: dict[str, np.ndarray], *,
         raise fail(ARRAYS, f"missing {', '.join(missing)}")
     if arrays["torch_rng"].dtype != np.uint8 or arrays["torch_rng"].ndim != 1:
         raise fail("torch_rng", "expected a flat uint8 array")
-    lengths = {len(arrays[f"buffer.{name}"]) for name in BUFFER_FIELDS}
-    if len(lengths) != 1:
-        raise fail("buffer", f"fields of different lengths {sorted(lengths)}")

@@ -38,7 +38,7 @@ from evofql.rollout import AttemptResult, Callback, rollout
 from evofql.sim.backend import Backend
 from evofql.training.files import CheckpointError
 from evofql.training.run import RunSummary, TrajectoryRecorder, make_env, training_scenario
-from evofql.training.run_dir import ATTEMPT_INTEGERS, ATTEMPT_NUMBERS, RunDir
+from evofql.training.run_dir import RunDir
 
 RL_LIBRARIES = ("torch", "stable-baselines3")
 """Libraries whose versions can change a PPO run's numbers, beside the simulator's."""
@@ -70,7 +70,8 @@ class PPOTrainingRun(Callback):
         self.run_dir = RunDir(out_dir)
         checkpoint = self.run_dir.open(config.to_dict(), rl_provenance(), resume=resume,
                                        checkpoint=RunDir.PPO_CHECKPOINT,
-                                       load=self._load_checkpoint)
+                                       load=lambda: ppo_checkpoint.load(
+                                           self.run_dir.file(RunDir.PPO_CHECKPOINT)))
         if checkpoint is None:
             self.agent = PPOAgent(config)
             self.rows: list[dict[str, Any]] = []
@@ -86,10 +87,6 @@ class PPOTrainingRun(Callback):
         self._env: NavigationEnv | None = None
         self._trajectory = TrajectoryRecorder()
         self._saved_updates = self.agent.num_updates if checkpoint else -1
-
-    def _load_checkpoint(self) -> dict[str, Any]:
-        return ppo_checkpoint.load(self.run_dir.file(RunDir.PPO_CHECKPOINT),
-                                   row_integers=ATTEMPT_INTEGERS, row_numbers=ATTEMPT_NUMBERS)
 
     @property
     def num_attempts_done(self) -> int:
