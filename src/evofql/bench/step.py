@@ -8,13 +8,22 @@ controller (act, then the TD update). The parts are timed by thin wrappers aroun
 and the agent's perception; "total" is the wall time from one step to the next, the loop's
 own overhead included.
 
-Beside them, a bare 256² render is timed in the same run, of the same scenes: after the
-rollout the robot is put back into the states the steps reached, one after the other, and
-only the camera render is timed (what a frame costs depends on what the camera sees: 0.97
-to 1.48 ms CPU time for single poses of the curve). The total is printed as a ratio of it:
-the cost of everything that is not drawing the frame, in units that do not depend on how
-fast the machine is (issue target: ≤ 1.6×). DESIGN.md's absolute target: ≤ 5 ms median on
-one core, i.e. ≥ 20× faster than real time at the 0.1 s period.
+Beside them, a bare 256² render is timed in the same run, of the same scenes: every
+``--pair-every`` steps (default 50) the clock stops, the robot is put back into the states
+those steps reached, one after the other, and only the camera render is timed (what a frame
+costs depends on what the camera sees: 0.97 to 1.48 ms CPU time for single poses of the
+curve); then the simulation is restored to where it was (its integration state, and
+``mj_forward``), so the rollout goes on exactly as without the pauses. The total is printed
+as a ratio of it: the cost of everything that is not drawing the frame, in units that do not
+depend on how fast the machine is (issue target: ≤ 1.6×). Each block of steps gives its own
+ratio (median total over median bare render of that block), measured within seconds of each
+other; the median of the blocks' ratios is the one to report. Rendering all the states after
+the rollout instead (``--pair-every`` at least ``--steps``) pairs the two over the whole
+run, and the load of a shared machine drifts in between: six runs of each, interleaved, on
+the 2-core machine beside two experiments at nice 15 (load 2.3–2.8), CPU time, 400 steps:
+paired by blocks of 50, 2.24–2.41×; all renders after the rollout, 1.73–2.52×.
+DESIGN.md's absolute target: ≤ 5 ms median on one core, i.e. ≥ 20× faster than real time at
+the 0.1 s period.
 
 Every part is timed twice: wall time (what a run waits for) and CPU time of the process
 (``time.process_time``; what it costs, whoever else runs on the machine). On a loaded
@@ -69,11 +78,18 @@ def register(subparsers) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--downsample", type=int, default=PerceptionSettings().downsample,
                         help="the perception's flow grid factor (default: the pipeline's)")
+    parser.add_argument("--pair-every", type=int, default=PAIR_EVERY, metavar="STEPS",
+                        help=f"time the bare renders of every STEPS steps right after them "
+                             f"(default {PAIR_EVERY}; >= --steps: all after the rollout)")
     parser.set_defaults(run=run)
 
 
 CLOCKS = ("wall", "cpu")
 """The two clocks of every part: ``time.perf_counter`` and ``time.process_time``."""
+
+PAIR_EVERY = 50
+"""Steps between two pauses for bare renders: a block of steps and its renders are timed
+within seconds of each other."""
 
 
 def _now() -> np.ndarray:
@@ -112,14 +128,17 @@ class _TimedCall:
         return outcome
 
 
-class _StepClock(Callback):
+class StepClock(Callback):
     """Per step: the (wall, CPU) time since the last step, and the env step's and the
-    perception's share of it; stops the rollout after ``steps`` steps."""
+    perception's share of it; every ``pair_every`` steps, and after the last, the bare
+    renders of the states those steps reached (:func:`bare_render_seconds`), off the clock;
+    stops the rollout after ``steps`` steps."""
 
-    def __init__(self, steps: int, env: _TimedEnv, perception: _TimedCall):
+    def __init__(self, steps: int, env: _TimedEnv, perception: _TimedCall, pair_every: int):
         self.steps, self.env, self.perception = steps, env, perception
+        self.pair_every = pair_every
         self.parts: dict[str, list[np.ndarray]] = {"env step": [], "perception": [],
-                                                   "total": []}
+                                                   "total": [], "bare render": []}
         self.states: list[np.ndarray] = []
         """The MuJoCo positions (qpos) each step reached, for the bare renders."""
         self._last = _now()
@@ -133,40 +152,69 @@ class _StepClock(Callback):
         self.parts["env step"].append(self.env.seconds[-1])
         self.parts["perception"].append(self.perception.seconds[-1])
         self.states.append(self.env.unwrapped.backend.data.qpos.copy())
-        self._last = _now()  # the copy is not the loop's
-        return len(self.parts["total"]) < self.steps
+        done = len(self.states) >= self.steps
+        if done or len(self.states) % self.pair_every == 0:
+            unrendered = self.states[len(self.parts["bare render"]):]
+            self.parts["bare render"].extend(
+                bare_render_seconds(self.env.unwrapped.backend, unrendered))
+        self._last = _now()  # the copy and the renders are not the loop's
+        return not done
 
 
 def bare_render_seconds(backend: MujocoBackend, states: list[np.ndarray]) -> np.ndarray:
     """(wall, CPU) seconds, shape (len(states), 2), of a camera render of each of ``states``
-    (MuJoCo qpos), back to back, with nothing else timed."""
+    (MuJoCo qpos), back to back, with nothing else timed; the simulation is then put back
+    into the state it was in, bit for bit."""
+    model, data = backend.model, backend.data
+    spec = mujoco.mjtState.mjSTATE_INTEGRATION
+    current = np.empty(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, data, current, spec)
     seconds = np.empty((len(states), 2))
     for k, qpos in enumerate(states):
-        backend.data.qpos[:] = qpos
-        mujoco.mj_forward(backend.model, backend.data)
+        data.qpos[:] = qpos
+        mujoco.mj_forward(model, data)
         t0 = _now()
         backend.camera_frame()
         seconds[k] = _now() - t0
+    mujoco.mj_setState(model, data, current, spec)
+    mujoco.mj_forward(model, data)
     return seconds
 
 
-def measure(scenario: str, steps: int, seed: int,
-            perception: PerceptionSettings | None = None) -> dict[str, dict[str, np.ndarray]]:
-    """Seconds per step of each part over ``steps`` learning steps (attempts restart), and
-    of a bare render, by clock: ``{"wall": {part: seconds}, "cpu": {part: seconds}}``;
-    the agent perceives with ``perception`` (default: the pipeline's defaults)."""
+def block_ratios(total: np.ndarray, render: np.ndarray, block: int) -> np.ndarray:
+    """Per block of ``block`` steps (the last may be shorter): the median total over the
+    median bare render of that block's steps."""
+    starts = range(0, len(total), block)
+    return np.array([np.median(total[k:k + block]) / np.median(render[k:k + block])
+                     for k in starts])
+
+
+def timed_rollout(scenario: str, steps: int, seed: int,
+                  perception: PerceptionSettings | None = None,
+                  pair_every: int = PAIR_EVERY) -> StepClock:
+    """``steps`` learning steps (attempts restart) of FQL on ``scenario``, clocked by a
+    :class:`StepClock`; the agent perceives with ``perception`` (default: the pipeline's
+    defaults)."""
     inner = NavigationEnv(scenario, reward=R1Reward(R1Settings.tuned()))
     env = _TimedEnv(inner)
     agent = FQLAgent(perception=perception, rng=np.random.default_rng(seed))
     agent.reset(*inner.reset(seed=seed))  # compiles the flow kernels before timing
     agent.perception.flow = _TimedCall(agent.perception.flow)
-    clock = _StepClock(steps, env, agent.perception.flow)
+    clock = StepClock(steps, env, agent.perception.flow, pair_every)
     rollout(env, agent, num_attempts=10**6, seed=seed, callbacks=[clock])
-    render = bare_render_seconds(inner.backend, clock.states)
     env.close()
+    return clock
+
+
+def measure(scenario: str, steps: int, seed: int,
+            perception: PerceptionSettings | None = None,
+            pair_every: int = PAIR_EVERY) -> dict[str, dict[str, np.ndarray]]:
+    """Seconds per step of each part over ``steps`` learning steps, and of a bare render of
+    each step's state, by clock: ``{"wall": {part: seconds}, "cpu": {part: seconds}}``
+    (see :func:`timed_rollout`)."""
+    clock = timed_rollout(scenario, steps, seed, perception, pair_every)
     parts = {name: np.asarray(seconds) for name, seconds in clock.parts.items()}
     parts["fql + loop"] = parts["total"] - parts["env step"] - parts["perception"]
-    parts["bare render"] = render
     order = ("env step", "perception", "fql + loop", "total", "bare render")
     return {name: {part: parts[part][:, k] for part in order} for k, name in enumerate(CLOCKS)}
 
@@ -176,8 +224,10 @@ def run(args) -> int:
 
     if args.steps < 200:
         raise ValueError(f"--steps must be at least 200, got {args.steps}")
+    if args.pair_every < 1:
+        raise ValueError(f"--pair-every must be at least 1, got {args.pair_every}")
     perception = PerceptionSettings(downsample=args.downsample)
-    by_clock = measure(args.scenario, args.steps, args.seed, perception)
+    by_clock = measure(args.scenario, args.steps, args.seed, perception, args.pair_every)
     period = robot.DriveSettings().control_period_s
     console = Console()
     for name, parts in by_clock.items():
@@ -186,8 +236,12 @@ def run(args) -> int:
     for name, parts in by_clock.items():
         total = float(np.median(parts["total"]))
         render = float(np.median(parts["bare render"]))
+        ratios = block_ratios(parts["total"], parts["bare render"], args.pair_every)
         verdict = "meets" if total <= 5e-3 else "misses"
         console.print(f"{name}: median {total * 1e3:.2f} ms: {verdict} the 5 ms target; "
                       f"{period / total:.0f}x faster than real time at the {period} s period; "
-                      f"{total / render:.2f}x one bare 256² render ({render * 1e3:.2f} ms)")
+                      f"{total / render:.2f}x one bare 256² render ({render * 1e3:.2f} ms); "
+                      f"paired by blocks of {args.pair_every} steps: median "
+                      f"{np.median(ratios):.2f}x ({ratios.min():.2f}–{ratios.max():.2f}x, "
+                      f"{len(ratios)} block{'s' * (len(ratios) != 1)})")
     return 0
