@@ -72,6 +72,20 @@ def test_the_markdown_orders_the_learners_and_says_what_matched(tmp_path):
     assert not any("Bit for bit" in line for line in lines)
 
 
+def test_the_seed_by_seed_table_holds_each_long_runs_successes_and_first_success(tmp_path):
+    write_run(tmp_path, 500, "ppo-features", "curve", 0, set())
+    write_run(tmp_path, 500, "ppo-features", "curve", 2, {30, 31, 400})
+    write_run(tmp_path, 500, "fql-paper", "curve", 1, {3})
+    write_run(tmp_path, 50, "fql-paper", "curve", 0, {1})  # too short for the table
+    runs = lt.learner_runs(tmp_path)
+    assert lt.per_seed(runs, "ppo-features", "curve", 500) == {0: (0, None), 2: (3, 30)}
+    lines = lt.per_seed_markdown(runs, ["curve"], 500)
+    assert "| learner | scenario | seed 0 | seed 1 | seed 2 |" in lines
+    assert "| `ppo-features` | `curve` | 0 (–) |  | 3 (30) |" in lines
+    assert "| `fql-paper` | `curve` |  | 1 (3) |  |" in lines
+    assert lt.per_seed_markdown(runs, ["curve"], 5000) == []
+
+
 def test_a_misnamed_directory_is_refused_with_its_path(tmp_path):
     bad = write_run(tmp_path, 50, "ppo-features", "curve", 0, set())
     bad.rename(bad.with_name("seed-x"))

@@ -15,8 +15,9 @@ Per learner and scenario: attempts to the first success within the horizon, Kapl
 median [95 % interval] with a run that never succeeds censored at the horizon, and seeds
 that succeeded / seeds (:class:`~evofql.experiments.statistics.AttemptsCell`); successes per
 run within the horizon, median [bootstrap 95 % interval]
-(:class:`~evofql.experiments.statistics.CellStats`). Only finished runs (``finished.json``)
-count.
+(:class:`~evofql.experiments.statistics.CellStats`). Beside them, the runs of the longest
+horizon seed by seed (:func:`per_seed_markdown`): each run's successes and the attempt of
+its first. Only finished runs (``finished.json``) count.
 """
 
 from __future__ import annotations
@@ -115,6 +116,40 @@ def cells(runs: Sequence[LearnerRun], learner: str, scenario: str, horizon: int
             CellStats(counts, len(rows), sum(c > 0 for c in counts)))
 
 
+def per_seed(runs: Sequence[LearnerRun], learner: str, scenario: str, horizon: int
+             ) -> dict[int, tuple[int, int | None]]:
+    """Per seed with a run of at least ``horizon`` attempts: (successes within the horizon,
+    attempt of the first success or None)."""
+    found = {}
+    for (name, on, seed), run in sorted(_longest(runs, horizon).items()):
+        if (name, on) == (learner, scenario):
+            rows = run.attempts()
+            found[seed] = (successes_within(rows, horizon), first_success(rows, horizon))
+    return found
+
+
+def per_seed_markdown(runs: Sequence[LearnerRun], scenarios: Sequence[str], horizon: int
+                      ) -> list[str]:
+    """A table of every run of at least ``horizon`` attempts, a column per seed: its
+    successes within the horizon and, in brackets, the attempt of its first ('–': none);
+    empty without such runs."""
+    table = {(learner, scenario): per_seed(runs, learner, scenario, horizon)
+             for learner in _learners(runs) for scenario in scenarios}
+    seeds = sorted({seed for found in table.values() for seed in found})
+    if not seeds:
+        return []
+    parts = [f"Seed by seed within {horizon} attempts: successes (attempt of the first "
+             "success; '–': none), a blank where that seed's run has not finished.", "",
+             "| learner | scenario | " + " | ".join(f"seed {seed}" for seed in seeds) + " |",
+             "|---" * (len(seeds) + 2) + "|"]
+    for (learner, scenario), found in table.items():
+        if found:
+            cells = [f"{found[seed][0]} ({found[seed][1] or '–'})" if seed in found else ""
+                     for seed in seeds]
+            parts.append(f"| `{learner}` | `{scenario}` | " + " | ".join(cells) + " |")
+    return [*parts, ""]
+
+
 def prefix_matches(runs: Sequence[LearnerRun]) -> tuple[int, int]:
     """(matching, compared): runs of a smaller budget whose ``attempts.csv`` equals the first
     rows of the longer run of the same learner, scenario and seed."""
@@ -210,4 +245,4 @@ def learners_markdown(root: Path, reproductions: Sequence[Path] = (), *,
                 row += ["–", "–"] if found is None else [found[0].text(), found[1].text()]
             if any(cell != "–" for cell in row[2:]):
                 parts.append("| " + " | ".join(row) + " |")
-    return [*parts, ""]
+    return [*parts, "", *per_seed_markdown(runs, scenarios, max(HORIZONS))]
