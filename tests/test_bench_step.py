@@ -22,6 +22,9 @@ def test_every_step_is_timed_on_both_clocks_with_its_parts_inside_the_total():
 
 
 def test_the_pauses_for_bare_renders_leave_the_rollout_bit_for_bit_as_without_them():
+    # The renders between steps must not reach the agent (a frame buffer shared with the
+    # perception's previous frame would change the flow, the actions and so the states);
+    # that the simulation itself is restored is the test below.
     paused = timed_rollout("curve", 12, seed=3, pair_every=4)
     at_the_end = timed_rollout("curve", 12, seed=3, pair_every=12)
     assert len(paused.states) == len(at_the_end.states) == 12

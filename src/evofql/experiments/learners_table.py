@@ -101,15 +101,22 @@ def _longest(runs: Sequence[LearnerRun], horizon: int = 0
     return longest
 
 
+def _chosen(runs: Sequence[LearnerRun], learner: str, scenario: str, horizon: int
+            ) -> dict[int, LearnerRun]:
+    """Per seed, in order, the longest run of ``learner`` on ``scenario`` if it is at least
+    ``horizon`` attempts long."""
+    return {seed: run for (name, on, seed), run in sorted(_longest(runs, horizon).items())
+            if (name, on) == (learner, scenario)}
+
+
 def cells(runs: Sequence[LearnerRun], learner: str, scenario: str, horizon: int
           ) -> tuple[AttemptsCell, CellStats] | None:
     """The first-success and successes cells of one learner on one scenario within
     ``horizon`` attempts; None without runs that long."""
-    chosen = sorted((seed, run) for (name, on, seed), run in _longest(runs, horizon).items()
-                    if (name, on) == (learner, scenario))
+    chosen = _chosen(runs, learner, scenario, horizon)
     if not chosen:
         return None
-    rows = [run.attempts() for _, run in chosen]
+    rows = [run.attempts() for run in chosen.values()]
     firsts = tuple(first_success(r, horizon) for r in rows)
     counts = tuple(float(successes_within(r, horizon)) for r in rows)
     return (AttemptsCell(firsts, horizon),
@@ -121,10 +128,9 @@ def per_seed(runs: Sequence[LearnerRun], learner: str, scenario: str, horizon: i
     """Per seed with a run of at least ``horizon`` attempts: (successes within the horizon,
     attempt of the first success or None)."""
     found = {}
-    for (name, on, seed), run in sorted(_longest(runs, horizon).items()):
-        if (name, on) == (learner, scenario):
-            rows = run.attempts()
-            found[seed] = (successes_within(rows, horizon), first_success(rows, horizon))
+    for seed, run in _chosen(runs, learner, scenario, horizon).items():
+        rows = run.attempts()
+        found[seed] = (successes_within(rows, horizon), first_success(rows, horizon))
     return found
 
 
@@ -139,14 +145,14 @@ def per_seed_markdown(runs: Sequence[LearnerRun], scenarios: Sequence[str], hori
     if not seeds:
         return []
     parts = [f"Seed by seed within {horizon} attempts: successes (attempt of the first "
-             "success; '–': none), a blank where that seed's run has not finished.", "",
+             "success; '–': none), a blank where that seed has no finished run that long.", "",
              "| learner | scenario | " + " | ".join(f"seed {seed}" for seed in seeds) + " |",
              "|---" * (len(seeds) + 2) + "|"]
     for (learner, scenario), found in table.items():
         if found:
-            cells = [f"{found[seed][0]} ({found[seed][1] or '–'})" if seed in found else ""
-                     for seed in seeds]
-            parts.append(f"| `{learner}` | `{scenario}` | " + " | ".join(cells) + " |")
+            entries = [f"{found[seed][0]} ({found[seed][1] or '–'})" if seed in found else ""
+                       for seed in seeds]
+            parts.append(f"| `{learner}` | `{scenario}` | " + " | ".join(entries) + " |")
     return [*parts, ""]
 
 
