@@ -96,7 +96,92 @@ class TrajectoryRecorder(Callback):
         self.rows.append(step.record())
 
 
-class TrainingRun(Callback):
+class AttemptRun(Callback):
+    """What every learner's run shares: the attempts through :func:`evofql.rollout.rollout`,
+    their rows, the lazily built environment and the summary.
+
+    A subclass sets ``config``, ``run_dir``, ``agent`` and ``rows`` (the rows of the attempts
+    done, from its checkpoint when resumed) and calls :meth:`_start_attempts`; it writes each
+    attempt's files in ``on_attempt_end``.
+    """
+
+    config: Any
+    run_dir: RunDir
+    agent: Any
+    rows: list[dict[str, Any]]
+
+    def _start_attempts(self, backend: Backend | None) -> None:
+        self._backend = backend
+        self._env: NavigationEnv | None = None
+        self._trajectory = TrajectoryRecorder()
+
+    def env_config(self) -> TrainConfig:
+        """The configuration of the environment, scenario and reward (:func:`make_env`)."""
+        return self.config
+
+    @property
+    def num_children_bred(self) -> int:
+        """Tables bred by the evolutionary correction (eq. 7); none for a learner without it."""
+        return 0
+
+    @property
+    def num_attempts_done(self) -> int:
+        return len(self.rows)
+
+    @property
+    def env(self) -> NavigationEnv:
+        if self._env is None:
+            self._env = make_env(self.env_config(), self._backend)
+        return self._env
+
+    def run(self, callbacks: Sequence[Callback] = ()) -> RunSummary:
+        """Do the remaining attempts; ``callbacks`` (e.g. a progress bar) see every step and
+        every attempt's end after the run has written that attempt's files."""
+        remaining = self.config.num_attempts - self.num_attempts_done
+        try:
+            if remaining > 0:
+                rollout(self.env, self.agent, num_attempts=remaining,
+                        first_attempt=self.num_attempts_done + 1, seed=self.config.seed,
+                        callbacks=[self._trajectory, self, *callbacks])
+        finally:
+            if self._env is not None:
+                self._env.close()
+        summary = self.summary()
+        if self.num_attempts_done >= self.config.num_attempts:
+            self.run_dir.finish(asdict(summary))
+        return summary
+
+    def _append_row(self, result: AttemptResult, *, evolved: int = 0,
+                    num_safety_steps: int = 0) -> None:
+        """Add the attempt's row of ``attempts.csv``."""
+        self.rows.append({
+            "attempt": result.attempt, "outcome": result.outcome,
+            "num_steps": result.num_steps, "sim_time_s": result.sim_time_s,
+            "path_length_m": result.path_length_m,
+            "min_target_distance_m": result.min_target_distance_m,
+            "final_target_distance_m": result.final_target_distance_m,
+            "reward_sum": result.reward_sum, "evolved": evolved,
+            "num_safety_steps": num_safety_steps,
+        })
+
+    def summary(self) -> RunSummary:
+        successes = [r["attempt"] for r in self.rows if r["outcome"] == "success"]
+        shortest = shortest_path_length(training_scenario(self.env_config()))
+        return RunSummary(
+            num_attempts=len(self.rows), num_successes=len(successes),
+            first_success=successes[0] if successes else None,
+            best_distance_m=min((r["min_target_distance_m"] for r in self.rows),
+                                default=math.inf),
+            num_children_bred=self.num_children_bred,
+            success_rate=len(successes) / len(self.rows) if self.rows else 0.0,
+            spl=success_weighted_by_path_length(
+                [r["outcome"] == "success" for r in self.rows],
+                [r["path_length_m"] for r in self.rows], shortest),
+            shortest_path_m=shortest,
+        )
+
+
+class TrainingRun(AttemptRun):
     """A run of ``config`` writing into ``out_dir``; :meth:`run` does the attempts.
 
     Parameters
@@ -142,42 +227,17 @@ class TrainingRun(Callback):
             self.evolution = EvolutionaryCorrection.from_state(checkpoint["evolution"],
                                                                rng=self._evolution_rng)
             self.rows = checkpoint["rows"]
-        self._backend = backend
-        self._env: NavigationEnv | None = None
-        self._trajectory = TrajectoryRecorder()
+        self._start_attempts(backend)
 
     @property
-    def num_attempts_done(self) -> int:
-        return len(self.rows)
+    def num_children_bred(self) -> int:
+        return len(self.evolution.events)
 
     def _open(self, resume: bool) -> dict[str, Any] | None:
         """Check the run directory; return the checkpoint to resume from, if any."""
         return self.run_dir.open(self.config.to_dict(), provenance(), resume=resume,
                                  checkpoint=RunDir.CHECKPOINT,
                                  load=self.run_dir.load_checkpoint)
-
-    @property
-    def env(self) -> NavigationEnv:
-        if self._env is None:
-            self._env = make_env(self.config, self._backend)
-        return self._env
-
-    def run(self, callbacks: Sequence[Callback] = ()) -> RunSummary:
-        """Do the remaining attempts; ``callbacks`` (e.g. a progress bar) see every step and
-        every attempt's end after the run has written that attempt's files."""
-        remaining = self.config.num_attempts - self.num_attempts_done
-        try:
-            if remaining > 0:
-                rollout(self.env, self.agent, num_attempts=remaining,
-                        first_attempt=self.num_attempts_done + 1, seed=self.config.seed,
-                        callbacks=[self._trajectory, self, *callbacks])
-        finally:
-            if self._env is not None:
-                self._env.close()
-        summary = self.summary()
-        if self.num_attempts_done >= self.config.num_attempts:
-            self.run_dir.finish(asdict(summary))
-        return summary
 
     def agent_state(self) -> tuple[np.ndarray, dict[str, Any]]:
         """The live Q-table and the controller RNG's state: between attempts, all that the
@@ -198,14 +258,8 @@ class TrainingRun(Callback):
                                                succeeded=result.success)
         self.agent.controller.set_q(q_next)
         trajectory = self._trajectory.rows
-        self.rows.append({
-            "attempt": attempt, "outcome": result.outcome, "num_steps": result.num_steps,
-            "sim_time_s": result.sim_time_s, "path_length_m": result.path_length_m,
-            "min_target_distance_m": result.min_target_distance_m,
-            "final_target_distance_m": result.final_target_distance_m,
-            "reward_sum": result.reward_sum, "evolved": evolved,
-            "num_safety_steps": sum(step["safety"] for step in trajectory),
-        })
+        self._append_row(result, evolved=evolved,
+                         num_safety_steps=sum(step["safety"] for step in trajectory))
         self._write_attempt(attempt, trajectory)
 
     def _write_attempt(self, attempt: int, trajectory: list[dict[str, Any]]) -> None:
@@ -228,19 +282,3 @@ class TrainingRun(Callback):
                     "evolution": self._evolution_rng.bit_generator.state},
             "rows": self.rows,
         })
-
-    def summary(self) -> RunSummary:
-        successes = [r["attempt"] for r in self.rows if r["outcome"] == "success"]
-        shortest = shortest_path_length(training_scenario(self.config))
-        return RunSummary(
-            num_attempts=len(self.rows), num_successes=len(successes),
-            first_success=successes[0] if successes else None,
-            best_distance_m=min((r["min_target_distance_m"] for r in self.rows),
-                                default=math.inf),
-            num_children_bred=len(self.evolution.events),
-            success_rate=len(successes) / len(self.rows) if self.rows else 0.0,
-            spl=success_weighted_by_path_length(
-                [r["outcome"] == "success" for r in self.rows],
-                [r["path_length_m"] for r in self.rows], shortest),
-            shortest_path_m=shortest,
-        )
