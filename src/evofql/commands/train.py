@@ -163,13 +163,35 @@ def open_run(make_run, backend):
         raise
 
 
+def run_attempts(training, label: str, args, watchers=()):
+    """Do ``training``'s remaining attempts with a progress bar (and ``watchers``); return its
+    summary, or the exit status when the run stopped: 130 interrupted (Ctrl-C), 2 a write
+    failed. Either way the last checkpoint is intact and ``--resume`` continues."""
+    from evofql.training.progress import attempt_progress
+
+    try:
+        with attempt_progress(label, training.config.num_attempts, training.rows,
+                              disable=args.quiet) as progress:
+            return training.run([progress, *watchers])
+    except KeyboardInterrupt:
+        print(f"\nstopped after attempt {training.num_attempts_done}; the checkpoint is in "
+              f"{args.out}; continue with the same command and --resume")
+        return 130
+    except OSError as error:  # a write that failed, e.g. a full disk (files.write_atomic)
+        print(f"evofql: error: {error.strerror or error}; the last checkpoint is intact: free "
+              "some space, then continue with the same command and --resume", file=sys.stderr)
+        return 2
+    finally:
+        for watcher in watchers:
+            watcher.close()
+
+
 def run(args) -> int:
     if args.learner == "ppo":
         from evofql.learners.ppo_cli import run_ppo
 
         return run_ppo(args, config_from_args(args))
     from evofql.sim.factory import backend_from_args
-    from evofql.training.progress import attempt_progress
     from evofql.training.run import TrainingRun, training_scenario
 
     config = config_from_args(args)
@@ -185,21 +207,9 @@ def run(args) -> int:
 
         watchers.append(LiveView(training.agent, config, args.live,
                                  interval_s=args.live_every, caption=label))
-    try:
-        with attempt_progress(label, config.num_attempts, training.rows,
-                              disable=args.quiet) as progress:
-            summary = training.run([progress, *watchers])
-    except KeyboardInterrupt:
-        print(f"\nstopped after attempt {training.num_attempts_done}; the checkpoint is in "
-              f"{args.out}; continue with the same command and --resume")
-        return 130
-    except OSError as error:  # a write that failed, e.g. a full disk (files.write_atomic)
-        print(f"evofql: error: {error.strerror or error}; the last checkpoint is intact: free "
-              "some space, then continue with the same command and --resume", file=sys.stderr)
-        return 2
-    finally:
-        for watcher in watchers:
-            watcher.close()
+    summary = run_attempts(training, label, args, watchers)
+    if isinstance(summary, int):
+        return summary
     report_finished_run(scenario, args.out, summary,
                         learned=f"{summary.num_children_bred} children bred",
                         files="evolution.csv, qtable.json")

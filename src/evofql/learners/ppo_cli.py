@@ -11,8 +11,6 @@ Example::
 
 from __future__ import annotations
 
-import sys
-
 FQL_ONLY_FLAGS = {"init_qtable": "--init-qtable", "learning_rate": "--learning-rate",
                   "discount": "--discount", "exploration": "--exploration",
                   "patience": "--patience", "safety_distance": "--safety-distance"}
@@ -25,11 +23,10 @@ def run_ppo(args, train_config) -> int:
     given = [flag for name, flag in FQL_ONLY_FLAGS.items() if getattr(args, name)]
     if given:
         raise ValueError(f"{', '.join(given)}: not for --learner ppo (FQL settings)")
-    from evofql.commands.train import open_run, report_finished_run
+    from evofql.commands.train import open_run, report_finished_run, run_attempts
     from evofql.learners.ppo_config import PPOConfig, PPOSettings
     from evofql.learners.ppo_run import PPOTrainingRun
     from evofql.sim.factory import backend_from_args
-    from evofql.training.progress import attempt_progress
     from evofql.training.run import training_scenario
 
     config = PPOConfig.from_train_config(
@@ -41,18 +38,9 @@ def run_ppo(args, train_config) -> int:
                                                backend=backend), backend)
     label = f"{scenario.name} {config.reward} ppo-{config.observation} {config.preset} " \
             f"seed {config.seed}"
-    try:
-        with attempt_progress(label, config.num_attempts, training.rows,
-                              disable=args.quiet) as progress:
-            summary = training.run([progress])
-    except KeyboardInterrupt:
-        print(f"\nstopped after attempt {training.num_attempts_done}; the run is saved in "
-              f"{args.out}; continue with the same command and --resume")
-        return 130
-    except OSError as error:  # a write that failed, e.g. a full disk (files.write_atomic)
-        print(f"evofql: error: {error.strerror or error}; the last checkpoint is intact: free "
-              "some space, then continue with the same command and --resume", file=sys.stderr)
-        return 2
+    summary = run_attempts(training, label, args)
+    if isinstance(summary, int):
+        return summary
     report_finished_run(scenario, args.out, summary,
                         learned=f"{training.agent.num_updates} PPO updates",
                         files="ppo-model.zip")
