@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -137,3 +138,37 @@ def test_only_the_reproductions_that_lend_runs_are_named(tmp_path, monkeypatch):
     assert "(`results/tables`)." in legend and "heldout" not in legend
     assert "| `fql-paper` | `curve` | 2 [2, 2] 1/1 | 1 [1, 1] 1/1 | – | – |" in lines
     assert not any("`zigzag`" in line for line in lines)
+
+
+def test_the_navigator_is_compared_with_each_other_learner_censoring_runs_without_success(
+        tmp_path):
+    for seed in range(5):  # the navigator first succeeds at 1 every seed, PPO never
+        write_run(tmp_path, 50, "fql-evofql", "curve", seed, {1, 2})
+        write_run(tmp_path, 50, "ppo-image", "curve", seed, set())
+    write_run(tmp_path, 50, "ppo-image", "s-curve", 0, set())  # no navigator run there
+    runs = lt.learner_runs(tmp_path)
+    found = lt.navigator_comparisons(runs, ["curve", "s-curve"])
+    assert [c.label for c in found] == [
+        "`curve` within 50: `fql-evofql` against `ppo-image`, first success",
+        "`curve` within 50: `fql-evofql` against `ppo-image`, successes"]
+    survival, counts = found
+    # all 5 first successes at attempt 1 in the navigator's cell, 5 runs censored at 50:
+    # O − E = 5 − 5·5/10 = 2.5, V = 5·½·½·5/9 = 25/36, Peto's HR = exp(2.5 / (25/36))
+    assert survival.result.hazard_ratio == pytest.approx(math.exp(3.6))
+    assert survival.result.num_events == 5 and survival.for_claim
+    assert counts.result.rank_biserial == 1.0 and counts.for_claim
+    low, high = sorted(found, key=lambda c: c.result.p_value)  # Holm over the two
+    assert low.adjusted_p == pytest.approx(min(1, 2 * low.result.p_value))
+    assert high.adjusted_p == pytest.approx(max(low.adjusted_p, high.result.p_value))
+    lines = lt.learners_markdown(tmp_path)
+    assert any(line.startswith("| `curve` within 50: `fql-evofql` against `ppo-image`, "
+                               "first success | 5 + 5 runs, 5 successes |") for line in lines)
+
+
+def test_without_the_navigators_runs_nothing_is_compared(tmp_path):
+    write_run(tmp_path, 50, "ppo-image", "curve", 0, set())
+    write_run(tmp_path, 50, "fql-paper", "curve", 0, {1})
+    runs = lt.learner_runs(tmp_path)
+    assert lt.navigator_comparisons(runs, ["curve"]) == []
+    assert not any("against the other learners" in line
+                   for line in lt.learners_markdown(tmp_path))

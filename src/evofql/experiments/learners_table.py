@@ -18,6 +18,12 @@ run within the horizon, median [bootstrap 95 % interval]
 (:class:`~evofql.experiments.statistics.CellStats`). Beside them, the runs of the longest
 horizon seed by seed (:func:`per_seed_markdown`): each run's successes and the attempt of
 its first. Only finished runs (``finished.json``) count.
+
+Below them, :func:`navigator_comparisons`: the navigator (:data:`NAVIGATOR`) against every
+other learner, per scenario and horizon, by the tests of the paper's claims
+(:mod:`evofql.experiments.claims`): the log-rank test of the attempts to the first success
+(a run without one censored at the horizon) and the Mann–Whitney U test of the successes per
+run, two-sided, Holm-adjusted over all of them together.
 """
 
 from __future__ import annotations
@@ -26,6 +32,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from evofql.experiments.claims import (
+    Comparison,
+    count_comparison,
+    holm_with_power,
+    survival_comparison,
+)
+from evofql.experiments.markdown_tables import comparisons_markdown
 from evofql.experiments.statistics import (
     AttemptsCell,
     CellStats,
@@ -38,6 +51,8 @@ HORIZONS = (50, 500)
 """The issue's horizons: successes within 50 and within 500 attempts."""
 LEARNER_ORDER = ("ppo-features", "ppo-image", "fql-paper", "fql-tuned", "fql-evofql")
 """Rows in this order first; any other learner after them, by name."""
+NAVIGATOR = "fql-evofql"
+"""The learner the others are compared with: FQL with our ``evofql`` preset."""
 
 
 @dataclass(frozen=True)
@@ -169,6 +184,29 @@ def prefix_matches(runs: Sequence[LearnerRun]) -> tuple[int, int]:
     return matching, compared
 
 
+def navigator_comparisons(runs: Sequence[LearnerRun], scenarios: Sequence[str]
+                          ) -> list[Comparison]:
+    """:data:`NAVIGATOR` against each other learner, per horizon and scenario where both have
+    runs that long: the log-rank test of the first successes (hazard ratio > 1: the navigator
+    succeeds sooner) and the Mann–Whitney U test of the successes per run (r > 0: it has
+    more), the p-values Holm-adjusted over every comparison listed."""
+    found = []
+    for horizon in HORIZONS:
+        for scenario in scenarios:
+            ours = cells(runs, NAVIGATOR, scenario, horizon)
+            if ours is None:
+                continue
+            for other in _learners(runs):
+                theirs = None if other == NAVIGATOR else cells(runs, other, scenario, horizon)
+                if theirs is None:
+                    continue
+                label = f"`{scenario}` within {horizon}: `{NAVIGATOR}` against `{other}`"
+                found += [survival_comparison(f"{label}, first success", ours[0], theirs[0],
+                                              True),
+                          count_comparison(f"{label}, successes", ours[1], theirs[1])]
+    return holm_with_power(found)
+
+
 def _learners(runs: Sequence[LearnerRun]) -> list[str]:
     names = {run.learner for run in runs}
     return [n for n in LEARNER_ORDER if n in names] + sorted(names - set(LEARNER_ORDER))
@@ -251,4 +289,16 @@ def learners_markdown(root: Path, reproductions: Sequence[Path] = (), *,
                 row += ["–", "–"] if found is None else [found[0].text(), found[1].text()]
             if any(cell != "–" for cell in row[2:]):
                 parts.append("| " + " | ".join(row) + " |")
-    return [*parts, "", *per_seed_markdown(runs, scenarios, max(HORIZONS))]
+    parts += ["", *per_seed_markdown(runs, scenarios, max(HORIZONS))]
+    compared = navigator_comparisons(runs, scenarios)
+    if compared:
+        parts += ["", f"`{NAVIGATOR}` against the other learners, on the cells above: "
+                  "the log-rank test of the attempts to the first success (a run without "
+                  "one censored at the horizon; HR > 1: `fql-evofql` succeeds sooner) and "
+                  "the Mann–Whitney U test of the successes per run (r > 0: it has more), "
+                  "two-sided, Holm-adjusted over all the rows together "
+                  "(`learners_table.navigator_comparisons`). A cell of fewer seeds than "
+                  "another is tested as it stands. Detectable and needed: as in the "
+                  "claims' tables (normal approximations, rough guides at 10 runs a cell).",
+                  "", *comparisons_markdown(compared)]
+    return parts
