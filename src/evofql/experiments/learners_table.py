@@ -294,7 +294,7 @@ def learners_markdown(root: Path, reproductions: Sequence[Path] = (), *,
     if compared:
         parts += ["", f"`{NAVIGATOR}` against the other learners, on the cells above: "
                   "the log-rank test of the attempts to the first success (a run without "
-                  "one censored at the horizon; HR > 1: `fql-evofql` succeeds sooner) and "
+                  f"one censored at the horizon; HR > 1: `{NAVIGATOR}` succeeds sooner) and "
                   "the Mann–Whitney U test of the successes per run (r > 0: it has more), "
                   "two-sided, Holm-adjusted over all the rows together "
                   "(`learners_table.navigator_comparisons`). A cell of fewer seeds than "
