@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from evofql.control.fql import (
+from evofql.control.fuzzy_q import (
     FQLController,
     FQLSettings,
     choose_rule_actions,

@@ -4,6 +4,7 @@ import json
 
 import pytest
 
+from evofql.analysis.ablation_table import ablation_markdown, ablation_results
 from evofql.cli import main
 from evofql.experiments.ablation import (
     AblationSettings,
@@ -12,9 +13,8 @@ from evofql.experiments.ablation import (
     save_ablation_plan,
     variants,
 )
-from evofql.experiments.ablation_table import ablation_markdown, ablation_results
-from evofql.training.config import preset_config
-from evofql.training.ingredients import INGREDIENTS
+from evofql.learners.fql.ingredients import INGREDIENTS
+from evofql.learners.fql.presets import preset_config
 from evofql.training.run_dir import ATTEMPT_FIELDS, RunDir
 
 NAMES = [i.name for i in INGREDIENTS]
@@ -142,9 +142,8 @@ def test_the_command_runs_resumes_and_writes_the_table(tmp_path, capsys, monkeyp
 
 
 def test_the_effects_table_tests_each_ingredient_in_full_and_alone():
+    from evofql.analysis.ablation_table import VariantResult, ingredient_effects
     from evofql.experiments.ablation import variants
-    from evofql.experiments.ablation_table import VariantResult, ingredient_effects
-
     settings = AblationSettings(ingredients=("safety",), num_seeds=5, num_attempts=50)
     made = {  # variant → (first successes, successes per run)
         "base": ((None, None, None, 40, None), (0, 0, 0, 1, 0)),

@@ -2,8 +2,8 @@ from pathlib import Path
 
 import pytest
 
-from evofql.experiments.csv_tables import tables_csv
-from evofql.experiments.reproduction import reproduce
+from evofql.report.csv_tables import tables_csv
+from evofql.report.reproduction import reproduce
 
 distributed = pytest.importorskip("distributed")
 

@@ -14,8 +14,8 @@ import pytest
 
 from evofql.experiments.executor import make_executor
 from evofql.experiments.jobs import PlanSettings, jobs_by_key, plan_jobs
-from evofql.experiments.reproduction import reproduce
 from evofql.experiments.worker import LOCK_FILE
+from evofql.report.reproduction import reproduce
 
 distributed = pytest.importorskip("distributed")
 

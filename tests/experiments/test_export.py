@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
+from evofql.analysis.tables import build_tables
 from evofql.cli import main
-from evofql.experiments.csv_tables import tables_csv
 from evofql.experiments.export import (
     EXPORT_FILE,
     export_experiment,
@@ -17,8 +17,9 @@ from evofql.experiments.export import (
     seed_from_results,
 )
 from evofql.experiments.jobs import is_finished, plan_jobs
-from evofql.experiments.reproduction import read_plan, reproduce
-from evofql.experiments.tables import build_tables
+from evofql.experiments.reproduction import read_plan
+from evofql.report.csv_tables import tables_csv
+from evofql.report.reproduction import reproduce
 
 RUN_FILES = {"config.json", "attempts.csv", "summary.json", "evolution.csv", "qtable.json",
              "timing.json", "finished.json"}

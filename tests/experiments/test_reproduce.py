@@ -3,11 +3,11 @@ import io
 import json
 from pathlib import Path
 
-from evofql.experiments.cells import ModelRow, ScenarioColumn, TransferColumn
-from evofql.experiments.csv_tables import tables_csv
+from evofql.analysis.cells import ModelRow, ScenarioColumn, TransferColumn
 from evofql.experiments.executor import make_executor, run_jobs
 from evofql.experiments.jobs import Job, job_config, plan_jobs
-from evofql.experiments.reproduction import reproduce
+from evofql.report.csv_tables import tables_csv
+from evofql.report.reproduction import reproduce
 
 
 def test_tiny_reproduction_gives_every_table_with_its_rows_and_columns(tiny_reproduction):

@@ -8,8 +8,9 @@ import sys
 import time
 from pathlib import Path
 
+from evofql.learners.fql.config import read_train_config
+from evofql.learners.fql.run import TrainingRun
 from evofql.training.files import RunFileError, load_checkpoint
-from evofql.training.run import TrainingRun
 from evofql.training.run_dir import RunDir
 
 SRC = Path(__file__).resolve().parents[2] / "src"
@@ -88,5 +89,5 @@ def test_ctrl_c_stops_the_workers_says_how_to_resume_and_resumes(tmp_path):
     # An interrupted run ends with the files of the same run never stopped.
     run = min(unfinished, key=lambda r: unfinished[r])
     never_stopped = tmp_path / "never-stopped"
-    TrainingRun(RunDir(run).read_config(), never_stopped).run()
+    TrainingRun(read_train_config(RunDir(run)), never_stopped).run()
     assert run_files(run) == run_files(never_stopped)

@@ -8,18 +8,18 @@ from pathlib import Path
 
 import pytest
 
+from evofql.analysis.cells import ModelRow, ScenarioColumn
+from evofql.analysis.claims import NO_CLAIMS, check_claims
+from evofql.analysis.paper_values import NOT_GIVEN, NOT_IN_PAPER
+from evofql.analysis.statistics import AttemptsCell
+from evofql.analysis.tables import Table
 from evofql.cli import main
 from evofql.commands.reproduce import rich_table
-from evofql.experiments.cells import ModelRow, ScenarioColumn
-from evofql.experiments.claims import NO_CLAIMS, check_claims
 from evofql.experiments.export import export_experiment, seed_from_results
 from evofql.experiments.jobs import PlanSettings, plan_jobs
-from evofql.experiments.paper_values import NOT_GIVEN, NOT_IN_PAPER
-from evofql.experiments.reproduction import reproduce
-from evofql.experiments.results_doc import results_markdown
 from evofql.experiments.scenario_files import SCENARIO_DIR, new_copies
-from evofql.experiments.statistics import AttemptsCell
-from evofql.experiments.tables import Table
+from evofql.report.reproduction import reproduce
+from evofql.report.results_doc import results_markdown
 from evofql.training.files import write_atomic
 
 REPOSITORY = Path(__file__).resolve().parents[2]

@@ -16,9 +16,9 @@ from evofql.experiments.wall_time import (
     read_timing,
     wall_time_markdown,
 )
-from evofql.training.config import TrainConfig
+from evofql.learners.fql.config import TrainConfig
+from evofql.learners.fql.run import TrainingRun
 from evofql.training.files import RunFileError
-from evofql.training.run import TrainingRun
 from evofql.training.run_dir import ATTEMPT_FIELDS, RunDir
 
 SECOND = 10**9
@@ -97,8 +97,7 @@ def test_the_table_sums_each_group_and_all(tmp_path):
 
 def test_the_export_carries_each_runs_wall_time_and_the_document_sums_it(
         tiny_reproduction, tmp_path):
-    from evofql.experiments.results_doc import results_markdown
-
+    from evofql.report.results_doc import results_markdown
     out, _ = tiny_reproduction
     target = tmp_path / "results" / "tables"
     export_experiment(out, target)

@@ -14,14 +14,14 @@ pytest.importorskip("stable_baselines3", reason="PPO needs the optional extra: "
 
 import torch
 
-from evofql.agents.ppo import PPOAgent
 from evofql.cli import main
-from evofql.learners.ppo_config import PPOConfig, PPOSettings
-from evofql.learners.ppo_run import PPOTrainingRun
-from evofql.rollout import Callback, rollout
-from evofql.training.config import preset_config
+from evofql.environment.rollout import Callback, rollout
+from evofql.environment.settings import EnvSettings, make_env
+from evofql.learners.fql.presets import preset_config
+from evofql.learners.ppo.agent import PPOAgent
+from evofql.learners.ppo.config import PPOConfig, PPOSettings
+from evofql.learners.ppo.run import PPOTrainingRun
 from evofql.training.files import CheckpointError
-from evofql.training.run import make_env
 from evofql.training.run_dir import RunDir
 
 TINY_PPO = PPOSettings(n_steps=16, batch_size=8, n_epochs=2)
@@ -50,7 +50,7 @@ def test_ppo_updates_every_n_steps_within_the_rollout_loop():
     config = tiny_config()
     agent = PPOAgent(config)
     before = parameters(agent)
-    env = make_env(config.env_config())
+    env = make_env(EnvSettings.of(config))
     results = rollout(env, agent, num_attempts=3, seed=config.seed)
     env.close()
     num_steps = sum(r.num_steps for r in results)
@@ -65,7 +65,7 @@ def test_a_step_cut_by_the_time_limit_is_bootstrapped_by_gamma_times_its_value()
     config = tiny_config(time_limit_s=0.3)  # three 0.1 s steps, then the time limit
     config = dataclasses.replace(config, ppo=dataclasses.replace(config.ppo, reward_scale=1e5))
     agent = PPOAgent(config)
-    env = make_env(config.env_config())
+    env = make_env(EnvSettings.of(config))
     rewards = Rewards()
     results = rollout(env, agent, num_attempts=1, seed=config.seed, callbacks=[rewards])
     env.close()
@@ -227,7 +227,7 @@ def test_the_image_observation_trains_a_cnn_on_the_downsampled_frame():
     agent = PPOAgent(config)
     assert agent.model.observation_space.shape == (1, 64, 64)
     assert type(agent.model.policy.features_extractor).__name__ == "NatureCNN"
-    env = make_env(config.env_config())
+    env = make_env(EnvSettings.of(config))
     results = rollout(env, agent, num_attempts=1, seed=config.seed)
     env.close()
     assert agent.num_updates == results[0].num_steps // 16 >= 1

@@ -3,8 +3,8 @@
 import pytest
 
 from evofql.cli import main
-from evofql.learners.ppo_config import PPOConfig, PPOSettings, is_ppo_settings
-from evofql.training.config import preset_config
+from evofql.learners.fql.presets import preset_config
+from evofql.learners.ppo.config import PPOConfig, PPOSettings, is_ppo_settings
 
 
 def test_a_ppo_config_keeps_the_environment_of_the_train_config_it_came_from():
@@ -22,7 +22,7 @@ def test_a_ppo_config_keeps_the_environment_of_the_train_config_it_came_from():
     ({"ppo": {"n_steps": 100, "batch_size": 64}}, "must be a multiple of its batch_size"),
     ({"learner": "fql"}, "learner must be 'ppo'"),
     ({"ppo": {"reward_scale": 0.0}}, "reward_scale must be > 0"),
-    ({"num_attempts": 0}, "num_attempts must be >= 1"),
+    ({"num_attempts": 0}, "num_attempts: must be from 1 to"),
 ])
 def test_bad_ppo_settings_are_refused_with_the_reason(settings, message):
     data = {**PPOConfig().to_dict(), **settings}

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from evofql.bench.perception import PipelineRow
-from evofql.bench.scripted_drive import WEAVE, drive_with_truth, steer
 from evofql.perception.accuracy import score_step, spearman, summarize
 from evofql.perception.pipeline import PerceptionSettings
+from evofql.perception.scripted_drive import WEAVE, drive_with_truth, steer
 
 STEPS = 31
 """Frames of the recorded drive: three weaves of a1, a2, a1, a3, a1, a4 (two steps each of

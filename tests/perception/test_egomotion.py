@@ -5,12 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from evofql import robot
 from evofql.bench.flow import synthetic_pair, texture
 from evofql.perception import FlowPerception, PerceptionSettings, horn_schunck, to_gray
 from evofql.perception.egomotion import RotationalFlow, commanded_yaw_change
 from evofql.perception.regions import region_densities
-from evofql.robot import DriveSettings
+from evofql.world import robot
+from evofql.world.robot import DriveSettings
 
 
 def test_commanded_yaw_change_follows_the_differential_drive():

@@ -87,8 +87,8 @@ def test_bad_input_is_refused():
 
 @pytest.fixture(scope="module")
 def curve_backend():
-    from evofql.scenario import load_scenario
     from evofql.sim.mujoco_backend import MujocoBackend
+    from evofql.world.scenario import load_scenario
 
     backends = {}
 
@@ -125,8 +125,8 @@ def test_the_depth_buffer_lifts_to_the_walls_where_mujoco_built_them(curve_backe
 @pytest.mark.parametrize(("fov", "action"), [(60.0, 1), (60.0, 0), (90.0, 2)])
 def test_the_true_motion_carries_one_rendered_frame_onto_the_next(curve_backend, fov, action):
     from evofql.perception.horn_schunck import _warp, to_gray
-    from evofql.robot import DriveSettings
     from evofql.sim.backend import apply_action
+    from evofql.world.robot import DriveSettings
 
     backend = curve_backend(fov)
     apply_action(backend, 0, DriveSettings())

@@ -42,8 +42,7 @@ def test_warm_start_follows_a_steady_pan():
 
 
 def test_plots_write_pngs(tmp_path):
-    from evofql.plots.perception import plot_flow_overlay, plot_memberships
-
+    from evofql.visualisation.perception import plot_flow_overlay, plot_memberships
     _, curr, truth = synthetic_pair("rotation", 2.0, size=64)
     assert (
         plot_flow_overlay(curr, truth[:, ::2, ::2], np.array([1, 0.2, 0.9]), tmp_path / "f.png")

@@ -1,6 +1,6 @@
 # A corridor 1.6 m wide ending in a wall 3 m ahead; the target lies beyond the wall, out of
 # reach: for checking that an avoider turns round instead of hitting the end
-# (evofql.agents.flow_balance; tests/test_baselines.py).
+# (evofql.baselines.flow_balance; tests/test_baselines.py).
 name: dead-end
 time_limit_s: 30
 start: {x: 0.0, y: 0.0, yaw_deg: 0.0}

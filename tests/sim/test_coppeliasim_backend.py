@@ -18,8 +18,6 @@ pytest.importorskip("coppeliasim_zmqremoteapi_client")
 
 from fake_coppeliasim import FakeCoppeliaSim, World, gradient_image, stock_world
 
-from evofql.robot import NO_DETECTION, Pose, WheelCommand
-from evofql.scenario import load_scenario
 from evofql.sim.coppeliasim import (
     CoppeliaSimBackend,
     CoppeliaSimError,
@@ -27,6 +25,8 @@ from evofql.sim.coppeliasim import (
     MissingObjectError,
     ProtocolMismatchError,
 )
+from evofql.world.robot import NO_DETECTION, Pose, WheelCommand
+from evofql.world.scenario import load_scenario
 
 TIMEOUT_S = 2.0  # generous: a loaded CI machine must not look like a stalled server
 
@@ -264,8 +264,7 @@ def test_reset_with_a_new_scenario_rebuilds_the_world(scenario):
 
 
 def test_the_gym_env_passes_its_timeout_to_coppeliasim(scenario):
-    from evofql.env import NavigationEnv
-
+    from evofql.environment.navigation_env import NavigationEnv
     port = free_port()
     start = time.monotonic()
     with pytest.raises(CoppeliaSimTimeoutError) as error:

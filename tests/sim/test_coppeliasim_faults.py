@@ -16,15 +16,15 @@ pytest.importorskip("coppeliasim_zmqremoteapi_client")
 from fake_coppeliasim import FakeCoppeliaSim, World, stock_world
 
 from evofql.cli import main
-from evofql.robot import WheelCommand
-from evofql.scenario import load_scenario
+from evofql.learners.fql.config import TrainConfig
+from evofql.learners.fql.run import TrainingRun
 from evofql.sim.coppeliasim import (
     CallbackRefusedError,
     CoppeliaSimBackend,
     CoppeliaSimTimeoutError,
 )
-from evofql.training.config import TrainConfig
-from evofql.training.run import TrainingRun
+from evofql.world.robot import WheelCommand
+from evofql.world.scenario import load_scenario
 
 TIMEOUT_S = 1.0
 """Long enough that a loaded machine (CI runs the suite on 2 busy workers) is not taken for a

@@ -15,10 +15,10 @@ pytest.importorskip("coppeliasim_zmqremoteapi_client")
 
 from fake_coppeliasim import DEMO_SPEED, FakeCoppeliaSim, World, stock_world
 
-from evofql.robot import WheelCommand
-from evofql.scenario import load_scenario
 from evofql.sim.coppeliasim import CoppeliaSimBackend, CoppeliaSimError
 from evofql.sim.coppeliasim.scene import TEXTURE_REPEAT_UV
+from evofql.world.robot import WheelCommand
+from evofql.world.scenario import load_scenario
 
 TIMEOUT_S = 2.0  # generous: a loaded CI machine must not look like a stalled server
 

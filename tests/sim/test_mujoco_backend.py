@@ -6,12 +6,12 @@ import os
 import numpy as np
 import pytest
 
-from evofql import robot
-from evofql.robot import DriveSettings, WheelCommand
-from evofql.scenario import load_scenario, parse_scenario
 from evofql.sim.backend import apply_action, physics_steps
 from evofql.sim.gl import choose_gl
 from evofql.sim.mujoco_backend import MujocoBackend
+from evofql.world import robot
+from evofql.world.robot import DriveSettings, WheelCommand
+from evofql.world.scenario import load_scenario, parse_scenario
 
 
 def make(walls, start=(0.0, 0.0, 0.0), **top):

@@ -13,9 +13,9 @@ from pathlib import Path
 import pytest
 
 from evofql.cli import main
+from evofql.learners.fql.presets import preset_config
+from evofql.learners.fql.run import TrainingRun
 from evofql.training import files
-from evofql.training.config import preset_config
-from evofql.training.run import TrainingRun
 from evofql.training.run_dir import RunDir
 
 SRC = Path(__file__).resolve().parents[2] / "src"

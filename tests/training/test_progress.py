@@ -4,8 +4,8 @@ import io
 
 from rich.console import Console
 
-from evofql.rollout import AttemptResult
-from evofql.training.progress import attempt_progress, status_text
+from evofql.environment.rollout import AttemptResult
+from evofql.training.attempt_progress import attempt_progress, status_text
 
 
 def result(attempt, outcome, closest_m):

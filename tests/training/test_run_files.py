@@ -11,9 +11,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from evofql.cli import main
-from evofql.training.config import TrainConfig, preset_config
+from evofql.learners.fql.checkpoint import load_checkpoint
+from evofql.learners.fql.config import TrainConfig, read_train_config
+from evofql.learners.fql.presets import preset_config
+from evofql.learners.fql.run import TrainingRun
 from evofql.training.files import CheckpointError, RunFileError, load_qtable
-from evofql.training.run import TrainingRun
 from evofql.training.run_dir import RunDir
 from tree_mutations import mutate, nodes_of
 
@@ -38,8 +40,8 @@ def real_run(tmp_path_factory):
 
 
 LOADERS = {
-    "config.json": lambda d: RunDir(d).read_config(),
-    "checkpoint.json": lambda d: RunDir(d).load_checkpoint(),
+    "config.json": lambda d: read_train_config(RunDir(d)),
+    "checkpoint.json": lambda d: load_checkpoint(RunDir(d)),
     "qtable.json": lambda d: load_qtable(d / "qtable.json", num_rules=8, num_actions=4),
     "summary.json": lambda d: RunDir(d).read_summary(),
     "attempts.csv": lambda d: RunDir(d).read_attempts(),
@@ -75,7 +77,7 @@ def test_the_real_files_load(real_run, tmp_path):
     for name in LOADERS:
         assert load(tmp_path, name, real_run[name]) is not None
     assert len(load(tmp_path, "evolution.csv", real_run["evolution.csv"])) >= 1
-    assert RunDir(tmp_path).read_config() is None  # the last load left only the trajectory
+    assert read_train_config(RunDir(tmp_path)) is None  # the last load left only the trajectory
 
 
 @pytest.mark.parametrize(("name", "data", "reason"), [
@@ -212,7 +214,7 @@ def test_csv_cells_replaced_give_a_result_or_the_loaders_error(real_run, tmp_pat
 def test_a_directory_and_a_missing_file(tmp_path):
     (tmp_path / "config.json").mkdir()
     with pytest.raises(RunFileError, match="is a directory, not a run config file"):
-        RunDir(tmp_path).read_config()
+        read_train_config(RunDir(tmp_path))
     with pytest.raises(RunFileError, match="no such Q-table file"):
         load_qtable(tmp_path / "none.json", num_rules=8, num_actions=4)
 

@@ -3,7 +3,7 @@
 Times the physics of one 0.1 s control period (20 MuJoCo substeps), the camera render, and
 the sonar and contact readout, over the same steps of a scripted drive through a scenario,
 and reports each part's median and 10–90 % spread, and the real-time factor of the whole
-simulator step at the control period (DESIGN.md, "Figures the project must reach": the
+simulator step at the control period (docs/design.md, "What the benchmarks must show": the
 simulator part of a step should stay ≤ 3.5 ms median on one core).
 """
 
@@ -14,9 +14,10 @@ import time
 import numpy as np
 
 from evofql.bench.timing import print_parts
-from evofql.robot import DriveSettings
-from evofql.scenario import load_scenario
 from evofql.sim.backend import apply_action
+from evofql.sim.mujoco_backend import MujocoBackend
+from evofql.world.robot import DriveSettings
+from evofql.world.scenario import load_scenario
 
 
 def register(subparsers) -> None:
@@ -28,7 +29,6 @@ def register(subparsers) -> None:
 
 def measure(scenario_name: str, steps: int) -> dict[str, np.ndarray]:
     """Seconds per step of each part, for ``steps`` steps of a weaving drive."""
-    from evofql.sim.mujoco_backend import MujocoBackend
 
     backend = MujocoBackend(load_scenario(scenario_name))
     drive = DriveSettings()

@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from evofql.perception.horn_schunck import horn_schunck
+from evofql.perception.horn_schunck import horn_schunck, to_gray
 from evofql.perception.pipeline import PerceptionSettings, estimate_flow
 
 MOTIONS = {
@@ -186,7 +186,6 @@ def run_bench(*, repeats: int, size: int) -> list[dict]:
     """
     import cv2
 
-    from evofql.perception.horn_schunck import to_gray
 
     cv2.setNumThreads(1)
     settings = PerceptionSettings()
@@ -210,7 +209,6 @@ def agreement_with_pyoptflow(*, size: int) -> float:
     α = 1, 100 iterations, on the 0.5 px shift pair."""
     from pyoptflow import HornSchunck
 
-    from evofql.perception.horn_schunck import to_gray
 
     prev, curr, _ = synthetic_pair("shift", 0.5, size=size)
     p, c = to_gray(prev), to_gray(curr)

@@ -1,6 +1,6 @@
 """``evofql bench learners``: milliseconds per training step of each learner, on the real loop.
 
-Each learner drives the same scenario through :func:`evofql.rollout.rollout` while it
+Each learner drives the same scenario through :func:`evofql.environment.rollout.rollout` while it
 learns, exactly as ``evofql train`` runs it, all in one preset's environment (``--preset``,
 default ``evofql``: the environment of the learners' comparison, ``results/learners``): the
 paper's FQL agent with that preset's settings, and
@@ -24,7 +24,13 @@ import time
 import gymnasium as gym
 import numpy as np
 
-from evofql.rollout import Callback, Step, rollout
+from evofql.environment.rollout import Callback, Step, rollout
+from evofql.environment.settings import EnvSettings, make_env
+from evofql.experiments.worker import single_threaded
+from evofql.learners.fql.agent import FQLAgent
+from evofql.learners.fql.presets import preset_config
+from evofql.learners.ppo.config import PPOConfig
+from evofql.learners.preset_names import PRESETS
 
 LEARNERS = ("fql", "ppo-features", "ppo-image")
 
@@ -39,7 +45,7 @@ def register(subparsers) -> None:
                         help="learning steps per learner and round (>= 512: each round "
                              "holds one PPO update)")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--preset", choices=("paper", "tuned", "evofql"), default="evofql",
+    parser.add_argument("--preset", choices=PRESETS, default="evofql",
                         help="the environment (reward, perception, camera) and FQL's "
                              "settings (default: evofql)")
     parser.set_defaults(run=run)
@@ -82,16 +88,13 @@ def _agent(learner: str, config, env):
     """A learning agent of ``learner`` for the env of ``config`` (its perception warmed up:
     the flow kernels compiled before the timing)."""
     if learner == "fql":
-        from evofql.agents import FQLAgent
 
         agent = FQLAgent(perception=config.perception, fql=config.fql,
                          rng=np.random.default_rng(config.seed), drive=config.drive,
                          camera_fov_deg=config.camera_fov_deg,
                          safety_distance_m=config.safety_distance_m)
     else:
-        from evofql.agents.ppo import PPOAgent
-        from evofql.learners.ppo_config import PPOConfig
-
+        from evofql.learners.ppo.agent import PPOAgent
         agent = PPOAgent(PPOConfig.from_train_config(
             config, observation=learner.removeprefix("ppo-")))
     agent.reset(*env.reset(seed=config.seed))
@@ -106,12 +109,9 @@ def measure(scenario: str, num_rounds: int, steps_per_round: int, seed: int, *,
     the machine's load falls on all of them alike; each keeps its env and agent (and PPO its
     rollout buffer) from round to round, its attempts restarting as they end.
     """
-    import evofql.agents.ppo  # noqa: F401  (fails early, with the extra's name, without it)
-    from evofql.training.config import preset_config
-    from evofql.training.run import make_env
-
+    import evofql.learners.ppo.agent  # noqa: F401  (fails early, with the extra's name, without it)
     config = preset_config(preset, scenario=scenario, seed=seed)
-    envs = {learner: _TimedEnv(make_env(config)) for learner in LEARNERS}
+    envs = {learner: _TimedEnv(make_env(EnvSettings.of(config))) for learner in LEARNERS}
     agents = {learner: _agent(learner, config, envs[learner]) for learner in LEARNERS}
     seconds: dict[str, dict[str, list[float]]] = {
         learner: {"step": [], "env step": []} for learner in LEARNERS}
@@ -134,7 +134,6 @@ def run(args) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    from evofql.experiments.worker import single_threaded
 
     single_threaded()  # one core per learner, as the reproduction's jobs run
     if args.steps < 512 or args.rounds < 1:
@@ -142,7 +141,7 @@ def run(args) -> int:
                          f"least 1, got {args.steps} and {args.rounds}")
     seconds = measure(args.scenario, args.rounds, args.steps, args.seed, preset=args.preset)
     fql = seconds["fql"]
-    table = Table(title=f"learning step (evofql.rollout), {args.scenario}, preset "
+    table = Table(title=f"learning step (evofql.environment.rollout), {args.scenario}, preset "
                         f"{args.preset}, {args.rounds} rounds of {args.steps} steps per learner")
     for column in ("learner", "median ms", "p90 ms", "mean ms", "env step median ms",
                    "mean − env ms", "mean / FQL's", "(mean − env) / FQL's"):

@@ -1,6 +1,6 @@
 """``evofql bench perception``: each flow method scored against the true image motion.
 
-For every scenario asked for, the scripted drive of :mod:`evofql.bench.scripted_drive` (a
+For every scenario asked for, the scripted drive of :mod:`evofql.perception.scripted_drive` (a
 fixed mix of a1–a4) is driven once in MuJoCo; at each step every method perceives the
 same frame and is scored against the ground truth from the depth buffer and the camera
 poses (:mod:`evofql.perception.accuracy`: relative EPE on textured pixels, sign agreement of
@@ -24,17 +24,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from evofql import robot
-from evofql.bench.scripted_drive import DriveStep, drive_with_truth
 from evofql.perception.accuracy import AccuracySummary, StepScores, score_step, summarize
 from evofql.perception.egomotion import RotationalFlow
 from evofql.perception.horn_schunck import to_gray
 from evofql.perception.pipeline import FlowPerception, PerceptionSettings
+from evofql.perception.scripted_drive import DriveStep, drive_with_truth
+from evofql.world import robot
 
 SCENARIOS = ("curve", "s-curve", "maze")
 TARGETS = {"sign_agreement": 0.97, "magnitude_correlation": 0.9, "relative_epe": 0.2,
            "ms": 1.5}
-"""Issue 10's targets for the ego-motion-compensated flow (relative EPE and ms: at most)."""
+"""The targets for the ego-motion-compensated flow (relative EPE and ms: at most)."""
 PEER = "pyramid"
 """The row every ms/frame is compared with."""
 
@@ -190,7 +190,7 @@ def run(args) -> int:
             table.add_row(r.name, *(scores or ["–"] * 4), _fixed(s.nearness_total),
                           _fixed(s.nearness_translational), *(timing or ["–"] * 3))
         console.print(table)
-    console.print(f"targets (issue 10): sign u ≥ {100 * TARGETS['sign_agreement']:.0f} %, "
+    console.print(f"targets: sign u ≥ {100 * TARGETS['sign_agreement']:.0f} %, "
                   f"|flow| r ≥ {TARGETS['magnitude_correlation']}, rel EPE ≤ "
                   f"{TARGETS['relative_epe']}, ≤ {TARGETS['ms']} ms/frame")
     return 0

@@ -1,8 +1,8 @@
 """``evofql bench soak``: a long training run in one process, watched for growth.
 
-Issue 13, item 6: a 500-attempt run (the default) must show no growth of memory (the
+A 500-attempt run (the default) must show no growth of memory (the
 resident set size at the end within 10 % of that at attempt 50) nor of the time per control
-step. The run is a real :class:`~evofql.training.run.TrainingRun` (preset ``tuned``, R1,
+step. The run is a real :class:`~evofql.learners.fql.run.TrainingRun` (preset ``tuned``, R1,
 with the evolutionary correction), writing its files after every attempt as ``evofql
 train`` does, into a temporary directory unless ``--out`` is given; attempts are cut short
 (``--time-limit``, 5 simulated seconds by default) so that 500 of them take minutes, not
@@ -32,10 +32,13 @@ from pathlib import Path
 
 import numpy as np
 
-from evofql.rollout import AttemptResult, Callback, Step
+from evofql.environment.rollout import AttemptResult, Callback, Step
+from evofql.learners.fql.presets import preset_config
+from evofql.learners.fql.run import TrainingRun
+from evofql.training.files import write_atomic
 
 RSS_TOLERANCE = 0.10
-"""The issue's bound on memory growth: the final RSS within 10 % of the baseline's."""
+"""The bound on memory growth: the final RSS within 10 % of the baseline's."""
 
 
 def register(subparsers) -> None:
@@ -74,7 +77,7 @@ class SoakMonitor(Callback):
     from its last step to its end as the run's callbacks see it (the run's own bookkeeping),
     and the median seconds of :data:`PEER_REPEATS` calls of ``peer``.
 
-    It must come after the :class:`~evofql.training.run.TrainingRun` among the callbacks,
+    It must come after the :class:`~evofql.learners.fql.run.TrainingRun` among the callbacks,
     so that an attempt's end is seen after the run wrote its files.
     """
 
@@ -143,9 +146,6 @@ class SoakReport:
 def soak(num_attempts: int, *, time_limit_s: float, scenario: str = "curve", seed: int = 0,
          out: Path | None = None) -> SoakReport:
     """Run ``num_attempts`` training attempts in this process and report growth."""
-    from evofql.training.config import preset_config
-    from evofql.training.run import TrainingRun
-
     if num_attempts < 4:
         raise ValueError(f"--attempts must be at least 4, got {num_attempts}")
     if not (math.isfinite(time_limit_s) and time_limit_s > 0):
@@ -206,7 +206,6 @@ def run(args) -> int:
     print(f"between attempts (evolution, files): median {report.bookkeeping_ms_early:.1f} ms "
           f"early, {report.bookkeeping_ms_late:.1f} ms late")
     if args.json is not None:
-        from evofql.training.files import write_atomic
 
         write_atomic(args.json, report.to_json() + "\n")
     return 0

@@ -1,7 +1,7 @@
 """``evofql bench step``: the full control step of training, part by part, on the real loop.
 
-The steps are those of :func:`evofql.rollout.rollout` driving a learning
-:class:`~evofql.agents.FQLAgent`, exactly as ``evofql train`` runs them: the environment
+The steps are those of :func:`evofql.environment.rollout.rollout` driving a learning
+:class:`~evofql.learners.fql.agent.FQLAgent`, exactly as ``evofql train`` runs them: the environment
 step (physics of one 0.1 s control period, the camera render, sonars, contacts and the R1
 reward), the perception (gray, optical flow, densities, rule strengths) and the FQL
 controller (act, then the TD update). The parts are timed by thin wrappers around the env
@@ -15,15 +15,15 @@ costs depends on what the camera sees: 0.97 to 1.48 ms CPU time for single poses
 curve); then the simulation is restored to where it was (its integration state, and
 ``mj_forward``), so the rollout goes on exactly as without the pauses. The total is printed
 as a ratio of it: the cost of everything that is not drawing the frame, in units that do not
-depend on how fast the machine is (issue target: ≤ 1.6×). Each block of steps gives its own
+depend on how fast the machine is (target: ≤ 1.6×). Each block of steps gives its own
 ratio (median total over median bare render of that block), measured within seconds of each
 other; the median of the blocks' ratios is the one to report. Rendering all the states after
 the rollout instead (``--pair-every`` at least ``--steps``) pairs the two over the whole
 run, and the load of a shared machine drifts in between: six runs of each, interleaved, on
 the 2-core machine beside two experiments at nice 15 (load 2.3–2.8), CPU time, 400 steps:
 paired by blocks of 50, 2.24–2.41×; all renders after the rollout, 1.73–2.52×.
-DESIGN.md's absolute target: ≤ 5 ms median on one core, i.e. ≥ 20× faster than real time at
-the 0.1 s period.
+The absolute target (docs/design.md, "What the benchmarks must show"): ≤ 5 ms median on one
+core, i.e. ≥ 20× faster than real time at the 0.1 s period.
 
 Every part is timed twice: wall time (what a run waits for) and CPU time of the process
 (``time.process_time``; what it costs, whoever else runs on the machine). On a loaded
@@ -31,7 +31,7 @@ machine the wall times of each part grow by the time slices other processes take
 medians of the parts no longer add up to that of the total; the CPU times stay close to
 those of an idle machine, so the CPU ratio is the one to compare between runs there.
 
-Measured on the shared 2-core machine under a load of 7–11 (issue 12), CPU ms per step,
+Measured on the shared 2-core machine under a load of 7–11, CPU ms per step,
 medians of three runs of each code interleaved in one session, two sessions (the bench
 itself the same for all; "before" is the code of the branch point with its
 ``LP_NUM_THREADS=1``):
@@ -61,14 +61,14 @@ import time
 import gymnasium as gym
 import numpy as np
 
-from evofql import robot
-from evofql.agents import FQLAgent
 from evofql.bench.timing import print_parts
-from evofql.env import NavigationEnv
+from evofql.environment.navigation_env import NavigationEnv
+from evofql.environment.rewards import R1Reward, R1Settings
+from evofql.environment.rollout import Callback, Step, rollout
+from evofql.learners.fql.agent import FQLAgent
 from evofql.perception.pipeline import PerceptionSettings
-from evofql.rewards import R1Reward, R1Settings
-from evofql.rollout import Callback, Step, rollout
 from evofql.sim.mujoco_backend import MujocoBackend, mujoco
+from evofql.world import robot
 
 
 def register(subparsers) -> None:
@@ -231,8 +231,9 @@ def run(args) -> int:
     period = robot.DriveSettings().control_period_s
     console = Console()
     for name, parts in by_clock.items():
-        print_parts(f"training control step (evofql.rollout), {args.scenario}, {args.steps} "
-                    f"steps, flow grid 1/{args.downsample}, {name} time", parts, console)
+        print_parts(f"training control step (evofql.environment.rollout), {args.scenario}, "
+                    f"{args.steps} steps, flow grid 1/{args.downsample}, {name} time", parts,
+                    console)
     for name, parts in by_clock.items():
         total = float(np.median(parts["total"]))
         render = float(np.median(parts["bare render"]))

@@ -5,7 +5,7 @@ seeds 0…n−1) is done on a local process pool of each size in ``--workers``, 
 temporary directory each time, through the same code path as ``evofql reproduce``
 (:func:`~evofql.experiments.executor.run_jobs`). The wall time includes starting the
 worker processes, as a real sweep's does. Reported: runs per hour per pool size and the
-speed-up over the first size (DESIGN.md, "Figures the project must reach": a sweep scales
+speed-up over the first size (docs/design.md, "What the benchmarks must show": a sweep scales
 with the cores it is given). With ``--process-per-job`` each size is measured a second time
 with every job in a fresh process of its own, as on Dask
 (:class:`~evofql.experiments.executor.ProcessPerJob`): the ratio is what that costs.

@@ -55,13 +55,12 @@ def register(subparsers) -> None:
 def run(args) -> int:
     from rich.console import Console
 
+    from evofql.analysis.ablation_table import ablation_markdown, ablation_results
     from evofql.experiments.ablation import (
         load_ablation_plan,
         plan_ablation,
         save_ablation_plan,
     )
-    from evofql.experiments.ablation_table import ablation_markdown, ablation_results
-
     console = Console()
     if not args.table_only:
         seed_from_args(args, console)
@@ -76,9 +75,8 @@ def run(args) -> int:
     jobs = plan_ablation(settings, args.out)
     failed = []
     if not args.table_only:
+        from evofql.experiments.batch_progress import job_progress
         from evofql.experiments.executor import make_executor, run_jobs
-        from evofql.experiments.progress import job_progress
-
         with job_progress(console, disable=args.quiet) as on_change, \
                 make_executor(args.workers, args.scheduler) as (executor, slots):
             results = run_jobs(jobs, executor, slots, on_change=on_change)

@@ -4,10 +4,10 @@ Two forms:
 
 - ``evofql evaluate RUN_DIR [RUN_DIR ...]``: each run's final Q-table (or a PPO run's saved
   model), greedy (no learning), in the run's scenario, drive and camera
-  (:mod:`evofql.evaluation_runs`); with ``--learning online``, a FQL table greedy but
+  (:mod:`evofql.experiments.evaluations`); with ``--learning online``, a FQL table greedy but
   learning within each episode as in training, from the trained table at every start;
 - ``evofql evaluate --policy NAME --scenario S``: a baseline that needs no learning
-  (:data:`evofql.agents.baselines.BASELINES`: ``flow-balance``, ``braitenberg``, ``random``,
+  (:data:`evofql.baselines.registry.BASELINES`: ``flow-balance``, ``braitenberg``, ``random``,
   ``forward``) in scenario S (a shipped name or a file), with the default drive and camera.
 
 Examples::
@@ -17,7 +17,7 @@ Examples::
     evofql evaluate --policy flow-balance --scenario curve --episodes 20
 
 Writes ``episodes.csv`` (one row per episode) and ``evaluation.json`` (success rate,
-collision rate, SPL, time to target, and what was evaluated; see :mod:`evofql.evaluation`)
+collision rate, SPL, time to target, and what was evaluated; see :mod:`evofql.evaluation.episodes`)
 into ``--out``; by default ``RUN_DIR/evaluation`` (``evaluation-disc`` with ``--success
 disc``, ``evaluation-online`` with ``--learning online``, ``evaluation-online-disc`` with
 both; each run its own; ``--out`` takes a single RUN_DIR), or for a baseline
@@ -43,7 +43,7 @@ from pathlib import Path
 from evofql.sim.factory import add_backend_arguments
 
 BASELINE_NAMES = ("flow-balance", "braitenberg", "random", "forward")
-"""The choices of ``--policy`` (:data:`evofql.agents.baselines.BASELINES`, kept here so that
+"""The choices of ``--policy`` (:data:`evofql.baselines.registry.BASELINES`, kept here so that
 the parser does not import the agents)."""
 
 
@@ -110,12 +110,17 @@ def _check_form(args) -> None:
 
 def _baseline(args) -> int:
     """Evaluate the baseline of ``--policy`` in ``--scenario``."""
-    from evofql.agents.baselines import make_baseline
-    from evofql.env import NavigationEnv
-    from evofql.evaluation import EPISODES_FILE, SUMMARY_FILE, evaluate_policy, write_evaluation
-    from evofql.evaluation_runs import EvaluationOptions, evaluation_line
-    from evofql.scenario import load_scenario
+    from evofql.baselines.registry import make_baseline
+    from evofql.environment.navigation_env import NavigationEnv
+    from evofql.evaluation.episodes import (
+        EPISODES_FILE,
+        SUMMARY_FILE,
+        evaluate_policy,
+        write_evaluation,
+    )
+    from evofql.experiments.evaluations import EvaluationOptions, evaluation_line
     from evofql.sim.factory import backend_from_args
+    from evofql.world.scenario import load_scenario
 
     scenario = EvaluationOptions.from_args(args).scenario(load_scenario(args.scenario))
     policy = make_baseline(args.policy, seed=args.seed)
@@ -136,7 +141,7 @@ def _baseline(args) -> int:
 
 @contextlib.contextmanager
 def _progress(console, total: int, *, disable: bool) -> Iterator[Callable]:
-    """Yield the ``on_change`` of :func:`~evofql.evaluation_runs.evaluate_runs`: a bar of
+    """Yield the ``on_change`` of :func:`~evofql.experiments.evaluations.evaluate_runs`: a bar of
     the runs settled, with their counts; each failure printed as it happens."""
     from rich.markup import escape
     from rich.progress import (
@@ -147,8 +152,7 @@ def _progress(console, total: int, *, disable: bool) -> Iterator[Callable]:
         TimeElapsedColumn,
     )
 
-    from evofql.evaluation_runs import FAILED
-
+    from evofql.experiments.evaluations import FAILED
     progress = Progress(TextColumn("runs"), BarColumn(), MofNCompleteColumn(),
                         TextColumn("{task.fields[status]}"), TimeElapsedColumn(),
                         console=console, disable=disable)
@@ -169,7 +173,7 @@ def _progress(console, total: int, *, disable: bool) -> Iterator[Callable]:
 
 def _run_line(run) -> str:
     """What became of one run, in one line."""
-    from evofql.evaluation_runs import DONE, EVALUATED_BEFORE, NOT_FINISHED, evaluation_line
+    from evofql.experiments.evaluations import DONE, EVALUATED_BEFORE, NOT_FINISHED, evaluation_line
     from evofql.training.run_dir import RunDir
 
     if run.status == DONE:
@@ -183,7 +187,7 @@ def _run_line(run) -> str:
 
 def _pooled_line(results) -> str:
     """The runs pooled: success rate over the runs evaluated, and what was left out."""
-    from evofql.evaluation_runs import (
+    from evofql.experiments.evaluations import (
         FAILED,
         NOT_FINISHED,
         SUCCESS_CRITERION,
@@ -209,8 +213,8 @@ def _trained_runs(args) -> int:
     """Evaluate the runs of RUN_DIR ..., skipping those not finished or evaluated before."""
     from rich.console import Console
 
-    from evofql.evaluation import EPISODES_FILE, SUMMARY_FILE
-    from evofql.evaluation_runs import (
+    from evofql.evaluation.episodes import EPISODES_FILE, SUMMARY_FILE
+    from evofql.experiments.evaluations import (
         DONE,
         EVALUATED_BEFORE,
         FAILED,

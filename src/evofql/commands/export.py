@@ -10,8 +10,8 @@ runs finish, the runs already exported are kept. ``evofql results`` then generat
 resumes the experiment from the exported runs.
 
 A directory of runs without a plan, laid out ``attempts-<B>/<learner>/<scenario>/seed-<NN>``
-(runs of ``evofql train``, PPO's among them: :mod:`evofql.experiments.learners_table`), is
-exported the same way, run by run (:func:`~evofql.experiments.export.export_learner_runs`).
+(runs of ``evofql train``, PPO's among them: :mod:`evofql.analysis.learners_table`), is
+exported the same way, run by run (:func:`~evofql.experiments.learner_runs.export_learner_runs`).
 """
 
 from __future__ import annotations
@@ -31,7 +31,8 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
-    from evofql.experiments.export import export_experiment, export_learner_runs
+    from evofql.experiments.export import export_experiment
+    from evofql.experiments.learner_runs import export_learner_runs
     from evofql.experiments.reproduction import PLAN_FILE
 
     if not any((args.dir / name).exists() for name in (PLAN_FILE, ABLATION_PLAN)):

@@ -2,7 +2,8 @@
 
 The attempt is rerun from the run's settings and the agent's state at its start (nothing
 but that is stored), checked step by step against its recorded trajectory (a difference
-fails with exit status 2), and drawn frame by frame (:mod:`evofql.plots.replay`): the camera
+fails with exit status 2), and drawn frame by frame (:mod:`evofql.visualisation.attempt_frame`):
+the camera
 with the flow, the region densities and memberships, the dominant rule and the action, the
 central sonars, and the map with the path so far. One frame per control step, played in
 real time by default.
@@ -37,11 +38,11 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from evofql.plots.attempt_video import write_attempt_video
-    from evofql.replay import run_config
+    from evofql.environment.settings import EnvSettings
+    from evofql.evaluation.replay import run_config
     from evofql.sim.factory import backend_from_args
-    from evofql.training.run import training_scenario
     from evofql.training.run_dir import RunDir
+    from evofql.visualisation.attempt_video import write_attempt_video
 
     run_dir = RunDir(args.run_dir)
     attempt = args.attempt
@@ -55,7 +56,7 @@ def run(args) -> int:
         raise ValueError(f"{run_dir.path} was trained in {config.backend}: replay it there "
                          f"(--backend {config.backend}); another simulator does not repeat "
                          "its steps")
-    backend = backend_from_args(args, training_scenario(config),
+    backend = backend_from_args(args, EnvSettings.of(config).load_scenario(),
                                 camera_fov_deg=config.camera_fov_deg)
     out = args.out or run_dir.path / "replays" / f"attempt-{attempt:04d}.mp4"
     video = write_attempt_video(run_dir.path, attempt, out, fps=args.fps, every=args.every,

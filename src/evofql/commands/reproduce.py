@@ -8,7 +8,7 @@ Example::
     evofql reproduce --table 3 --presets paper evofql --seeds 10 \
         --scenarios heldout/zigzag.yaml heldout/pillars.yaml --out runs/heldout  # held out
 
-Every table is produced for each preset (``paper`` and ``tuned``, DESIGN.md, and our
+Every table is produced for each preset (``paper`` and ``tuned``, docs/design.md, and our
 navigator ``evofql``, docs/navigator.md; ``--presets`` picks) and printed beside the paper's
 values; ``DIR/tables/tables.csv`` and ``tables.md`` hold them, and
 ``evofql report DIR`` makes the HTML page. Tables III and IV share their runs (attempts to
@@ -54,7 +54,7 @@ data between client, scheduler and workers, unauthenticated unless TLS is config
 reaches the scheduler's port can run code on the workers and answer this command. Keep the
 cluster on loopback (``dask scheduler --host 127.0.0.1``) or a private network.
 
-Size of the default, the full experiment of ``results/tables`` (issue 12): 42 sets of runs
+Size of the default, the full experiment of ``results/tables``: 42 sets of runs
 (3 presets × (3 scenarios × 2 R1 models + 2 transfers × 2 models), plus 3 scenarios × 2 R0
 models for ``evofql`` and as many that ``paper`` and ``tuned`` share) × 10 seeds × 50
 attempts = 420 runs, 21000 attempts, plus the fidelity rows: 6 sets (3 scenarios × 2 R1
@@ -64,7 +64,7 @@ them) by the runs' file times (:mod:`~evofql.experiments.wall_time`, the "Wall t
 of docs/results.md): the 420 runs took 17.0 run-hours, median 1.9 min a run of Tables
 III–IV and 2.7 min of Table V (for as many steps: medians 24352 and 24710 a run; 5.4 and
 6.6 ms a control step), about 8.5 h on 2 workers; ``--seeds 5`` halves that, ``--budget
-100`` (DESIGN.md's Table IV budget) about doubles it. The 60 fidelity runs took 11.9
+100`` about doubles it. The 60 fidelity runs took 11.9
 run-hours, a median 11.7 min for 1.4× the steps of a default run (34660 against 24352):
 18.6 ms a step, 3.4×.
 ``--quick`` (2 seeds, 5 attempts of at most 60 s: 84 runs and 12 of the fidelity rows) took
@@ -81,8 +81,8 @@ import os
 import sys
 from pathlib import Path
 
-from evofql.commands.train import PRESETS
 from evofql.experiments.jobs import QUICK, SCENARIOS, PlanSettings, fidelity_by_default
+from evofql.learners.preset_names import PRESETS
 
 DEFAULTS = PlanSettings()
 
@@ -177,11 +177,10 @@ def fidelity_from_args(args, presets) -> bool:
 def run(args) -> int:
     from rich.console import Console
 
-    from evofql.experiments.claims import NO_CLAIMS
-    from evofql.experiments.progress import job_progress
-    from evofql.experiments.reproduction import reproduce
-    from evofql.experiments.tables import CELL_LEGEND
-
+    from evofql.analysis.claims import NO_CLAIMS
+    from evofql.analysis.tables import CELL_LEGEND
+    from evofql.experiments.batch_progress import job_progress
+    from evofql.report.reproduction import reproduce
     settings = settings_from_args(args)
     console = Console()
     seed_from_args(args, console)

@@ -24,8 +24,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from evofql.experiments.results_doc import results_markdown, write_figures
-
+    from evofql.report.results_doc import results_markdown, write_figures
     document = results_markdown(args.results)
     if args.check:
         current = args.markdown.read_text(encoding="utf-8") if args.markdown.exists() else None

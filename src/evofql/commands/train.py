@@ -8,6 +8,15 @@ Ctrl-C or a kill leaves the checkpoint of the last finished attempt; the same co
 ``--resume`` continues the run and ends with the same results as one that never stopped. A
 write that fails (a full disk) stops the run with one line; the checkpoint before it is
 intact, and ``--resume`` continues from it.
+
+Every setting of the run has a flag, generated from the settings dataclasses
+(:mod:`evofql.commands.settings_flags`): ``--fql.learning-rate``, ``--r1.progress-gain``,
+``--ppo.n-steps`` ... (``evofql train --help`` lists them with their defaults per preset),
+the older short spellings (``--learning-rate``, ``--flow``, ``--fov`` ...) as aliases.
+``--config FILE`` (YAML or JSON, nested as a run's ``config.json``) and ``--set KEY=VALUE``
+give settings too; the preset < ``--config`` < ``--set`` < the flags. Every value is read
+through :func:`evofql.training.settings_loader.settings_from_dict`, which names the key of a
+bad one.
 """
 
 from __future__ import annotations
@@ -15,16 +24,28 @@ from __future__ import annotations
 import dataclasses
 import sys
 from pathlib import Path
+from typing import Any, Literal
 
+from evofql.commands.settings_flags import (
+    Setting,
+    add_config_arguments,
+    add_settings_flags,
+    flat_keys,
+    flattened,
+    leaf_settings,
+    merged,
+    overrides_from_args,
+    source_of,
+)
+from evofql.learners.preset_names import DEFAULT_PRESET, PRESETS
 from evofql.sim.factory import add_backend_arguments
-
-PRESETS = ("paper", "tuned", "evofql")
-"""The presets of :data:`evofql.training.config.PRESETS`, here without importing the training
-code (it loads the perception), so that the command line starts fast."""
+from evofql.training.settings_loader import SettingsError, settings_from_dict
 
 
 def register(subparsers) -> None:
-    parser = subparsers.add_parser("train", help="train the FQL controller in a scenario")
+    parser = subparsers.add_parser(
+        "train", help="train the FQL controller in a scenario",
+        usage="%(prog)s --out DIR [--config FILE] [--set KEY=VALUE ...] [--SETTING VALUE ...]")
     add_train_arguments(parser)
     parser.add_argument("--out", type=Path, required=True, help="run directory")
     parser.add_argument("--resume", action="store_true",
@@ -34,115 +55,140 @@ def register(subparsers) -> None:
                         help="keep DIR/live.png a picture of the current attempt")
     parser.add_argument("--live-every", type=float, default=5.0, metavar="SECONDS",
                         help="refresh --live's picture at most this often (default: 5)")
-    learner = parser.add_argument_group("the learner (PPO needs: pip install 'evofql[rl]')")
-    learner.add_argument("--learner", choices=("fql", "ppo"), default="fql",
-                         help="the paper's evolutionary FQL (default) or Stable-Baselines3 "
-                              "PPO, with the same attempts, reward and files")
-    learner.add_argument("--ppo-observation", choices=("features", "image"),
-                         default="features",
-                         help="PPO's input: flow densities + central sonars (MLP, default) "
-                              "or the gray camera frame at 64² (CNN)")
-    learner.add_argument("--ppo-reward-scale", type=float, default=1.0, metavar="FACTOR",
-                         help="PPO learns from reward x FACTOR (default 1; 1e5 = units of α)")
     add_backend_arguments(parser)
-    parser.set_defaults(run=run)
+    parser.set_defaults(run=run, backend=None)  # None: the --config's, --set's or preset's
+
+
+@dataclasses.dataclass(frozen=True)
+class LearnerChoice:
+    """The learner (PPO needs: pip install 'evofql[rl]')."""
+
+    learner: Literal["fql", "ppo"] = "fql"
+    """"fql": the paper's evolutionary FQL; "ppo": Stable-Baselines3 PPO, with the same
+    attempts, reward and files."""
+
+
+FLAG_ALIASES = {
+    "num_attempts": ("--attempts",), "time_limit_s": ("--time-limit",),
+    "camera_fov_deg": ("--fov",), "safety_distance_m": ("--safety-distance",),
+    "fql.learning_rate": ("--learning-rate",), "fql.discount": ("--discount",),
+    "fql.exploration": ("--exploration",), "r1.d_max_cap": ("--d-max-cap",),
+    "r1.progress_gain": ("--progress-gain",), "evolution.enabled": ("--evo",),
+    "evolution.patience": ("--patience",), "perception.flow_method": ("--flow",),
+    "perception.densities": ("--densities",), "perception.ego_motion": ("--ego-motion",),
+    "perception.num_regions": ("--regions",), "observation": ("--ppo-observation",),
+    "ppo.reward_scale": ("--ppo-reward-scale",),
+}
+"""The spellings of the flags from before they were generated (README, docs), by key."""
+EXTERNAL_FLAGS = {"backend": "backend"}
+"""Settings whose flag another module adds (:func:`~evofql.sim.factory.add_backend_arguments`'s
+``--backend``), by dest."""
+PPO_ONLY = ("observation", "image_size", "ppo")
+"""The settings of :class:`~evofql.learners.ppo.config.PPOConfig` that a FQL run has not."""
+
+
+def train_settings() -> list[Setting]:
+    """Every leaf setting that ``evofql train`` takes: :class:`TrainConfig`'s, PPO's own and
+    the learner (:class:`LearnerChoice`)."""
+    from evofql.learners.fql.config import TrainConfig
+    from evofql.learners.ppo.config import PPOConfig
+    settings = [*leaf_settings(LearnerChoice), *leaf_settings(TrainConfig)]
+    return settings + [s for s in leaf_settings(PPOConfig) if s.key.split(".")[0] in PPO_ONLY]
+
+
+def preset_defaults() -> dict[str, dict[str, Any]]:
+    """Each preset's value of every setting of :func:`train_settings`, by dotted key."""
+    from evofql.learners.fql.presets import preset_config
+    from evofql.learners.ppo.config import PPOConfig
+    ppo = {key: value for key, value in flattened(PPOConfig().to_dict()).items()
+           if key.split(".")[0] in PPO_ONLY}
+    return {name: {**flattened(preset_config(name).to_dict()), "preset": DEFAULT_PRESET,
+                   "learner": LearnerChoice().learner, **ppo} for name in PRESETS}
 
 
 def add_train_arguments(parser) -> None:
-    """The flags that make a :class:`~evofql.training.config.TrainConfig`."""
-    parser.add_argument("--scenario", default="curve",
-                        help="curve, s-curve, maze, or a scenario file (default: curve)")
-    parser.add_argument("--reward", choices=("r0", "r1"), default="r1",
-                        help="R1 of Table II (default) or the fixed R0 of [31]")
-    parser.add_argument("--preset", choices=PRESETS, default="tuned",
-                        help="'paper': Table II as written; 'tuned' (default): d_max capped "
-                             "at 1 m and the progress term x500 (DESIGN.md); 'evofql': our "
-                             "navigator (docs/navigator.md)")
-    evo = parser.add_mutually_exclusive_group()
-    evo.add_argument("--evo", dest="evo", action="store_true", default=True,
-                     help="with the evolutionary correction of eq. (7) (default)")
-    evo.add_argument("--no-evo", dest="evo", action="store_false",
-                     help="without the evolutionary correction")
-    parser.add_argument("--seed", type=int, default=0, help="root seed (default: 0)")
-    parser.add_argument("--attempts", type=int, default=50,
-                        help="attempts (episodes) in the run (default: 50)")
-    parser.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
-                        help="simulated seconds per attempt (default: the scenario's, 120)")
-    parser.add_argument("--init-qtable", type=Path, default=None,
-                        help="start from this Q-table file (transfer, Table V)")
-    tuning = parser.add_argument_group("settings (defaults: the preset's)")
-    tuning.add_argument("--learning-rate", type=float, help="ε of eq. (6) (0.2)")
-    tuning.add_argument("--discount", type=float, help="γ of eq. (4) (0.9)")
-    tuning.add_argument("--exploration", type=float, help="ε-greedy probability (0.1)")
-    tuning.add_argument("--d-max-cap", type=float,
-                        help="cap on R1's d_max in m (paper: none; tuned: 1.0); 0 = no cap")
-    tuning.add_argument("--progress-gain", type=float,
-                        help="gain on R1's progress term (paper: 1; tuned: 500)")
-    tuning.add_argument("--patience", type=int,
-                        help="attempts without a better score before evolution breeds (3)")
-    seeing = parser.add_argument_group("perception (evofql.perception.pipeline)")
-    seeing.add_argument("--flow", choices=("ego", "pyramid", "classic"),
-                        help="optical flow: 'ego' (default) HS started from the robot's own "
-                             "turn; 'pyramid' HS coarse-to-fine; 'classic' single-scale HS "
-                             "at 256x256, as the paper ran")
-    seeing.add_argument("--densities", choices=("total", "translational"),
-                        help="eq. (3) over the whole flow (default) or over the flow minus "
-                             "the robot's own rotation (dense = near)")
-    seeing.add_argument("--ego-motion", choices=("measured", "commanded"),
-                        help="the turn the ego flow starts from: the measured yaw change "
-                             "(default; odometry) or the one the action commands")
-    extensions = parser.add_argument_group("the paper's proposed extensions (Section V)")
-    extensions.add_argument("--regions", type=int,
-                            help="image regions n (3 in the paper; 5 proposed)")
-    extensions.add_argument("--fov", type=float, default=None, metavar="DEGREES",
-                            help="camera field of view (60 in the paper; wider proposed; "
-                                 "default: the preset's)")
-    extensions.add_argument("--safety-distance", type=float, default=None, metavar="METRES",
-                            help="below this central sonar reading, run the escape routine "
-                                 "(a4) instead of the controller (off in the paper; "
-                                 "default: the preset's)")
+    """The flags that make a :class:`~evofql.learners.fql.config.TrainConfig` (and a PPO
+    run's :class:`~evofql.learners.ppo.config.PPOConfig`): one per setting, and
+    ``--config`` and ``--set``."""
+    from evofql.learners.fql.config import REWARDS, TrainConfig
+    from evofql.learners.ppo.config import OBSERVATIONS, PPOConfig, PPOSettings
+    add_settings_flags(
+        parser, [s for s in train_settings() if s.key not in EXTERNAL_FLAGS],
+        defaults=preset_defaults, aliases=FLAG_ALIASES,
+        choices={"reward": REWARDS, "preset": PRESETS, "observation": OBSERVATIONS},
+        convert={"r1.d_max_cap": lambda cap: None if isinstance(cap, float) and cap <= 0
+                 else cap,
+                 "init_qtable": lambda path: str(Path(path)) if isinstance(path, str) else path},
+        notes={"r1.d_max_cap": "On the command line 0 is none too.",
+               "observation": "'features': the flow densities and the central sonars (MLP); "
+                              "'image': the gray camera frame at image_size² (CNN).",
+               "preset": "The run starts from this preset's settings: 'paper' Table II as "
+                         "written; 'tuned' d_max capped at 1 m and the progress term x500 "
+                         "(docs/design.md); 'evofql' our navigator (docs/navigator.md)."},
+        titles={LearnerChoice: "the learner (PPO needs: pip install 'evofql[rl]')",
+                TrainConfig: "the run (defaults: the preset's; evofql train --help lists "
+                             "each preset's where they differ)",
+                PPOConfig: "PPO's input (--learner ppo)",
+                PPOSettings: "ppo: Stable-Baselines3 PPO's hyperparameters (--learner ppo)"})
+    add_config_arguments(parser)
+
+
+def train_configs(args):
+    """``(learner, config, ppo_config)`` that the flags, ``--config`` and ``--set`` describe:
+    the learner ("fql" or "ppo"), the :class:`~evofql.learners.fql.config.TrainConfig` and,
+    for PPO, the :class:`~evofql.learners.ppo.config.PPOConfig` (None for FQL);
+    :class:`~evofql.training.settings_loader.SettingsError` naming the key of a bad setting
+    (and the file, for one from ``--config``)."""
+    overrides, sources = overrides_from_args(args, train_settings(), EXTERNAL_FLAGS)
+    try:
+        return _configs(overrides)
+    except SettingsError as error:
+        source = source_of(error.key, sources)
+        if source is not None and source != "flag":
+            raise SettingsError(f"{source}: {error}", error.key) from None
+        raise
+
+
+def _configs(overrides: dict[str, Any]):
+    from evofql.learners.fql.config import TrainConfig
+    from evofql.learners.fql.presets import preset_config
+    from evofql.learners.ppo.config import ENV_FIELDS, PPOConfig
+    overrides = dict(overrides)
+    learner = settings_from_dict(LearnerChoice, {key: overrides.pop(key) for key in ("learner",)
+                                                 if key in overrides}).learner
+    ppo_own = {key: overrides.pop(key) for key in PPO_ONLY if key in overrides}
+    preset = overrides.get("preset", DEFAULT_PRESET)
+    if preset not in PRESETS:
+        raise SettingsError(f"preset: expected one of {', '.join(PRESETS)}, got {preset!r}",
+                            "preset")
+    config = TrainConfig.from_dict(merged(preset_config(preset).to_dict(), overrides))
+    if learner == "fql":
+        if ppo_own:
+            keys = list(flat_keys(ppo_own))
+            raise SettingsError(f"{', '.join(keys)}: only for --learner ppo",
+                                keys[0] if len(keys) == 1 else None)
+        return learner, config, None
+    fql_only = [key for key in flat_keys(overrides) if key in FQL_ONLY or (
+        key.split(".")[0] in FQL_ONLY and key not in ALSO_FOR_PPO)]
+    if fql_only:
+        raise SettingsError(f"{', '.join(fql_only)}: not for --learner ppo (FQL settings)",
+                            fql_only[0] if len(fql_only) == 1 else None)
+    environment = config.to_dict()
+    ppo_config = PPOConfig.from_dict({**{name: environment[name] for name in ENV_FIELDS},
+                                      **ppo_own})
+    return learner, config, ppo_config
 
 
 def config_from_args(args):
-    """The :class:`~evofql.training.config.TrainConfig` that the flags describe."""
-    from evofql.training.config import preset_config
-
-    config = preset_config(
-        args.preset, scenario=str(args.scenario), reward=args.reward, seed=args.seed,
-        num_attempts=args.attempts, backend=args.backend,
-        init_qtable=str(args.init_qtable) if args.init_qtable else None,
-        time_limit_s=args.time_limit,
-        **{k: v for k, v in (("camera_fov_deg", args.fov),
-                             ("safety_distance_m", args.safety_distance)) if v is not None},
-    )
-    replace = dataclasses.replace
-    fql = {k: v for k, v in (("learning_rate", args.learning_rate),
-                             ("discount", args.discount),
-                             ("exploration", args.exploration)) if v is not None}
-    r1 = {}
-    if args.d_max_cap is not None:
-        r1["d_max_cap"] = args.d_max_cap if args.d_max_cap > 0 else None
-    if args.progress_gain is not None:
-        r1["progress_gain"] = args.progress_gain
-    evolution = {"enabled": args.evo}
-    if args.patience is not None:
-        evolution["patience"] = args.patience
-    perception = {k: v for k, v in (("num_regions", args.regions),
-                                    ("flow_method", args.flow),
-                                    ("densities", args.densities),
-                                    ("ego_motion", args.ego_motion)) if v is not None}
-    return replace(
-        config, fql=replace(config.fql, **fql), r1=replace(config.r1, **r1),
-        evolution=replace(config.evolution, **evolution),
-        perception=replace(config.perception, **perception),
-    )
+    """The :class:`~evofql.learners.fql.config.TrainConfig` that the flags describe
+    (:func:`train_configs`)."""
+    return train_configs(args)[1]
 
 
 def report_finished_run(scenario, out: Path, summary, *, learned: str, files: str) -> None:
     """Draw a finished run's figures and print its summary and where its files are
     (``learned``: what the learner did, e.g. children bred; ``files``: its own files)."""
-    from evofql.plots.training import plot_learning_curve, plot_trajectories
-
+    from evofql.visualisation.run_figures import plot_learning_curve, plot_trajectories
     figures = [plot_trajectories(scenario, out, out / "trajectories.png"),
                plot_learning_curve(out, out / "learning-curve.png")]
     first = summary.first_success if summary.first_success is not None else "none"
@@ -167,8 +213,7 @@ def run_attempts(training, label: str, args, watchers=()):
     """Do ``training``'s remaining attempts with a progress bar (and ``watchers``); return its
     summary, or the exit status when the run stopped: 130 interrupted (Ctrl-C), 2 a write
     failed. Either way the last checkpoint is intact and ``--resume`` continues."""
-    from evofql.training.progress import attempt_progress
-
+    from evofql.training.attempt_progress import attempt_progress
     try:
         with attempt_progress(label, training.config.num_attempts, training.rows,
                               disable=args.quiet) as progress:
@@ -187,15 +232,14 @@ def run_attempts(training, label: str, args, watchers=()):
 
 
 def run(args) -> int:
-    if args.learner == "ppo":
-        from evofql.learners.ppo_cli import run_ppo
-
-        return run_ppo(args, config_from_args(args))
+    learner, config, ppo_config = train_configs(args)
+    args.backend = config.backend  # the flag's, else the --config's, --set's or preset's
+    if learner == "ppo":
+        return run_ppo(args, ppo_config)
+    from evofql.environment.settings import EnvSettings
+    from evofql.learners.fql.run import TrainingRun
     from evofql.sim.factory import backend_from_args
-    from evofql.training.run import TrainingRun, training_scenario
-
-    config = config_from_args(args)
-    scenario = training_scenario(config)
+    scenario = EnvSettings.of(config).load_scenario()
     backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
     training = open_run(lambda: TrainingRun(config, args.out, resume=args.resume,
                                             backend=backend), backend)
@@ -203,8 +247,7 @@ def run(args) -> int:
             f"{'evo' if config.evolution.enabled else 'non-evo'} {config.preset} seed {config.seed}"
     watchers = []
     if args.live is not None:
-        from evofql.training.live import LiveView
-
+        from evofql.visualisation.live import LiveView
         watchers.append(LiveView(training.agent, config, args.live,
                                  interval_s=args.live_every, caption=label))
     summary = run_attempts(training, label, args, watchers)
@@ -214,4 +257,35 @@ def run(args) -> int:
                         learned=f"{summary.num_children_bred} children bred",
                         files="evolution.csv, qtable.json")
     print(f"evaluate the final table greedily with: evofql evaluate {args.out}")
+    return 0
+
+
+FQL_ONLY = ("init_qtable", "safety_distance_m", "fql", "evolution")
+"""Settings (and sections) that a PPO run cannot honour: the FQL method's."""
+ALSO_FOR_PPO = ("evolution.enabled",)
+"""Settings of :data:`FQL_ONLY`'s sections that ``--learner ppo`` takes and ignores
+(``--no-evo``, as before the flags were generated)."""
+
+
+def run_ppo(args, config) -> int:
+    """``evofql train --learner ppo``: the PPO run ``config`` (:func:`train_configs`: the
+    scenario, reward, preset, seed and attempt budget of the FQL run the same flags give);
+    print what it achieved."""
+    from evofql.environment.settings import EnvSettings
+    from evofql.learners.ppo.run import PPOTrainingRun
+    from evofql.sim.factory import backend_from_args
+    train_config = config.env_config()
+    scenario = EnvSettings.of(train_config).load_scenario()
+    backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
+    training = open_run(lambda: PPOTrainingRun(config, args.out, resume=args.resume,
+                                               backend=backend), backend)
+    label = f"{scenario.name} {config.reward} ppo-{config.observation} {config.preset} " \
+            f"seed {config.seed}"
+    summary = run_attempts(training, label, args)
+    if isinstance(summary, int):
+        return summary
+    report_finished_run(scenario, args.out, summary,
+                        learned=f"{training.agent.num_updates} PPO updates",
+                        files="ppo-model.zip")
+    print(f"evaluate the final model greedily with: evofql evaluate {args.out}")
     return 0

@@ -1,14 +1,14 @@
 """``evofql view SCENARIO --out DIR``: look at what a scenario file builds, and whether it
-leaves room for learning (:mod:`evofql.scenario_checks`)."""
+leaves room for learning (:mod:`evofql.world.scenario_checks`)."""
 
 from __future__ import annotations
 
 import sys
 from pathlib import Path
 
-from evofql.scenario import load_scenario
-from evofql.scenario_checks import check_reach
 from evofql.sim.factory import add_backend_arguments, backend_from_args
+from evofql.world.scenario import load_scenario
+from evofql.world.scenario_checks import check_reach
 
 
 def register(subparsers) -> None:
@@ -24,8 +24,7 @@ def register(subparsers) -> None:
 def run(args) -> int:
     import matplotlib.pyplot as plt
 
-    from evofql.plots.scenario import plot_scenario
-
+    from evofql.visualisation.scenario_map import plot_scenario
     scenario = load_scenario(args.scenario)
     report = check_reach(scenario)
     for line in report.lines():

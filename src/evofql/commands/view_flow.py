@@ -7,7 +7,7 @@ The step is one of a scripted drive (``view-flow SCENARIO --actions a1,a2,a2`` o
 (``view-flow --run RUN_DIR --attempt N --step K``: the attempt is replayed to step K and
 checked against its trajectory, as ``evofql replay`` does), perceived with the run's flow
 method and density kind or with ``--flow`` and ``--densities``. The truth
-(:mod:`evofql.flow_snapshot`) needs MuJoCo; with CoppeliaSim the estimate is drawn alone.
+(:mod:`evofql.evaluation.flow_snapshot`) needs MuJoCo; with CoppeliaSim the estimate is drawn alone.
 """
 
 from __future__ import annotations
@@ -15,9 +15,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import get_args
 
-from evofql import robot
 from evofql.perception.pipeline import DensityFlow, FlowMethod
 from evofql.sim.factory import add_backend_arguments, backend_from_args
+from evofql.world import robot
 
 
 def parse_actions(text: str) -> list[int]:
@@ -67,9 +67,8 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     """Take the snapshot of the step asked for, draw it and the memberships."""
-    from evofql.plots.flow_comparison import plot_flow_comparison, scores_line
-    from evofql.plots.perception import plot_memberships
-
+    from evofql.visualisation.flow_comparison import plot_flow_comparison, scores_line
+    from evofql.visualisation.perception import plot_memberships
     if (args.run_dir is None) == (args.scenario is None):
         raise ValueError("view-flow needs a SCENARIO (a scripted drive) or --run RUN_DIR, "
                          "not both")
@@ -93,11 +92,10 @@ def _numbers(values) -> str:
 
 
 def _scripted_snapshot(args):
-    from evofql.env import NavigationEnv
-    from evofql.flow_snapshot import perception_settings, scripted_snapshot
+    from evofql.environment.navigation_env import NavigationEnv
+    from evofql.evaluation.flow_snapshot import perception_settings, scripted_snapshot
     from evofql.perception.pipeline import PerceptionSettings
-    from evofql.scenario import load_scenario
-
+    from evofql.world.scenario import load_scenario
     if args.attempt is not None:
         raise ValueError("--attempt is for a step of a training run (--run RUN_DIR)")
     if args.actions is not None:
@@ -125,7 +123,7 @@ def _scripted_snapshot(args):
 
 
 def _run_snapshot(args):
-    from evofql.flow_snapshot import run_step_snapshot
+    from evofql.evaluation.flow_snapshot import run_step_snapshot
     from evofql.training.run_dir import RunDir
 
     if args.step is None:

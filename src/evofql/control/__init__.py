@@ -1,6 +1,8 @@
-"""The controller: fuzzy Q-learning over the fuzzified flow densities (Sections II.C, III.A).
+"""The controller: fuzzy Q-learning over the fuzzified flow densities (Sections II.C, III.A)
+and the evolutionary correction of its Q-tables (Section III.B), pure over arrays.
 
-:mod:`evofql.control.fql` holds the learning core of eqs. (2), (4)–(6) as pure functions over
-a q table of shape ``(num_rules, num_actions)`` (Table I: 8 rules × 4 actions), and the small
-stateful :class:`~evofql.control.fql.FQLController` a training loop drives.
+- :mod:`~evofql.control.evolution`: The evolutionary correction of the Q-tables (Section III.B,
+  eq. (7));
+- :mod:`~evofql.control.fuzzy_q`: Fuzzy Q-learning (Section II.C, Section III.A, Table I, eqs.
+  (2), (4)–(6)).
 """

@@ -1,7 +1,7 @@
 """The ablation that chooses the ``evofql`` preset: which training runs it needs, and where.
 
 Design (docs/navigator.md): the base is the ``paper`` preset; the full combination is the
-base with every ingredient of :data:`evofql.training.ingredients.INGREDIENTS`. Each
+base with every ingredient of :data:`evofql.learners.fql.ingredients.INGREDIENTS`. Each
 ingredient is measured twice, *added* to the base alone and *dropped* from the full
 combination, so that an ingredient that helps only with (or only without) the others shows.
 Variants, in the order of the table: ``base``, ``add-<ingredient>`` for each, ``full``,
@@ -26,6 +26,9 @@ from pathlib import Path
 from typing import Any
 
 from evofql.experiments.jobs import Job
+from evofql.learners.fql.ingredients import INGREDIENTS, with_ingredients
+from evofql.learners.fql.presets import preset_config
+from evofql.training.provenance import provenance
 
 ABLATION_SCENARIOS = ("curve", "s-curve")
 """The scenarios the preset is chosen on (the maze judges it, and is not among them)."""
@@ -37,8 +40,6 @@ PLAN_FILE = "ablation.json"
 
 def ingredient_names() -> tuple[str, ...]:
     """The names of every ingredient, in the order of their table."""
-    from evofql.training.ingredients import INGREDIENTS
-
     return tuple(i.name for i in INGREDIENTS)
 
 
@@ -115,10 +116,7 @@ def run_key(scenario: str, variant: str, seed: int) -> str:
 
 def variant_config(variant: Variant, scenario: str, seed: int,
                    settings: AblationSettings) -> dict[str, Any]:
-    """The :meth:`~evofql.training.config.TrainConfig.to_dict` of one run of ``variant``."""
-    from evofql.training.config import preset_config
-    from evofql.training.ingredients import with_ingredients
-
+    """The :meth:`~evofql.learners.fql.config.TrainConfig.to_dict` of one run of ``variant``."""
     base = preset_config(BASE_PRESET, scenario=scenario, seed=seed,
                          num_attempts=settings.num_attempts, time_limit_s=settings.time_limit_s)
     return with_ingredients(base, variant.ingredients).to_dict()
@@ -139,8 +137,6 @@ def plan_ablation(settings: AblationSettings, out_dir: Path) -> list[Job]:
 
 def save_ablation_plan(settings: AblationSettings, out_dir: Path) -> None:
     """Write ``ablation.json``; refuse a directory that holds an ablation of other settings."""
-    from evofql.provenance import provenance
-
     path = Path(out_dir) / PLAN_FILE
     if path.exists():
         saved = AblationSettings.from_dict(json.loads(path.read_text()))

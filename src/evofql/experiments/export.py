@@ -18,7 +18,7 @@ the run was evaluated (``evofql evaluate RUN_DIR``), its greedy evaluations
 ``evaluation-online-disc/`` for both;
 ``docs/results.md`` shows them). Not the trajectories, the attempt starts nor the
 checkpoints: those make a run's directory megabytes, these a few kilobytes. Without the
-trajectories, Table IV's distinct solutions (:mod:`~evofql.experiments.frechet`) cannot be
+trajectories, Table IV's distinct solutions (:mod:`~evofql.analysis.frechet`) cannot be
 counted from an export: its tables show the solutions only.
 
 A Table V run's ``config.json`` names the Q-table it started from by an absolute path, and
@@ -47,8 +47,16 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from evofql.evaluation import EPISODES_FILE, SUMMARY_FILE, read_summary, write_summary
-from evofql.experiments.jobs import Job
+from evofql.evaluation.episodes import (
+    EPISODES_FILE,
+    SUMMARY_FILE,
+    read_summary,
+    write_summary,
+)
+from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
+from evofql.experiments.ablation import load_ablation_plan, plan_ablation
+from evofql.experiments.jobs import Job, plan_jobs
+from evofql.experiments.reproduction import PLAN_FILE, read_plan
 from evofql.experiments.scenario_files import (
     copy_scenario_files,
     is_scenario_file,
@@ -56,6 +64,7 @@ from evofql.experiments.scenario_files import (
 )
 from evofql.experiments.wall_time import run_timing, write_timing
 from evofql.training.files import write_atomic
+from evofql.training.provenance import provenance
 from evofql.training.run_dir import RunDir
 
 EXPORTED_FILES = (RunDir.ATTEMPTS, RunDir.SUMMARY, RunDir.EVOLUTION, RunDir.QTABLE)
@@ -85,8 +94,6 @@ class Experiment:
 
     @property
     def plan_file(self) -> Path:
-        from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
-        from evofql.experiments.reproduction import PLAN_FILE
 
         return self.root / (PLAN_FILE if self.kind == REPRODUCTION else ABLATION_PLAN)
 
@@ -120,10 +127,6 @@ def open_experiment(root: Path) -> Experiment:
     ValueError
         One line naming ``root``: neither plan file is there, or both are.
     """
-    from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
-    from evofql.experiments.ablation import load_ablation_plan, plan_ablation
-    from evofql.experiments.jobs import plan_jobs
-    from evofql.experiments.reproduction import PLAN_FILE, read_plan
 
     root = Path(root)
     found = [name for name in (PLAN_FILE, ABLATION_PLAN) if (root / name).is_file()]
@@ -252,8 +255,6 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
     ValueError
         ``source`` is not an experiment directory, or ``target`` holds another experiment.
     """
-    from evofql.provenance import provenance
-
     experiment = open_experiment(source)
     target = Path(target)
     _holds_plan_of(target, experiment, other="an export of another",
@@ -275,32 +276,6 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
         {"kind": experiment.kind, "num_finished": counts.finished,
          "num_planned": counts.planned, "provenance": provenance()}, indent=2) + "\n")
     return counts
-
-
-def export_learner_runs(source: Path, target: Path) -> int:
-    """Copy the compact files of every finished run under ``source`` laid out as
-    :mod:`~evofql.experiments.learners_table` reads them (``attempts-<B>/<learner>/
-    <scenario>/seed-<NN>``, no plan: e.g. PPO and FQL runs of ``evofql train``) into the same
-    place under ``target``; the number copied. A PPO run's model (``ppo-model.zip``) is left
-    behind with the trajectories.
-
-    Raises
-    ------
-    ValueError
-        ``source`` holds no such runs, or a run's settings name a path outside ``source``.
-    """
-    from evofql.experiments.learners_table import has_learner_runs, learner_runs
-
-    source, target = Path(source), Path(target)
-    if not source.is_dir() or not has_learner_runs(source):
-        raise ValueError(f"{source}: neither an experiment directory nor a directory of "
-                         "learner runs (attempts-<B>/<learner>/<scenario>/seed-<NN>)")
-    runs = learner_runs(source)
-    for run in runs:
-        key = run.path.relative_to(source).as_posix()
-        config = portable_config(RunDir(run.path).read_settings(), source)
-        copy_run(RunDir(run.path), RunDir(target / key), config, key, source)
-    return len(runs)
 
 
 def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:

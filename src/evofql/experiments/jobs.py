@@ -23,7 +23,7 @@
   every other setting the preset's, in
   ``runs/paper/<scenario>/r1-<evo|noevo>-classic-flow/seed-NN``; not in Table V.
 
-A job carries its :class:`~evofql.training.config.TrainConfig` as a plain dict, so that it
+A job carries its :class:`~evofql.learners.fql.config.TrainConfig` as a plain dict, so that it
 can be sent to any worker (process pool or Dask) without importing the training code here.
 """
 
@@ -41,6 +41,9 @@ from evofql.experiments.scenario_files import (
     run_scenario,
     scenario_group,
 )
+from evofql.learners.fql.presets import preset_config
+from evofql.learners.preset_names import PRESETS
+from evofql.training.run_dir import RunDir
 
 SCENARIOS = ("curve", "s-curve", "maze")
 """The paper's scenarios 1, 2 and 3, in order (Fig. 7)."""
@@ -63,6 +66,24 @@ def variant_name(reward: str, evolution: bool, flow_method: str | None = None) -
 
 
 @dataclass(frozen=True)
+class RunPlace:
+    """Where a run of a table sits among the others, as typed fields: its owner (the preset,
+    or ``r0`` for the R0 runs that :data:`R0_SHARED_PRESETS` share), its group (a scenario's,
+    :func:`~evofql.experiments.scenario_files.scenario_group`, or a transfer's,
+    :func:`transfer_group`), its variant (:func:`variant_name`) and its seed."""
+
+    owner: str
+    group: str
+    variant: str
+    seed: int
+
+    @property
+    def key(self) -> str:
+        """``runs/<owner>/<group>/<variant>/seed-NN``: the run's directory in its experiment."""
+        return f"runs/{self.owner}/{self.group}/{self.variant}/seed-{self.seed:02d}"
+
+
+@dataclass(frozen=True)
 class Job:
     """One training run to do: its settings, its directory, and the run it starts from."""
 
@@ -76,6 +97,8 @@ class Job:
     """Key of the job whose final Q-table this one starts from (Table V), or None."""
     fidelity: bool = False
     """A run of a fidelity row (:attr:`PlanSettings.fidelity`): scheduled after the others."""
+    place: RunPlace | None = None
+    """Where a table's run sits (:func:`plan_jobs`); None for jobs of other plans."""
 
     @property
     def num_attempts(self) -> int:
@@ -97,11 +120,11 @@ class Job:
 @dataclass(frozen=True)
 class PlanSettings:
     """What ``evofql reproduce`` runs; saved as ``plan.json`` beside the runs. The defaults
-    are the full experiment committed in ``results/tables`` (issue 12: every preset, 10
+    are the full experiment committed in ``results/tables`` (every preset, 10
     seeds × 50 attempts, the fidelity rows)."""
 
     tables: tuple[int, ...] = (3, 4, 5)
-    presets: tuple[str, ...] = ("paper", "tuned", "evofql")
+    presets: tuple[str, ...] = PRESETS
     scenarios: tuple[str, ...] = SCENARIOS
     """The paper's (:data:`SCENARIOS`) and scenario files, as given (Tables III and IV only,
     :mod:`~evofql.experiments.scenario_files`)."""
@@ -163,8 +186,6 @@ each: long enough for the easier cells to reach the target, short enough for a f
 def fidelity_by_default(presets: Sequence[str]) -> bool:
     """Whether ``reproduce`` adds the fidelity rows unless told: when preset
     :data:`FIDELITY_PRESET` is among ``presets`` and its flow is not the paper's."""
-    from evofql.training.config import preset_config
-
     return (FIDELITY_PRESET in presets
             and preset_config(FIDELITY_PRESET).perception.flow_method != PAPER_FLOW_METHOD)
 
@@ -175,15 +196,20 @@ R0_SHARED_PRESETS = ("paper", "tuned")
 """The presets that differ only in R1's settings, so that their R0 runs are the same."""
 
 
+def run_place(preset: str, group: str, reward: str, evolution: bool, seed: int,
+              flow_method: str | None = None) -> RunPlace:
+    """The :class:`RunPlace` of a table's run, the group a scenario's
+    (:func:`~evofql.experiments.scenario_files.scenario_group`) or a transfer's
+    (:func:`transfer_group`); R0 runs of the presets of :data:`R0_SHARED_PRESETS` are owned
+    by ``r0`` (they are the same runs)."""
+    owner = "r0" if reward == "r0" and preset in R0_SHARED_PRESETS else preset
+    return RunPlace(owner, group, variant_name(reward, evolution, flow_method), seed)
+
+
 def run_key(preset: str, group: str, reward: str, evolution: bool, seed: int,
             flow_method: str | None = None) -> str:
-    """``runs/<preset>/<group>/<variant>/seed-NN`` (:func:`variant_name`), the group a
-    scenario's (:func:`~evofql.experiments.scenario_files.scenario_group`) or a transfer's
-    (:func:`transfer_group`); R0 runs of the presets of :data:`R0_SHARED_PRESETS` under
-    ``runs/r0/`` (they are the same runs)."""
-    owner = "r0" if reward == "r0" and preset in R0_SHARED_PRESETS else preset
-    return (f"runs/{owner}/{group}/{variant_name(reward, evolution, flow_method)}"
-            f"/seed-{seed:02d}")
+    """``runs/<owner>/<group>/<variant>/seed-NN``: :attr:`RunPlace.key` of :func:`run_place`."""
+    return run_place(preset, group, reward, evolution, seed, flow_method).key
 
 
 def transfer_group(source: str, target: str) -> str:
@@ -193,12 +219,10 @@ def transfer_group(source: str, target: str) -> str:
 def job_config(preset: str, scenario: str, reward: str, evolution: bool, seed: int,
             num_attempts: int, time_limit_s: float | None,
             init_qtable: str | None = None, flow_method: str | None = None) -> dict[str, Any]:
-    """The :class:`~evofql.training.config.TrainConfig` dict of one run of a table
+    """The :class:`~evofql.learners.fql.config.TrainConfig` dict of one run of a table
     (``scenario`` its setting: a shipped name or the path of a scenario file);
     ``flow_method`` replaces the preset's (a fidelity row)."""
     import dataclasses
-
-    from evofql.training.config import preset_config
 
     if reward == "r0" and preset in R0_SHARED_PRESETS:
         preset = R0_PRESET
@@ -223,9 +247,10 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
     out_dir = Path(out_dir).resolve()
     jobs: dict[str, Job] = {}
 
-    def add(key: str, config: dict[str, Any], depends_on: str | None = None,
+    def add(place: RunPlace, config: dict[str, Any], depends_on: str | None = None,
             fidelity: bool = False) -> None:
-        jobs.setdefault(key, Job(key, config, str(out_dir / key), depends_on, fidelity))
+        jobs.setdefault(place.key, Job(place.key, config, str(out_dir / place.key), depends_on,
+                                       fidelity, place))
 
     transfers = settings.transfers()
     seeds = range(settings.num_seeds)
@@ -238,7 +263,7 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
                 if not ({3, 4} & set(settings.tables)) and reward != "r1":
                     continue
                 for seed in seeds:
-                    add(run_key(preset, scenario_group(scenario), reward, evolution, seed),
+                    add(run_place(preset, scenario_group(scenario), reward, evolution, seed),
                         job_config(preset, run_scenario(out_dir, scenario), reward, evolution,
                                    seed, settings.num_attempts, settings.time_limit_s))
         for source, target in transfers:
@@ -246,7 +271,8 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
                 for seed in seeds:
                     source_key = run_key(preset, source, "r1", evolution, seed)
                     qtable = str(out_dir / source_key / "qtable.json")
-                    add(run_key(preset, transfer_group(source, target), "r1", evolution, seed),
+                    add(run_place(preset, transfer_group(source, target), "r1", evolution,
+                                  seed),
                         job_config(preset, target, "r1", evolution, seed,
                                 settings.num_transfer_attempts, settings.time_limit_s, qtable),
                         depends_on=source_key)
@@ -254,8 +280,8 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
             for scenario in settings.scenarios:
                 for evolution in (False, True):
                     for seed in seeds:
-                        add(run_key(preset, scenario_group(scenario), "r1", evolution, seed,
-                                    PAPER_FLOW_METHOD),
+                        add(run_place(preset, scenario_group(scenario), "r1", evolution, seed,
+                                      PAPER_FLOW_METHOD),
                             job_config(preset, run_scenario(out_dir, scenario), "r1", evolution,
                                        seed, settings.num_attempts, settings.time_limit_s,
                                        flow_method=PAPER_FLOW_METHOD),
@@ -266,7 +292,6 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
 def is_finished(job: Job) -> bool:
     """Whether ``job``'s directory holds its finished run, with the job's settings
     (:meth:`evofql.training.run_dir.RunDir.is_finished`)."""
-    from evofql.training.run_dir import RunDir
 
     return RunDir(job.run_dir).is_finished(job.config)
 

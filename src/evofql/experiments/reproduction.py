@@ -1,4 +1,5 @@
-"""A whole reproduction: plan the jobs, run them with progress, write the tables.
+"""A whole reproduction: plan the jobs and run them with progress (its tables are written by
+:mod:`evofql.report.reproduction`).
 
 Files in the output directory: ``plan.json`` (the :class:`PlanSettings`), ``scenarios/``
 (the copies of its scenario files that the runs are made on, where it has any:
@@ -13,36 +14,24 @@ Table IV's distinct solutions are counted only when every finished run has its t
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 
-from evofql.experiments.claims import Claim, check_claims
-from evofql.experiments.csv_tables import tables_csv
 from evofql.experiments.executor import JobResult, make_executor, run_jobs
-from evofql.experiments.jobs import PlanSettings, is_finished, plan_jobs
-from evofql.experiments.markdown_tables import tables_markdown
+from evofql.experiments.jobs import Job, PlanSettings, plan_jobs
 from evofql.experiments.scenario_files import new_copies
-from evofql.experiments.tables import Table, build_tables, has_trajectories
-from evofql.provenance import provenance
+from evofql.learners.fql.config import PRESETS
 from evofql.training.files import write_atomic
+from evofql.training.provenance import provenance
 
 PLAN_FILE = "plan.json"
-
-
-@dataclass(frozen=True)
-class Reproduction:
-    """What :func:`reproduce` did and found."""
-
-    results: list[JobResult]
-    tables: list[Table]
-    claims: list[Claim]
 
 
 _PLAN_TYPES = {"tables": list, "presets": list, "scenarios": list, "num_seeds": int,
                "num_attempts": int, "num_transfer_attempts": int,
                "time_limit_s": (int, float, type(None)), "fidelity": bool}
 """The JSON type of each field of ``plan.json`` (beside them, ``provenance``: the versions
-the reproduction was started with, :mod:`evofql.provenance`)."""
+the reproduction was started with, :mod:`evofql.training.provenance`)."""
 _ADDED_PLAN_KEYS = {"fidelity"}
 """Fields that a ``plan.json`` of an older evofql lacks: it gets their default."""
 PROVENANCE_KEY = "provenance"
@@ -88,8 +77,6 @@ def read_plan(path: Path) -> PlanSettings:
         items = _PLAN_ITEM_TYPES.get(key)
         if items and any(isinstance(v, bool) or not isinstance(v, items) for v in value):
             raise fail(f"{key}: expected a list of {items.__name__}")
-    from evofql.training.config import PRESETS
-
     unknown = sorted(set(data["presets"]) - set(PRESETS))
     if unknown:  # the presets name directories and files: only the known ones
         raise fail(f"presets: unknown {unknown}, expected some of {', '.join(PRESETS)}")
@@ -126,9 +113,11 @@ def _first_provenance(path: Path) -> dict:
     return provenance()
 
 
-def reproduce(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
-              scheduler: str | None = None, on_change=None) -> Reproduction:
-    """Run every job of ``settings`` that is not finished, then build and write the tables.
+def run_reproduction(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
+                     scheduler: str | None = None, on_change=None
+                     ) -> tuple[list[Job], list[JobResult]]:
+    """Run every job of ``settings`` that is not finished; its jobs and their results
+    (:func:`evofql.report.reproduction.reproduce` then writes the tables).
 
     Its scenario files are loaded (or compared with their copies, on resuming) before
     anything is written, and copied into ``out_dir`` with the plan.
@@ -158,11 +147,4 @@ def reproduce(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
         write_atomic(failure_file, "".join(f"{r.job.key}: {r.error}\n" for r in failures))
     else:
         failure_file.unlink(missing_ok=True)
-    built = build_tables(settings, jobs, distinct=all(
-        has_trajectories(job) for job in jobs if is_finished(job)))
-    claims = check_claims(built)
-    table_dir = out_dir / "tables"
-    table_dir.mkdir(exist_ok=True)
-    write_atomic(table_dir / "tables.csv", tables_csv(built))
-    write_atomic(table_dir / "tables.md", tables_markdown(built, claims))
-    return Reproduction(results, built, claims)
+    return jobs, results

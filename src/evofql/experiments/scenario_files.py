@@ -2,8 +2,8 @@
 --scenarios heldout/zigzag.yaml``, so that a navigator is judged on layouts it was not
 chosen on.
 
-- ``--scenarios`` takes the shipped names (:data:`~evofql.scenario.BUILTIN_NAMES`) and
-  paths of scenario files (anything else, read by :func:`evofql.scenario.load_scenario`),
+- ``--scenarios`` takes the shipped names (:data:`~evofql.world.scenario.BUILTIN_NAMES`) and
+  paths of scenario files (anything else, read by :func:`evofql.world.scenario.load_scenario`),
   for Tables III and IV; Table V's transfers stay the paper's, between shipped scenarios.
   ``plan.json`` records a file as it was given (a relative path stays relative).
 - A file's runs go in ``runs/<preset>/<stem>/<variant>/seed-NN`` (:func:`scenario_group`):
@@ -27,7 +27,8 @@ import re
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
-from evofql.scenario import BUILTIN_NAMES, load_scenario
+from evofql.training.files import write_atomic
+from evofql.world.scenario import BUILTIN_NAMES, load_scenario
 
 SCENARIO_DIR = "scenarios"
 """The directory of an experiment that holds the copies of its scenario files."""
@@ -94,7 +95,7 @@ def new_copies(scenarios: Iterable[str], root: Path) -> dict[Path, bytes]:
     Raises
     ------
     ValueError
-        A file that is not a scenario (:class:`~evofql.scenario.ScenarioError`, one line
+        A file that is not a scenario (:class:`~evofql.world.scenario.ScenarioError`, one line
         naming it), or one that differs from the copy its runs were made on.
     """
     copies = {}
@@ -121,7 +122,6 @@ def copy_scenario_files(scenarios: Iterable[str], source: Path, target: Path) ->
     ValueError
         ``target`` holds another copy of one of the files.
     """
-    from evofql.training.files import write_atomic
 
     for scenario in filter(is_scenario_file, scenarios):
         held, copy = scenario_copy(source, scenario), scenario_copy(target, scenario)

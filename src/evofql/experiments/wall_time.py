@@ -1,5 +1,5 @@
-"""How long an experiment's runs took on the machine that ran them (issue 12, item 4: the whole
-experiment's wall time stated in the results), measured from the run directories' own files.
+"""How long an experiment's runs took on the machine that ran them (so that the
+results state the whole experiment's wall time), measured from the run directories' own files.
 
 A training run writes ``config.json`` when it starts and, for each attempt, the agent's state
 as the attempt begins (``starts/attempt-NNNN.json``) and its trajectory as it ends

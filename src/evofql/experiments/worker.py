@@ -24,6 +24,10 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from evofql.learners.fql.config import TrainConfig
+from evofql.learners.fql.run import TrainingRun
+from evofql.training.run_dir import RunDir
+
 SINGLE_THREAD_ENV = {"OMP_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1", "LP_NUM_THREADS": "0",
                      "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 """One job per core: every library that could start threads is held to one; Mesa's
@@ -85,9 +89,6 @@ def run_training_job(config: dict[str, Any], run_dir: str) -> dict[str, Any]:
     out = Path(run_dir)
     report = {"run_dir": run_dir, "pid": os.getpid(), "attempts_done": 0}
     try:
-        from evofql.training.config import TrainConfig
-        from evofql.training.run import TrainingRun
-        from evofql.training.run_dir import RunDir
 
         train_config = TrainConfig.from_dict(config)
         with run_dir_lock(out):

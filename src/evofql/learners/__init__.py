@@ -1,9 +1,10 @@
-"""Learners other than the paper's FQL, run through the same rollout loop and run directory.
+"""One package per learner, each with its agent, settings, checkpoint and run.
 
-- :mod:`evofql.learners.ppo_config`: the settings of a PPO run (no optional dependency);
-- :mod:`evofql.learners.ppo_run`: a PPO training run writing a
-  :class:`~evofql.training.run_dir.RunDir` (needs the ``rl`` extra);
-- :mod:`evofql.learners.ppo_cli`: ``evofql train --learner ppo``.
-
-The policy itself is :class:`evofql.agents.ppo.PPOAgent`.
+- :mod:`~evofql.learners.fql`: The paper's learner: evolutionary fuzzy Q-learning over optical
+  flow (Sections II–III);
+- :mod:`~evofql.learners.ppo`: Stable-Baselines3 PPO on the same environment, attempts and files
+  (Section V's proposal);
+- :mod:`~evofql.learners.preset_names`: The names of the presets of a training run, in a module
+  that imports nothing, so that the command line can offer them without loading the training
+  code (the perception).
 """

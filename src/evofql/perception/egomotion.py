@@ -13,7 +13,7 @@ centre; the camera sits ahead of the wheel axle (``robot.CAMERA_POSITION_M``), s
 moves it sideways, which is part of the translational, depth-dependent flow.
 
 The yaw change of one control period comes either from the commanded action, through the
-differential-drive kinematics of :class:`~evofql.robot.DriveSettings` (θ = Σ r (ω_R − ω_L)
+differential-drive kinematics of :class:`~evofql.world.robot.DriveSettings` (θ = Σ r (ω_R − ω_L)
 / L · Δt over the wheel commands of the action), or from the measured wheel speeds
 (encoders, odometry), which also see the wheel servos' lag.
 """
@@ -24,9 +24,9 @@ import math
 
 import numpy as np
 
-from evofql import robot
 from evofql.perception.groundtruth import focal_length_px, normalized_coordinates
-from evofql.robot import DriveSettings
+from evofql.world import robot
+from evofql.world.robot import DriveSettings
 
 RECENT_YAW_CHANGES = 8
 """How many yaw changes' flows :class:`RotationalFlow` keeps (more than the four actions')."""

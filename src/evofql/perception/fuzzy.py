@@ -2,7 +2,7 @@
 (Section III.A, Fig. 3, Table I; FQL after Jouffe 1998).
 
 Each density x ∈ [0, 1] has two memberships, "thin" (T) and "dense" (D). Fig. 3 does not give
-their shape; our default (DESIGN.md) is thin = 1 for x ≤ 0.55, falling linearly to 0 at
+their shape; our default (docs/design.md) is thin = 1 for x ≤ 0.55, falling linearly to 0 at
 x ≥ 0.85, and dense = 1 − thin. ``shape="smooth"`` replaces the linear ramp by a cubic
 smoothstep between the same breakpoints.
 
@@ -23,9 +23,9 @@ import numpy as np
 MembershipShape = Literal["linear", "smooth"]
 TNorm = Literal["product", "min"]
 THIN_FULL = 0.55
-"""Density at and below which a region is fully "thin" (DESIGN.md default)."""
+"""Density at and below which a region is fully "thin" (our default, docs/design.md)."""
 THIN_ZERO = 0.85
-"""Density at and above which a region is fully "dense" (DESIGN.md default)."""
+"""Density at and above which a region is fully "dense" (our default, docs/design.md)."""
 
 
 def thin_membership(

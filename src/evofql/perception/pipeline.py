@@ -35,7 +35,7 @@ densities. Scenarios curve, s-curve, maze (the open maze); with the wheel torque
 Classic single-scale HS sees the image motion of a turn as a fraction of it: its rel EPE is
 about 1 and it gets the sign of a region's mean u wrong in 7–22 % of the region-steps; the
 pyramid cuts the error to a fifth but still errs in the sign in 2–8 %. The warm start from
-the robot's own turn meets issue 10's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2, ≤ 1.5
+the robot's own turn meets the bench's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2, ≤ 1.5
 ms) at the pyramid's cost, from the measured turn (the default, ``ego_motion= "measured"``:
 the yaw change the environment reports, as the wheel encoders see it) or from the commanded
 one (the kinematics of the action). With a4 in the drive, whose commanded turn is wrong by
@@ -77,14 +77,14 @@ the frame has no texture; the 3-level pyramid fixes both. Default ("pyramid" and
 downsample 2, 3 levels, 10 iterations, α = 20, no warm start from the previous flow:
 relEPE ≤ 0.10 on every motion, 1.3 ms per frame.
 
-Cost in training, after the bit-identical kernel work of issue 12 (fused gray + block mean,
+Cost in training, after the bit-identical kernel work (fused gray + block mean,
 the factor-2 block mean unrolled, one compiled call per pyramid level, the warp's clamps as
 branches, the rotational flows of the four commanded turns kept, the strip means in one
 pass): 0.78 ms CPU per step in ``evofql bench step`` (1.05 before), 0.49 ms for the flow
 alone in ``evofql bench flow`` (0.90 before; cv2 DIS in the same runs 9.4 and 11.3 ms), on
 the shared 2-core machine under load; every number the pipeline returns is unchanged. The
-1/4 flow grid (``downsample=4``) halves it again (0.43 ms per step) and still meets issue
-10's targets, with about twice the error (ego, commanded; curve, s-curve, maze: rel EPE
+1/4 flow grid (``downsample=4``) halves it again (0.43 ms per step) and still meets the
+bench's targets, with about twice the error (ego, commanded; curve, s-curve, maze: rel EPE
 0.10 0.07 0.14 against 0.05 0.05 0.08, sign 100 %, r ≥ 0.997); it is not the default.
 """
 
@@ -95,12 +95,12 @@ from typing import Literal, get_args
 
 import numpy as np
 
-from evofql import robot
 from evofql.perception.egomotion import RotationalFlow, commanded_yaw_change
 from evofql.perception.fuzzy import THIN_FULL, THIN_ZERO, MembershipShape, TNorm, firing_strengths
 from evofql.perception.horn_schunck import downsample, gray_downsampled, horn_schunck
 from evofql.perception.regions import region_densities
-from evofql.robot import DriveSettings
+from evofql.world import robot
+from evofql.world.robot import DriveSettings
 
 FlowMethod = Literal["ego", "pyramid", "classic"]
 EgoMotionSource = Literal["commanded", "measured"]

@@ -14,15 +14,19 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from evofql.experiments.cells import ModelRow, ScenarioColumn, scenario_name
-from evofql.experiments.failure_modes import FailureExample
+from evofql.analysis.cells import ModelRow, ScenarioColumn, scenario_name
+from evofql.analysis.failure_modes import FailureExample
+from evofql.analysis.statistics import AttemptsCell
+from evofql.analysis.tables import Table, success_trajectories
+from evofql.environment.navigation_env import NavigationEnv
+from evofql.evaluation.flow_snapshot import scripted_snapshot
 from evofql.experiments.jobs import MODELS, Job, is_finished, run_key
 from evofql.experiments.scenario_files import run_scenario, scenario_group
-from evofql.experiments.statistics import AttemptsCell
-from evofql.experiments.tables import Table, success_trajectories
-from evofql.plots.scenario import draw_scenario
-from evofql.scenario import load_scenario
+from evofql.perception.pipeline import PerceptionSettings
 from evofql.training.run_dir import RunDir
+from evofql.visualisation.flow_comparison import plot_flow_comparison
+from evofql.visualisation.scenario_map import draw_scenario
+from evofql.world.scenario import load_scenario
 
 MODEL_COLOURS = {("r0", False): "#ff7f0e", ("r1", False): "#1f77b4", ("r0", True): "#d62728",
                  ("r1", True): "#2ca02c"}
@@ -124,11 +128,6 @@ def plot_flow_field(path: Path, *, scenario: str = "curve", action: int = 1,
                     steps: int = 3) -> Path:
     """Fig. 1b: the flow the robot sees after ``steps`` periods of ``action`` (a2, left),
     rendered by the MuJoCo backend, beside the true image motion (as ``evofql view-flow``)."""
-    from evofql.env import NavigationEnv
-    from evofql.flow_snapshot import scripted_snapshot
-    from evofql.perception.pipeline import PerceptionSettings
-    from evofql.plots.flow_comparison import plot_flow_comparison
-
     env = NavigationEnv(scenario)
     try:
         snapshot = scripted_snapshot(env, [action] * steps, steps, PerceptionSettings())
@@ -158,7 +157,7 @@ def _first_success_axes(ax, title: str, budget: int) -> None:
 
 def plot_learners(cells: Mapping[tuple[int, str], Sequence[tuple[str, AttemptsCell]]],
                   path: Path) -> Path | None:
-    """The learners' first successes (:func:`~evofql.experiments.learners_table.
+    """The learners' first successes (:func:`~evofql.analysis.learners_table.
     first_success_cells`): per horizon (a row of panels) and scenario (a panel), the share
     of runs that have succeeded by each attempt, one line per learner, its colour the same in
     every panel (PPO dashed); None without any cell."""

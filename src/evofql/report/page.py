@@ -11,13 +11,15 @@ import json
 from collections.abc import Callable
 from pathlib import Path
 
-from evofql.experiments.claims import MANN_WHITNEY, NO_CLAIMS, check_claims
+from evofql.analysis.claims import MANN_WHITNEY, NO_CLAIMS, check_claims
+from evofql.analysis.failure_modes import OVERSHOOT, SIDE_SCRAPE, find_failure_examples
+from evofql.analysis.fidelity import fidelity_comparisons
+from evofql.analysis.tables import CELL_LEGEND, Table, build_tables, has_trajectories
+from evofql.environment.rewards import R1Settings
 from evofql.experiments.export import EXPORT_FILE, is_exported_finished
-from evofql.experiments.failure_modes import OVERSHOOT, SIDE_SCRAPE, find_failure_examples
-from evofql.experiments.fidelity import fidelity_comparisons
 from evofql.experiments.jobs import PlanSettings, is_finished, jobs_by_key, plan_jobs
 from evofql.experiments.reproduction import PLAN_FILE
-from evofql.experiments.tables import CELL_LEGEND, Table, build_tables, has_trajectories
+from evofql.experiments.reproduction import read_plan as read_plan_settings
 from evofql.experiments.wall_time import (
     METHOD,
     WALL_TIME_HEADER,
@@ -26,8 +28,9 @@ from evofql.experiments.wall_time import (
     wall_time_rows,
 )
 from evofql.experiments.worker import ERROR_FILE
+from evofql.perception.pipeline import PerceptionSettings
 from evofql.report import figures
-from evofql.report.provenance import check_provenance, provenance_html
+from evofql.report.provenance_section import check_provenance, provenance_html
 from evofql.report.videos import MAX_VIDEOS, VideoResult, videos_section
 from evofql.training.run_dir import RunDir
 
@@ -46,7 +49,6 @@ def read_plan(out_dir: Path) -> tuple[PlanSettings, dict]:
     """The :class:`PlanSettings` of the reproduction in ``out_dir`` (checked strictly,
     :func:`evofql.experiments.reproduction.read_plan`) and its ``plan.json`` document (for
     the ``provenance`` the reproduction was started with)."""
-    from evofql.experiments.reproduction import read_plan as read_plan_settings
 
     path = Path(out_dir) / PLAN_FILE
     if not path.exists():
@@ -76,7 +78,7 @@ def table_html(table: Table) -> str:
 
 
 def _fidelity_html(tables) -> list[str]:
-    """The fidelity rows against the preset's own (:mod:`evofql.experiments.fidelity`), one
+    """The fidelity rows against the preset's own (:mod:`evofql.analysis.fidelity`), one
     item per comparison; nothing without fidelity rows."""
     items = []
     for table in tables:
@@ -93,7 +95,7 @@ def _fidelity_html(tables) -> list[str]:
         return []
     return ["<h2>The paper’s perception against the preset’s (fidelity rows)</h2><p>Not a "
             "claim of the paper: HR &gt; 1 or r &gt; 0 where the paper’s classic Horn–Schunck "
-            "does better (<code>evofql.experiments.fidelity</code>).</p><ul>", *items,
+            "does better (<code>evofql.analysis.fidelity</code>).</p><ul>", *items,
             "</ul>"]
 
 
@@ -192,7 +194,7 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
     body.append(videos_section(settings, by_key, report, max_videos=max_videos,
                                workers=workers, on_done=on_video))
     body.append("<h2>Failure modes (Fig. 9)</h2><p>Found by the heuristics of "
-                "<code>evofql.experiments.failure_modes</code>.</p>")
+                "<code>evofql.analysis.failure_modes</code>.</p>")
     examples = find_failure_examples((j.config["scenario"], Path(j.run_dir)) for j in finished)
     for number, kind in enumerate((OVERSHOOT, SIDE_SCRAPE)):
         body.append(_image(figures.plot_failures(examples, kind,
@@ -202,11 +204,8 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
 
 def _fixed_figures(report: Path) -> list[str]:
     """The figures that depend on no run: R1's responses, the memberships, a flow field."""
-    from evofql.perception.pipeline import PerceptionSettings
-    from evofql.plots.perception import plot_memberships
-    from evofql.plots.rewards import write_reward_plots
-    from evofql.rewards import R1Settings
-
+    from evofql.visualisation.perception import plot_memberships
+    from evofql.visualisation.reward_responses import write_reward_plots
     body = []
     body.append("<h2>Reward responses of R1 (Figs. 5–6)</h2>")
     for preset in ("paper", "tuned"):

@@ -1,11 +1,11 @@
-"""The report's videos: the best run of each table cell, replayed (issue 14).
+"""The report's videos: the best run of each table cell, replayed.
 
 Which runs the report shows: per preset and cell of Tables III–IV (scenario × model) and of
 Table V (transfer × R1 variant, the transferred runs), the *best* finished run of the cell:
 the most successes within the budget, then the earliest first success, then the lowest seed.
 R0 runs are shared by both presets (:func:`~evofql.experiments.jobs.run_key`), so an R0 cell
 is shown once. Of each best run, two attempts are replayed
-(:func:`~evofql.plots.attempt_video.write_attempt_video`): its first success, and its last
+(:func:`~evofql.visualisation.attempt_video.write_attempt_video`): its first success, and its last
 attempt within the budget (one video when they are the same attempt).
 
 A replay costs its attempt's simulation plus 50–150 ms of drawing a frame, so at most
@@ -28,7 +28,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from evofql.experiments.cells import ModelRow, ScenarioColumn, TransferColumn
+from evofql.analysis.cells import ModelRow, ScenarioColumn, TransferColumn
+from evofql.analysis.statistics import first_success
+from evofql.experiments.executor import make_executor
 from evofql.experiments.jobs import (
     MODELS,
     Job,
@@ -38,8 +40,8 @@ from evofql.experiments.jobs import (
     transfer_group,
 )
 from evofql.experiments.scenario_files import scenario_group
-from evofql.experiments.statistics import first_success
 from evofql.training.run_dir import RunDir
+from evofql.visualisation.attempt_video import write_attempt_video
 
 MAX_VIDEOS = 24
 """Videos made by default (``--max-videos``): at most some 9 MB of page."""
@@ -178,8 +180,6 @@ def make_video(run_dir: str, attempt: int, out: str, every: int) -> dict[str, An
         recorded trajectory, a missing video writer…).
     """
     try:
-        from evofql.plots.attempt_video import write_attempt_video
-
         video = write_attempt_video(Path(run_dir), attempt, Path(out), every=every,
                                     width_px=WIDTH_PX)
         return {"num_frames": video.num_frames, "size_bytes": video.size_bytes}
@@ -193,7 +193,6 @@ def make_videos(requests: Sequence[VideoRequest], workers: int, *,
 
     ``on_done`` is called with each result as it comes; the results are in request order.
     """
-    from evofql.experiments.executor import make_executor
 
     if not requests:
         return []

@@ -3,7 +3,7 @@
 A backend owns a simulated P3-DX in one scenario and knows nothing of learning: it resets
 the robot to the scenario's start, holds wheel speeds for a while, and reads the sensors
 (the camera frame, the 16 sonars, the pose, wall contacts, simulated time). The discrete
-actions a1–a4 of Table I become wheel commands in :mod:`evofql.robot`;
+actions a1–a4 of Table I become wheel commands in :mod:`evofql.world.robot`;
 :func:`apply_action` runs one of them for one control period on any backend.
 """
 
@@ -14,8 +14,8 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from evofql.robot import DriveSettings, Pose, WheelCommand
-from evofql.scenario import Scenario
+from evofql.world.robot import DriveSettings, Pose, WheelCommand
+from evofql.world.scenario import Scenario
 
 
 @runtime_checkable

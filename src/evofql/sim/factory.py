@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import argparse
 
-from evofql.robot import CAMERA_FOV_DEG
-from evofql.scenario import Scenario
 from evofql.sim.backend import Backend
+from evofql.sim.mujoco_backend import MujocoBackend
+from evofql.world.robot import CAMERA_FOV_DEG
+from evofql.world.scenario import Scenario
 
 BACKENDS = ("mujoco", "coppeliasim")
 
@@ -43,7 +44,6 @@ def make_backend(name: str, scenario: Scenario, *, host: str = "localhost",
     ``scenario``; ``host``, ``port``, ``timeout_s`` and ``use_open_scene`` concern
     CoppeliaSim only."""
     if name == "mujoco":
-        from evofql.sim.mujoco_backend import MujocoBackend
 
         return MujocoBackend(scenario, camera_fov_deg=camera_fov_deg)
     if name == "coppeliasim":

@@ -1,7 +1,7 @@
 """The MuJoCo model of a scenario: floor, textured walls, the target disc and the P3-DX.
 
-Builds MJCF text from a :class:`~evofql.scenario.Scenario` and the robot constants of
-:mod:`evofql.robot`. The camera needs only what optical flow needs (Section II.B): textured
+Builds MJCF text from a :class:`~evofql.world.scenario.Scenario` and the robot constants of
+:mod:`evofql.world.robot`. The camera needs only what optical flow needs (Section II.B): textured
 walls under steady light; shadows, reflections, the skybox, multisampling and the drawing of
 sites and rangefinder rays are all off, which keeps software rendering cheap.
 
@@ -14,12 +14,12 @@ from __future__ import annotations
 import math
 from xml.sax.saxutils import quoteattr
 
-from evofql import robot
-from evofql.scenario import Scenario
+from evofql.world import robot
+from evofql.world.scenario import Scenario
 
 PHYSICS_TIMESTEP_S = 0.005
 """MuJoCo integration step; one 0.1 s control period is 20 of them. Twice as long would
-halve the physics of a period (0.28 → 0.15 ms CPU, issue 12) but not keep the motion: a
+halve the physics of a period (0.28 → 0.15 ms CPU) but not keep the motion: a
 fixed sequence of actions on the curve drifts 5 mm and 0.7° from this step's trajectory
 within 10 periods, 32 mm and 7° within 50."""
 WHEEL_WIDTH_M = 0.04

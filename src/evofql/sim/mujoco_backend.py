@@ -4,7 +4,7 @@ Implements :class:`evofql.sim.backend.Backend`. Sonars are MuJoCo rangefinders (
 each, along the stock headings; a ray that hits nothing within ``robot.SONAR_RANGE_M``
 reads 999, Section III.A); the camera is rendered offscreen (``MUJOCO_GL=egl`` by default,
 OSMesa as the fallback: :mod:`evofql.sim.gl`). The wheels are velocity servos, so a
-:class:`~evofql.robot.WheelCommand` sets their target speeds and the physics does the rest.
+:class:`~evofql.world.robot.WheelCommand` sets their target speeds and the physics does the rest.
 """
 
 from __future__ import annotations
@@ -13,12 +13,12 @@ import math
 
 import numpy as np
 
-from evofql import robot
-from evofql.robot import Pose, WheelCommand
-from evofql.scenario import Scenario
 from evofql.sim.backend import physics_steps
 from evofql.sim.gl import RenderingUnavailable, choose_gl
 from evofql.sim.mjcf import build_mjcf
+from evofql.world import robot
+from evofql.world.robot import Pose, WheelCommand
+from evofql.world.scenario import Scenario
 
 choose_gl()
 import mujoco  # noqa: E402  (MUJOCO_GL must be set before the import)

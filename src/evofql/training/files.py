@@ -41,7 +41,7 @@ from typing import Any
 
 import numpy as np
 
-from evofql.robot import ACTION_NAMES
+from evofql.world.robot import ACTION_NAMES
 
 QTABLE_FORMAT = "evofql-qtable"
 CHECKPOINT_FORMAT = "evofql-checkpoint"

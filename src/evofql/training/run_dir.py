@@ -12,7 +12,7 @@ Layout (every file written atomically, :func:`evofql.training.files.write_atomic
     qtable.json          the Q-table after the last attempt
     ppo-model.zip        instead of the Q-table, a PPO run's model (SB3's ``save``)
     checkpoint.json      the state to resume from, written after each attempt's other files
-    ppo-checkpoint.zip   instead, a PPO run's (:mod:`evofql.learners.ppo_checkpoint`)
+    ppo-checkpoint.zip   instead, a PPO run's (:mod:`evofql.learners.ppo.checkpoint`)
     summary.json         what the run achieved, when it is finished
     finished.json        written last, atomically: the run is finished
     evaluation/          what ``evofql evaluate`` found (episodes.csv, evaluation.json)
@@ -28,7 +28,7 @@ Attempts are numbered from 1 (``attempt`` columns, file names, ``bred_after_atte
 
 Every file is checked as it is read (:func:`evofql.training.files.read_table`, the checks
 of :mod:`evofql.training.checkpoint_checks`, :meth:`TrainConfig.from_dict
-<evofql.training.config.TrainConfig.from_dict>`): a damaged one is a
+<evofql.learners.fql.config.TrainConfig.from_dict>`): a damaged one is a
 :class:`~evofql.training.files.RunFileError` whose one-line message names it and says why.
 """
 
@@ -43,9 +43,8 @@ from typing import Any
 
 import numpy as np
 
-from evofql.rollout import OUTCOMES
+from evofql.environment.rollout import OUTCOMES
 from evofql.training import files
-from evofql.training.checkpoint_checks import check_checkpoint
 
 ATTEMPT_FIELDS = (
     "attempt", "outcome", "num_steps", "sim_time_s", "path_length_m", "min_target_distance_m",
@@ -84,7 +83,7 @@ EVOLUTION_COLUMNS: dict[str, files.Column] = {
     "parent_scores_m": files.several(files.number)}
 """How the cells of each CSV file are checked as they are read."""
 PROVENANCE_KEY = "provenance"
-"""The key of ``config.json`` that holds :func:`evofql.provenance.provenance`."""
+"""The key of ``config.json`` that holds :func:`evofql.training.provenance.provenance`."""
 
 
 class RunDir:
@@ -200,20 +199,6 @@ class RunDir:
             return None
         return files.read_json(path, "run config")
 
-    def read_config(self):
-        """The run's :class:`~evofql.training.config.TrainConfig`, None if there is no
-        config; :class:`~evofql.training.files.RunFileError` naming the file and the key
-        of a bad setting."""
-        from evofql.training.config import TrainConfig
-
-        settings = self.read_settings()
-        if settings is None:
-            return None
-        try:
-            return TrainConfig.from_dict(settings)
-        except ValueError as error:
-            raise files.RunFileError(f"{self.file(self.CONFIG)}: {error}") from None
-
     def read_settings(self) -> dict[str, Any] | None:
         """The run's settings (``TrainConfig.to_dict()``), None if there is no config."""
         document = self._config_document()
@@ -289,7 +274,7 @@ class RunDir:
                                  num_actions=num_actions)
 
     def save_ppo_model(self, model: bytes) -> None:
-        """A PPO run's model, as :meth:`evofql.agents.ppo.PPOAgent.save_model` gives it."""
+        """A PPO run's model, as :meth:`evofql.learners.ppo.agent.PPOAgent.save_model` gives it."""
         files.write_atomic(self.file(self.PPO_MODEL), model)
 
     def load_ppo_model(self) -> bytes:
@@ -305,12 +290,9 @@ class RunDir:
         return self.file(self.CHECKPOINT).exists()
 
     def load_checkpoint(self) -> dict[str, Any]:
-        """The checkpoint, every part checked (:mod:`evofql.training.checkpoint_checks`)."""
-        path = self.file(self.CHECKPOINT)
-        document = files.load_checkpoint(path)
-        check_checkpoint(document, path, row_integers=ATTEMPT_INTEGERS,
-                         row_numbers=ATTEMPT_NUMBERS)
-        return document
+        """The checkpoint, its header checked (:func:`~evofql.training.files.load_checkpoint`;
+        each learner checks its parts: :func:`evofql.learners.fql.checkpoint.load_checkpoint`)."""
+        return files.load_checkpoint(self.file(self.CHECKPOINT))
 
     def remove_partial_writes(self) -> None:
         """Delete what a kill in the middle of :func:`~evofql.training.files.write_atomic`

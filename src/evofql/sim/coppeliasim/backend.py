@@ -16,12 +16,12 @@ import time
 
 import numpy as np
 
-from evofql import robot
-from evofql.robot import Pose, WheelCommand
-from evofql.scenario import Scenario
 from evofql.sim.backend import physics_steps
 from evofql.sim.coppeliasim import scene
 from evofql.sim.coppeliasim.connection import Connection, CoppeliaSimError
+from evofql.world import robot
+from evofql.world.robot import Pose, WheelCommand
+from evofql.world.scenario import Scenario
 
 STOP_POLL_S = 0.01
 """Pause between checks that the simulation has stopped."""

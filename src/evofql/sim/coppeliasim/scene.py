@@ -16,7 +16,7 @@ with a parent are left out.
 Names assumed (CoppeliaSim ≥ 4.3): ``/PioneerP3DX`` with ``leftMotor``, ``rightMotor``
 and ``ultrasonicSensor[0]`` … ``[15]``; the same model saved by older versions names them
 ``/Pioneer_p3dx``, ``Pioneer_p3dx_leftMotor``, ``Pioneer_p3dx_ultrasonicSensor1`` … ``16``.
-The stock model's sonar *i* is :data:`evofql.robot.SONAR_LAYOUT` entry *i* (both follow
+The stock model's sonar *i* is :data:`evofql.world.robot.SONAR_LAYOUT` entry *i* (both follow
 ARIA: 0 is the left +90° sonar, 0–7 the front ring left to right, 8–15 the rear ring
 right to left), so the mapping is the identity.
 """
@@ -29,9 +29,9 @@ from typing import Any
 
 import numpy as np
 
-from evofql import robot
-from evofql.scenario import Scenario, Wall
 from evofql.sim.coppeliasim.connection import MissingObjectError
+from evofql.world import robot
+from evofql.world.scenario import Scenario, Wall
 
 PIONEER_MODEL_FILE = "models/robots/mobile/pioneer p3dx.ttm"
 """The stock model, relative to CoppeliaSim's resources folder."""
@@ -67,7 +67,7 @@ class RobotPaths:
     left_motor: str
     right_motor: str
     sonars: tuple[str, ...]
-    """In :data:`evofql.robot.SONAR_LAYOUT` order."""
+    """In :data:`evofql.world.robot.SONAR_LAYOUT` order."""
 
 
 CURRENT_NAMES = RobotPaths(

@@ -1,0 +1,276 @@
+"""The evolutionary correction of the Q-tables (Section III.B, eq. (7)).
+
+At the end of every attempt its q table is archived with its score, the smallest distance to
+the target the robot reached in that attempt (smaller is better). When training stalls, the
+live table is replaced by a child of the best archived tables: their element-wise mean times
+a matrix of independent uniform factors in [0.95, 1.05] (eq. (7), :func:`breed`).
+
+The paper triggers this "in the case that the system's performance during training
+decreases" and says no more. Our trigger (docs/design.md, "What the paper leaves open"), as held by
+:class:`EvolutionaryCorrection`: a counter of consecutive attempts whose score is no better
+(not strictly smaller) than the best score of all earlier attempts. An attempt that improves
+the best resets it to 0; any other adds 1. When it reaches ``patience`` (3) and the archive
+holds at least ``parents`` (3) tables, the child of the ``parents`` best is bred, it becomes
+the live table for the next attempt, and the counter restarts at 0. The first attempt
+always improves on "no best yet".
+
+The score saturates at the success radius: once an attempt has reached the target, later
+successes can hardly improve the closest approach, so the counter above runs up through
+successful attempts and breeding replaces tables that already succeed. With
+``success_resets_patience`` (the ``evofql`` preset's trigger), a successful attempt counts
+as no decrease: it resets the counter to 0 like an improvement, so a table whose last attempt
+succeeded is never replaced at its end, and only ``patience`` failures in a row after the
+last success or improvement breed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+
+def breed(
+    parents: Sequence[np.ndarray],
+    rng: np.random.Generator,
+    *,
+    low: float = 0.95,
+    high: float = 1.05,
+) -> np.ndarray:
+    """The child of eq. (7): the parents' element-wise mean times uniform factors.
+
+    child = (Q₁ + … + Qₙ)/n × R_rand, with every cell of R_rand drawn independently from
+    U[low, high) (the paper: "a random value within the range of 0.95 and 1.05").
+
+    Parameters
+    ----------
+    parents : sequence of ndarray, all of one shape
+        The parent q tables (the paper's three best); not modified.
+    rng : numpy.random.Generator
+        Source of the mutation factors (one draw per cell).
+    low, high : float
+        Range of the mutation factors.
+
+    Returns
+    -------
+    child : ndarray, the parents' shape
+    """
+    if len(parents) == 0:
+        raise ValueError("breed needs at least one parent")
+    stacked = np.stack([np.asarray(parent, dtype=float) for parent in parents])
+    mean = stacked.mean(axis=0)
+    return mean * rng.uniform(low, high, size=mean.shape)
+
+
+@dataclass(frozen=True)
+class EvolutionSettings:
+    """Settings of the evolutionary correction (Section III.B)."""
+
+    enabled: bool = True
+    """Whether children are bred at all ("evo" against "non evo" in Tables III–V)."""
+    parents: int = 3
+    """How many of the best archived tables are averaged (the paper's three)."""
+    patience: int = 3
+    """Consecutive attempts without a new best score that trigger a child (our default)."""
+    success_resets_patience: bool = False
+    """Count a successful attempt as no decrease: it resets the trigger's counter like a new
+    best score (module docstring); False (the paper's presets): only a new best does."""
+    low: float = 0.95
+    """Smallest mutation factor of eq. (7)."""
+    high: float = 1.05
+    """Largest mutation factor of eq. (7)."""
+
+    def __post_init__(self) -> None:
+        if self.parents < 1:
+            raise ValueError(f"parents must be >= 1, got {self.parents}")
+        if self.patience < 1:
+            raise ValueError(f"patience must be >= 1, got {self.patience}")
+        if not self.low <= self.high:
+            raise ValueError(f"low must be <= high, got {self.low} > {self.high}")
+
+
+@dataclass(frozen=True)
+class ArchiveEntry:
+    """One archived attempt."""
+
+    attempt: int
+    """Index of the attempt (as the training loop counts them)."""
+    score: float
+    """Smallest distance to the target reached in the attempt (m); smaller is better."""
+    q: np.ndarray
+    """The q table at the end of the attempt, shape (num_rules, num_actions)."""
+
+
+@dataclass(frozen=True)
+class BreedEvent:
+    """A child bred at the end of an attempt; it is the live table from the next attempt."""
+
+    attempt: int
+    """The attempt after which the child was bred."""
+    parent_attempts: tuple[int, ...]
+    """The attempts whose tables were the parents, best first."""
+    parent_scores: tuple[float, ...]
+    """Their scores (m), in the same order."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """The event as plain lists and numbers, for the results."""
+        return {
+            "attempt": self.attempt,
+            "parent_attempts": list(self.parent_attempts),
+            "parent_scores": list(self.parent_scores),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> BreedEvent:
+        return cls(
+            attempt=int(data["attempt"]),
+            parent_attempts=tuple(int(a) for a in data["parent_attempts"]),
+            parent_scores=tuple(float(s) for s in data["parent_scores"]),
+        )
+
+
+class Archive:
+    """The q tables at the end of each attempt, with their scores."""
+
+    def __init__(self) -> None:
+        self._entries: list[ArchiveEntry] = []
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def add(self, attempt: int, score: float, q: np.ndarray) -> None:
+        """Archive a copy of ``q`` as attempt ``attempt`` with ``score`` (m)."""
+        score = float(score)
+        if np.isnan(score):
+            raise ValueError(f"score of attempt {attempt} is NaN")
+        self._entries.append(ArchiveEntry(int(attempt), score, np.array(q, dtype=float)))
+
+    def best(self, k: int = 3) -> list[ArchiveEntry]:
+        """The ``k`` entries of smallest score, best first; ties go to the earlier attempt.
+
+        Fewer than ``k`` if fewer are archived. The entries' tables are copies.
+        """
+        ranked = sorted(self._entries, key=lambda entry: (entry.score, entry.attempt))
+        return [ArchiveEntry(e.attempt, e.score, e.q.copy()) for e in ranked[:k]]
+
+    def state_dict(self) -> dict[str, Any]:
+        """The archive as plain lists and numbers (JSON-safe, exact for float64)."""
+        return {
+            "attempts": [entry.attempt for entry in self._entries],
+            "scores": [entry.score for entry in self._entries],
+            "q_tables": [entry.q.tolist() for entry in self._entries],
+        }
+
+    @classmethod
+    def from_state(cls, state: dict[str, Any]) -> Archive:
+        """Rebuild an archive saved with :meth:`state_dict`."""
+        archive = cls()
+        for attempt, score, q in zip(
+            state["attempts"], state["scores"], state["q_tables"], strict=True
+        ):
+            archive.add(attempt, score, np.array(q, dtype=float))
+        return archive
+
+
+class EvolutionaryCorrection:
+    """The archive and the trigger of Section III.B, called once at the end of each attempt.
+
+    Parameters
+    ----------
+    settings : EvolutionSettings
+    rng : numpy.random.Generator
+        Source of the mutation factors; checkpoint its ``bit_generator.state`` beside
+        :meth:`state_dict` to resume bit for bit.
+
+    Attributes
+    ----------
+    archive : Archive
+        Every attempt's final table (kept also when ``settings.enabled`` is False).
+    best_score : float or None
+        The best (smallest) score so far; None before the first attempt.
+    attempts_without_improvement : int
+        The trigger's counter (see the module docstring).
+    events : list of BreedEvent
+        Every child bred so far.
+    """
+
+    def __init__(self, settings: EvolutionSettings, rng: np.random.Generator) -> None:
+        self.settings = settings
+        self.rng = rng
+        self.archive = Archive()
+        self.best_score: float | None = None
+        self.attempts_without_improvement = 0
+        self.events: list[BreedEvent] = []
+
+    def end_attempt(
+        self, attempt: int, q: np.ndarray, score: float, *, succeeded: bool = False
+    ) -> tuple[np.ndarray, BreedEvent | None]:
+        """Archive the attempt and decide the live table for the next one.
+
+        Parameters
+        ----------
+        attempt : int
+            Index of the attempt that just ended.
+        q : ndarray, shape (num_rules, num_actions)
+            Its q table at the end; not modified.
+        score : float
+            The smallest distance to the target reached in it (m).
+        succeeded : bool
+            Whether it reached the goal (read only with ``success_resets_patience``).
+
+        Returns
+        -------
+        q_next : ndarray
+            The table to train with in the next attempt: a copy of ``q``, or the child.
+        event : BreedEvent or None
+            What was bred, if anything.
+        """
+        self.archive.add(attempt, score, q)
+        if self.best_score is None or score < self.best_score:
+            self.best_score = float(score)
+            self.attempts_without_improvement = 0
+        elif succeeded and self.settings.success_resets_patience:
+            self.attempts_without_improvement = 0
+        else:
+            self.attempts_without_improvement += 1
+        settings = self.settings
+        if not (
+            settings.enabled
+            and self.attempts_without_improvement >= settings.patience
+            and len(self.archive) >= settings.parents
+        ):
+            return np.array(q, dtype=float), None
+        parents = self.archive.best(settings.parents)
+        child = breed([p.q for p in parents], self.rng, low=settings.low, high=settings.high)
+        event = BreedEvent(
+            attempt=int(attempt),
+            parent_attempts=tuple(p.attempt for p in parents),
+            parent_scores=tuple(p.score for p in parents),
+        )
+        self.events.append(event)
+        self.attempts_without_improvement = 0
+        return child, event
+
+    def state_dict(self) -> dict[str, Any]:
+        """The state as plain lists and numbers (JSON-safe, exact for float64)."""
+        return {
+            "settings": asdict(self.settings),
+            "archive": self.archive.state_dict(),
+            "best_score": self.best_score,
+            "attempts_without_improvement": self.attempts_without_improvement,
+            "events": [event.to_dict() for event in self.events],
+        }
+
+    @classmethod
+    def from_state(
+        cls, state: dict[str, Any], *, rng: np.random.Generator
+    ) -> EvolutionaryCorrection:
+        """Rebuild from :meth:`state_dict` (restore ``rng``'s state separately)."""
+        correction = cls(EvolutionSettings(**state["settings"]), rng)
+        correction.archive = Archive.from_state(state["archive"])
+        correction.best_score = state["best_score"]
+        correction.attempts_without_improvement = int(state["attempts_without_improvement"])
+        correction.events = [BreedEvent.from_dict(event) for event in state["events"]]
+        return correction

@@ -1,0 +1,187 @@
+"""The Gymnasium environment: a P3-DX that must reach a target without hitting a wall.
+
+Registered as ``evofql/Curve-v0``, ``evofql/SCurve-v0`` and ``evofql/Maze-v0`` (the paper's
+three scenarios, Section IV, Fig. 7) when :mod:`evofql` is imported; any scenario file works
+through ``NavigationEnv(scenario="my.yaml")`` or ``gymnasium.make("evofql/Curve-v0",
+scenario="my.yaml")``.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from evofql.environment.rewards import COLLISION_DISTANCE_M, RewardFunction, SensorStep, make_reward
+from evofql.sim.backend import Backend, apply_action
+from evofql.sim.factory import make_backend
+from evofql.world import robot
+from evofql.world.robot import DriveSettings
+from evofql.world.scenario import Scenario, load_scenario
+
+ENV_IDS = {"evofql/Curve-v0": "curve", "evofql/SCurve-v0": "s-curve", "evofql/Maze-v0": "maze"}
+
+
+class NavigationEnv(gym.Env):
+    """Vision-based navigation of a Pioneer P3-DX (the paper's task, Sections III–IV).
+
+    **Actions**: ``Discrete(4)``, Table I's a1 forward, a2 left arc, a3 right arc, a4 back
+    then turn right in place (one macro action); each lasts one control period
+    (``drive.control_period_s``, 0.1 s by default; wheel speeds in
+    :class:`evofql.world.robot.DriveSettings`).
+
+    **Observation**: a dict with ``"image"``, uint8 of shape (256, 256, 3), the RGB frame of
+    the forward camera (60° field of view), row 0 at the top; and ``"sonar"``, float32 of
+    shape (16,), the sonar ranges in metres in [0, 1], or 999 where a sonar detects
+    nothing.
+
+    **Reward**: any :class:`evofql.environment.rewards.RewardFunction` of one step; by default R1 of
+    Table II as written (``"r1"``); ``"r0"`` or a callable may be given.
+
+    **Start**: the scenario's start pose, at rest; with the scenario's ``start.jitter``, a
+    pose drawn from :attr:`np_random` around it
+    (:meth:`~evofql.world.scenario.Scenario.start_pose`),
+    so ``reset(seed=...)`` decides the start. Without jitter the start is deterministic.
+
+    **Episode end**: *terminated* on a collision (a central sonar, indices 2–5, reads
+    ≤ ``collision_distance_m``, or the body touches a wall) or on success (the scenario's
+    rule: inside the target disc, or within a fraction of the initial distance); *truncated*
+    when the scenario's time limit of simulated time is reached.
+
+    **Info**: ``x``, ``y``, ``yaw`` (m, m, rad), ``target_distance`` (m),
+    ``collision``, ``success``, ``sim_time`` (s).
+
+    Parameters
+    ----------
+    scenario : str, Path or Scenario
+        A built-in scenario name (``curve``, ``s-curve``, ``maze``), a scenario file, or a
+        loaded :class:`~evofql.world.scenario.Scenario`.
+    reward : str or RewardFunction
+        ``"r1"``, ``"r0"``, or a callable taking a :class:`~evofql.environment.rewards.SensorStep`.
+    backend : str or Backend
+        ``"mujoco"`` (default), ``"coppeliasim"``, or a ready backend object.
+    drive : DriveSettings
+        How the four actions drive the wheels.
+    collision_distance_m : float
+        d_l of Table II.
+    render_mode : None or "rgb_array"
+        ``"rgb_array"`` makes :meth:`render` return the camera frame.
+    host, port : str, int
+        Address of CoppeliaSim's ZMQ remote API, for ``backend="coppeliasim"``.
+    coppeliasim_timeout_s : float
+        Give up, with an error naming ``host:port``, on a CoppeliaSim that does not answer
+        within this time (``backend="coppeliasim"``).
+    use_open_scene : bool
+        ``backend="coppeliasim"``: use the walls, target and robot of the scene already open
+        instead of building ``scenario`` in an empty scene.
+    camera_fov_deg : float
+        The camera's field of view (60° in the paper; Section V proposes a wider one).
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        scenario: str | Scenario = "curve",
+        *,
+        reward: str | RewardFunction = "r1",
+        backend: str | Backend = "mujoco",
+        drive: DriveSettings | None = None,
+        collision_distance_m: float = COLLISION_DISTANCE_M,
+        render_mode: str | None = None,
+        host: str = "localhost",
+        port: int = 23000,
+        coppeliasim_timeout_s: float = 5.0,
+        use_open_scene: bool = False,
+        camera_fov_deg: float = robot.CAMERA_FOV_DEG,
+    ):
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.scenario = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+        self.reward_fn = make_reward(reward) if isinstance(reward, str) else reward
+        self.backend = (
+            make_backend(backend, self.scenario, host=host, port=port,
+                         timeout_s=coppeliasim_timeout_s, use_open_scene=use_open_scene,
+                         camera_fov_deg=camera_fov_deg)
+            if isinstance(backend, str) else backend
+        )
+        self.drive = drive or DriveSettings()
+        self.collision_distance_m = collision_distance_m
+        self.render_mode = render_mode
+        height, width = robot.CAMERA_RESOLUTION
+        self.action_space = spaces.Discrete(robot.NUM_ACTIONS)
+        self.observation_space = spaces.Dict({
+            "image": spaces.Box(0, 255, (height, width, 3), np.uint8),
+            "sonar": spaces.Box(0.0, robot.NO_DETECTION, (robot.NUM_SONARS,), np.float32),
+        })
+        self._frame: np.ndarray | None = None
+        self._sonar = np.full(robot.NUM_SONARS, robot.NO_DETECTION)
+        self._initial_distance = 0.0
+        self._target_distance = 0.0
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        jitter = self.scenario.jitter
+        start = (self.scenario.start_pose(self.np_random)
+                 if jitter.xy_m > 0 or jitter.yaw_deg > 0 else None)
+        self.backend.reset(self.scenario, start=start)
+        self._initial_distance = self._distance()
+        self._target_distance = self._initial_distance
+        return self._observe(), self._info(collision=False, success=False)
+
+    def step(self, action):
+        if not self.action_space.contains(action):
+            raise ValueError(f"action must be in {self.action_space}, got {action!r}")
+        sonar_prev, distance_prev = self._sonar, self._target_distance
+        apply_action(self.backend, int(action), self.drive)
+        observation = self._observe()
+        self._target_distance = self._distance()
+        central = self._sonar[list(robot.CENTRAL_SONARS)]
+        collision = bool(central.min() <= self.collision_distance_m or self.backend.body_contact())
+        success = not collision and self.scenario.is_success(
+            self._target_distance, self._initial_distance
+        )
+        reward = float(self.reward_fn(SensorStep(
+            sonar_prev=sonar_prev, sonar=self._sonar, target_distance_prev=distance_prev,
+            target_distance=self._target_distance, collision=collision, success=success,
+            collision_distance_m=self.collision_distance_m,
+        )))
+        truncated = not (collision or success) and (
+            self.backend.sim_time() >= self.scenario.time_limit_s - 1e-9
+        )
+        return observation, reward, collision or success, truncated, self._info(collision, success)
+
+    def render(self):
+        if self.render_mode == "rgb_array":
+            return self._frame
+        return None
+
+    def close(self):
+        self.backend.close()
+
+    def _distance(self) -> float:
+        return self.backend.pose().distance_to(self.scenario.target.position)
+
+    def _observe(self) -> dict[str, np.ndarray]:
+        self._frame = self.backend.camera_frame()
+        self._sonar = self.backend.sonar_ranges()
+        return {"image": self._frame, "sonar": self._sonar.astype(np.float32)}
+
+    def _info(self, collision: bool, success: bool) -> dict[str, Any]:
+        pose = self.backend.pose()
+        return {
+            "x": pose.x, "y": pose.y, "yaw": pose.yaw,
+            "target_distance": self._target_distance,
+            "collision": collision, "success": success,
+            "sim_time": self.backend.sim_time(),
+        }
+
+
+def register_envs() -> None:
+    """Register the three scenarios with Gymnasium (idempotent)."""
+    for env_id, scenario in ENV_IDS.items():
+        if env_id not in gym.registry:
+            gym.register(env_id, entry_point="evofql.environment.navigation_env:NavigationEnv",
+                         kwargs={"scenario": scenario})

@@ -1,0 +1,242 @@
+"""Rewards: R0 of the earlier work [31] and R1 of Table II (Section III.A).
+
+A reward function sees one control step as a :class:`SensorStep` (the sonars and the
+distance to the target before and after the step, and whether the step ended in a collision
+or at the target) and returns a float. The Gymnasium environment and the training loop take
+any :class:`RewardFunction`; :func:`make_reward` builds one by name.
+
+- R0 (:func:`r0`, :class:`R0Reward`): −2α on a collision, +α otherwise; it "judges only if
+  the robot has collided or not" (docs/design.md, "What the paper leaves open").
+- R1 (:func:`r1`, :class:`R1Reward`): Table II, from the four central sonars
+  (:data:`evofql.world.robot.CENTRAL_SONARS`) and the distance to the target. Its defaults are the
+  table exactly as written (preset ``paper``); ``d_max_cap`` and ``progress_gain`` are the
+  two changes of preset ``tuned`` (docs/design.md, "Two presets"): :meth:`R1Settings.paper`,
+  :meth:`R1Settings.tuned`.
+
+Neither reward gives a bonus for reaching the target: the paper gives none (reaching it only
+ends the attempt), so ``SensorStep.success`` is not read by either.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from evofql.world.robot import CENTRAL_SONARS, NO_DETECTION, SONAR_RANGE_M
+
+ALPHA = 1e-5
+"""α of Table II, the unit of both rewards."""
+COLLISION_DISTANCE_M = 0.14
+"""d_l of Table II: a central sonar at or below it is a collision."""
+TUNED_PROGRESS_GAIN = 500.0
+"""Gain on R1's progress term in preset ``tuned``: one step of progress is then worth ≈ α."""
+TARGET_DISTANCE_FLOOR_M = 1e-3
+"""Smallest dt used as the divisor of R1's progress term (pdt − dt)/dt.
+
+At dt = 0 (the robot exactly on the target) the term is undefined; dividing by this floor
+instead keeps the reward finite and positive for a step onto the target. Every success
+radius (0.3 m, or 10 % of the start distance) is far above it, so it never changes a reward
+of the paper's scenarios.
+"""
+
+
+@dataclass(frozen=True)
+class SensorStep:
+    """What a reward may look at for one control step."""
+
+    sonar_prev: np.ndarray
+    """The 16 sonar ranges before the step (m; 999 = nothing detected)."""
+    sonar: np.ndarray
+    """The 16 sonar ranges after the step."""
+    target_distance_prev: float
+    """Distance from the robot to the target before the step (m): pdt in Table II."""
+    target_distance: float
+    """Distance to the target after the step (m): dt in Table II."""
+    collision: bool
+    """The step ended in a collision (central sonar ≤ d_l, or the body touched a wall)."""
+    success: bool
+    """The step ended at the target (the scenario's success rule)."""
+    collision_distance_m: float = COLLISION_DISTANCE_M
+    """d_l of Table II, as the env that flagged ``collision`` used it (one owner:
+    :attr:`evofql.learners.fql.config.TrainConfig.collision_distance_m`)."""
+
+
+class RewardFunction(Protocol):
+    """Anything that turns one control step into a scalar reward."""
+
+    def __call__(self, step: SensorStep) -> float: ...
+
+
+def r0(collision: bool, *, alpha: float = ALPHA) -> float:
+    """Reward R0 of [31]: −2α on a collision, +α otherwise.
+
+    Parameters
+    ----------
+    collision : bool
+        The step ended in a collision.
+    alpha : float
+        α, the reward unit (Table II's 1e-5, so that R0 and R1 share a scale).
+    """
+    return -2.0 * alpha if collision else alpha
+
+
+def r1(
+    d_min: float,
+    pd_min: float,
+    d_max: float,
+    target_distance: float,
+    target_distance_prev: float,
+    *,
+    alpha: float = ALPHA,
+    d_l: float = COLLISION_DISTANCE_M,
+    d_max_cap: float | None = None,
+    progress_gain: float = 1.0,
+) -> float:
+    """Reward R1 of Table II, its three conditions checked in the table's order.
+
+    1. d_min ≤ d_l: −2α.
+    2. d_min ≥ pd_min or d_min ≥ 999: α + g α (pdt − dt)/dt.
+    3. d_min ≤ pd_min: −α d_max/d_min + g α (pdt − dt)/dt.
+
+    (Table II's dt and pdt are the distances to the target after and before the step, not a
+    time step: ``target_distance`` and ``target_distance_prev`` here.)
+
+    g is ``progress_gain`` (1 in the paper). A tie d_min = pd_min meets condition 2 first,
+    so condition 3 is reached only when d_min < pd_min; for numbers it always holds then.
+
+    Parameters
+    ----------
+    d_min : float
+        Smallest reading of the four central sonars after the step (m; 999 = nothing).
+    pd_min : float
+        The same before the step ("on the previous execution loop").
+    d_max : float
+        Largest reading of the four central sonars after the step (m; 999 if one of them
+        sees nothing, as the paper writes it).
+    target_distance, target_distance_prev : float
+        dt and pdt of Table II: the distance to the target after and before the step (m),
+        both ≥ 0. The divisor dt is floored at :data:`TARGET_DISTANCE_FLOOR_M`, so dt = 0
+        gives a finite reward.
+    alpha : float
+        α of Table II.
+    d_l : float
+        Collision threshold d_l of Table II (m).
+    d_max_cap : float or None
+        If set, every reading is capped at this value before d_max is taken, i.e.
+        d_max ← min(d_max, cap) (preset ``tuned``: the 1 m sonar range). The cap touches only
+        d_max: the comparisons of d_min with d_l, pd_min and 999 use the readings as given,
+        so condition 2's "nothing detected" clause keeps its meaning. For real readings
+        (≤ the sonar range, or 999) capping d_min and pd_min as well would pick the same
+        condition, except a reading of exactly the range against a previous 999.
+    progress_gain : float
+        g, the factor on the progress term α (pdt − dt)/dt (preset ``tuned``: 500).
+
+    Returns
+    -------
+    reward : float
+    """
+    dt, pdt = target_distance, target_distance_prev
+    if not (dt >= 0 and pdt >= 0):
+        raise ValueError(f"target distances must be >= 0, got dt={dt}, pdt={pdt}")
+    if d_min <= d_l:
+        return -2.0 * alpha
+    progress = progress_gain * alpha * (pdt - dt) / max(dt, TARGET_DISTANCE_FLOOR_M)
+    if d_min >= pd_min or d_min >= NO_DETECTION:
+        return alpha + progress
+    if d_min <= pd_min:
+        if d_max_cap is not None:
+            d_max = min(d_max, d_max_cap)
+        return -alpha * d_max / d_min + progress
+    raise ValueError(f"sonar distances must be numbers, got d_min={d_min}, pd_min={pd_min}")
+
+
+@dataclass(frozen=True)
+class R0Settings:
+    """Settings of reward R0."""
+
+    reward_unit: float = ALPHA
+    """α of Table II: the reward unit."""
+
+
+@dataclass(frozen=True)
+class R1Settings:
+    """Settings of reward R1 (Table II); the defaults are preset ``paper``."""
+
+    reward_unit: float = ALPHA
+    """α of Table II: the reward unit (not the flow's smoothness α of eq. (1))."""
+    d_max_cap: float | None = None
+    """Cap on every reading before d_max is taken (m); None = uncapped, 999 included."""
+    progress_gain: float = 1.0
+    """Factor on the progress term α (pdt − dt)/dt."""
+
+    def __post_init__(self) -> None:
+        if self.d_max_cap is not None and not self.d_max_cap > 0:
+            raise ValueError(f"d_max_cap must be > 0 or None, got {self.d_max_cap}")
+
+    @classmethod
+    def paper(cls) -> R1Settings:
+        """Table II exactly as written."""
+        return cls()
+
+    @classmethod
+    def tuned(cls) -> R1Settings:
+        """Readings capped at the sonar range and the progress term × 500 (docs/design.md)."""
+        return cls(d_max_cap=SONAR_RANGE_M, progress_gain=TUNED_PROGRESS_GAIN)
+
+
+@dataclass(frozen=True)
+class R0Reward:
+    """R0 over a :class:`SensorStep`: −2α if ``step.collision``, +α otherwise."""
+
+    settings: R0Settings = field(default_factory=R0Settings)
+
+    def __call__(self, step: SensorStep) -> float:
+        return r0(step.collision, alpha=self.settings.reward_unit)
+
+
+@dataclass(frozen=True)
+class R1Reward:
+    """R1 over a :class:`SensorStep`, from the four central sonars (indices 2–5).
+
+    d_min and d_max are the smallest and largest of ``step.sonar[CENTRAL_SONARS]``, pd_min the
+    smallest of ``step.sonar_prev[CENTRAL_SONARS]``, dt and pdt the target distances after and
+    before the step. A step flagged ``collision`` gets −2α even when the central sonars read
+    more than d_l (a body contact the sonars cannot see): condition 1 of Table II, extended
+    to every collision.
+    """
+
+    settings: R1Settings = field(default_factory=R1Settings)
+
+    def __call__(self, step: SensorStep) -> float:
+        if step.collision:
+            return -2.0 * self.settings.reward_unit
+        central = list(CENTRAL_SONARS)
+        readings = np.asarray(step.sonar, dtype=float)[central]
+        readings_prev = np.asarray(step.sonar_prev, dtype=float)[central]
+        return r1(
+            float(readings.min()),
+            float(readings_prev.min()),
+            float(readings.max()),
+            float(step.target_distance),
+            float(step.target_distance_prev),
+            alpha=self.settings.reward_unit, d_l=step.collision_distance_m,
+            d_max_cap=self.settings.d_max_cap, progress_gain=self.settings.progress_gain,
+        )
+
+
+REWARD_NAMES = ("r0", "r1")
+
+
+def make_reward(name: str, **settings: float | None) -> R0Reward | R1Reward:
+    """The reward called ``name`` ("r0" or "r1"), its settings given by keyword.
+
+    The keywords are the fields of :class:`R0Settings` or :class:`R1Settings`; e.g.
+    ``make_reward("r1", **asdict(R1Settings.tuned()))``.
+    """
+    if name == "r0":
+        return R0Reward(R0Settings(**settings))
+    if name == "r1":
+        return R1Reward(R1Settings(**settings))
+    raise ValueError(f"unknown reward {name!r}; expected one of {', '.join(REWARD_NAMES)}")

@@ -1,0 +1,343 @@
+"""Greedy evaluation of trained runs, one or many: what ``evofql evaluate RUN_DIR ...`` does.
+
+Each run's final Q-table (or a PPO run's saved model) is driven greedily (no learning) in the
+run's scenario, drive and camera, from the jittered starts of :mod:`evofql.evaluation.episodes`, and
+its ``episodes.csv`` and ``evaluation.json`` are written into the run's ``evaluation/`` (or
+another directory). With ``learning="online"`` a FQL table learns within each episode as in
+training, still without exploration, from the trained table at every episode's start
+(``evaluation-online/``): the paper's controller changes its table as it drives, and a table
+that only succeeds while it learns is told apart from one that succeeds frozen.
+:func:`plan_evaluations` says what each run needs:
+
+- a run without ``finished.json`` (still training, or stopped) is skipped, ``not finished``;
+- a run whose ``evaluation.json`` was made with the same settings (episodes, seed, jitter,
+  success rule, learning) is skipped, ``evaluated before`` (unless forced), so that a
+  stopped command resumes;
+- the others are evaluated by :func:`evaluate_runs`: one after another in this process, or
+  with ``workers`` > 1 that many at a time, each in a fresh process of its own
+  (:func:`~evofql.experiments.own_process.call_in_own_process`). An evaluation depends only
+  on its run and :class:`EvaluationOptions` (every episode is seeded from the seed), so its
+  files are the same, bit for bit, whatever the number of workers.
+
+:func:`pool_evaluations` pools the evaluations of several runs: the success rate over runs
+and how many reach the target in at least :data:`SUCCESS_CRITERION` of the episodes.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import dataclasses
+import functools
+import statistics
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from evofql.environment.settings import EnvSettings, make_env
+from evofql.evaluation.episodes import (
+    evaluate_policy,
+    evaluation_scenario,
+    read_summary,
+    write_evaluation,
+)
+from evofql.experiments.own_process import JobProcessError, call_in_own_process
+from evofql.learners.fql.agent import FQLAgent, OnlineGreedyAgent
+from evofql.learners.fql.config import read_train_config
+from evofql.learners.ppo.config import PPOConfig, is_ppo_settings
+from evofql.sim.factory import make_backend
+from evofql.training.run_dir import RunDir
+from evofql.world import robot
+from evofql.world.scenario import StartJitter
+
+SUCCESS_CRITERION = 0.8
+"""The success rate a trained run's greedy evaluation should reach (the criterion of the
+navigator's targets: the target in at least 80 % of the episodes, on the scenario trained)."""
+LEARNING_MODES = ("frozen", "online")
+"""How a trained FQL table is driven (:attr:`EvaluationOptions.learning`)."""
+TO_DO, DONE, EVALUATED_BEFORE, NOT_FINISHED, FAILED = (
+    "to do", "done", "evaluated before", "not finished", "failed")
+"""What became of a run (:attr:`RunEvaluation.status`)."""
+
+
+@dataclass(frozen=True)
+class EvaluationOptions:
+    """How runs are evaluated: the flags of ``evofql evaluate`` (plain data, so that they go
+    as JSON to a process of its own)."""
+
+    num_episodes: int = 20
+    seed: int = 0
+    jitter_xy_m: float | None = None
+    """Starts within this radius; None: the scenario's ``start.jitter``, else the default
+    (:func:`evofql.evaluation.episodes.evaluation_scenario`)."""
+    jitter_yaw_deg: float | None = None
+    success_rule: str | None = None
+    """``"disc"``: an episode succeeds only inside the target disc, whatever the scenario's
+    rule (the maze's is 10 % of the initial distance: the navigator's targets ask whether the disc
+    itself is reached); None: the scenario's own rule."""
+    learning: str = "frozen"
+    """``"frozen"``: ε = 0 and no learning; ``"online"`` (FQL runs only): ε = 0, the table
+    learning within each episode as in training and restored to the trained one at each
+    episode's start (:class:`~evofql.learners.fql.agent.OnlineGreedyAgent`)."""
+    backend: str = "mujoco"
+    host: str = "localhost"
+    port: int = 23000
+    coppeliasim_timeout_s: float = 5.0
+    use_open_scene: bool = False
+
+    def __post_init__(self) -> None:
+        if self.num_episodes < 1:
+            raise ValueError(f"the number of episodes must be >= 1, got {self.num_episodes}")
+        if self.success_rule not in (None, "disc"):
+            raise ValueError(f"the success rule must be the scenario's or 'disc', got "
+                             f"{self.success_rule!r}")
+        if self.learning not in LEARNING_MODES:
+            raise ValueError(f"learning must be one of {', '.join(LEARNING_MODES)}, got "
+                             f"{self.learning!r}")
+
+    @property
+    def folder(self) -> str:
+        """The run's folder these options write into (:meth:`RunDir.evaluation_folder`)."""
+        return RunDir.evaluation_folder(disc=self.success_rule == "disc",
+                                        online=self.learning == "online")
+
+    @classmethod
+    def from_args(cls, args) -> EvaluationOptions:
+        """The options that the parsed flags of ``evofql evaluate`` ask for."""
+        return cls(num_episodes=args.episodes, seed=args.seed, jitter_xy_m=args.jitter_xy,
+                   jitter_yaw_deg=args.jitter_yaw,
+                   success_rule=None if args.success == "scenario" else args.success,
+                   learning=args.learning, backend=args.backend, host=args.host,
+                   port=args.port, coppeliasim_timeout_s=args.coppeliasim_timeout,
+                   use_open_scene=args.coppeliasim_scene == "open")
+
+    def scenario(self, scenario):
+        """``scenario`` with the jitter these options ask for (the flags left out: the
+        scenario's own, else the default) and their success rule."""
+        import dataclasses
+
+        if self.success_rule is not None:
+            scenario = dataclasses.replace(scenario, success_rule=self.success_rule)
+        if self.jitter_xy_m is None and self.jitter_yaw_deg is None:
+            return evaluation_scenario(scenario)
+        base = evaluation_scenario(scenario).jitter
+        return evaluation_scenario(scenario, StartJitter(
+            xy_m=base.xy_m if self.jitter_xy_m is None else self.jitter_xy_m,
+            yaw_deg=base.yaw_deg if self.jitter_yaw_deg is None else self.jitter_yaw_deg))
+
+    def make_backend(self, scenario, *, camera_fov_deg: float):
+
+        return make_backend(self.backend, scenario, host=self.host, port=self.port,
+                            timeout_s=self.coppeliasim_timeout_s,
+                            use_open_scene=self.use_open_scene, camera_fov_deg=camera_fov_deg)
+
+    def matches(self, document: dict[str, Any], scenario) -> bool:
+        """Whether ``document`` (an ``evaluation.json``) was made with these episodes, seed,
+        jitter, success rule and learning, in ``scenario`` (the evaluated run's, without the
+        jitter; a document without ``success`` used the scenario's rule, one without
+        ``learning`` a frozen table)."""
+        evaluated = self.scenario(scenario)
+        return (document.get("num_episodes") == self.num_episodes
+                and document.get("seed") == self.seed
+                and document.get("jitter_xy_m") == evaluated.jitter.xy_m
+                and document.get("jitter_yaw_deg") == evaluated.jitter.yaw_deg
+                and document.get("success", "scenario") == (self.success_rule or "scenario")
+                and document.get("learning", "frozen") == self.learning)
+
+
+@dataclass(frozen=True)
+class RunEvaluation:
+    """One run of a batch and what became of it."""
+
+    run_dir: Path
+    out: Path
+    """Where its evaluation is (or goes)."""
+    status: str = TO_DO
+    """:data:`TO_DO`, :data:`DONE`, :data:`EVALUATED_BEFORE`, :data:`NOT_FINISHED` or
+    :data:`FAILED`."""
+    document: dict[str, Any] | None = None
+    """Its ``evaluation.json`` (done or evaluated before)."""
+    error: str | None = None
+    """Why it failed."""
+
+
+def _env_config(run: RunDir):
+    """The :class:`~evofql.learners.fql.config.TrainConfig` whose environment the run trained
+    in (a PPO run's too).
+
+    Raises
+    ------
+    ValueError
+        The directory holds no run, or its config is damaged (one line naming the file).
+    """
+    settings = run.read_settings()
+    if settings is None:
+        raise ValueError(f"{run.path}: no config.json; is it the --out of 'evofql train'?")
+    if is_ppo_settings(settings):
+        return PPOConfig.from_dict(settings).env_config()
+    return read_train_config(run)
+
+
+def plan_evaluations(run_dirs: Sequence[Path], options: EvaluationOptions, *,
+                     out: Path | None = None, force: bool = False) -> list[RunEvaluation]:
+    """What each of ``run_dirs`` needs (:data:`TO_DO`, or skipped: :data:`NOT_FINISHED`,
+    :data:`EVALUATED_BEFORE`); ``out`` replaces ``RUN_DIR/evaluation`` for a single run.
+
+    Raises
+    ------
+    ValueError
+        ``out`` with more than one run, a directory that holds no run, or a damaged config
+        or ``evaluation.json`` (``force`` does not read the latter): one line, before
+        anything is evaluated.
+    """
+    if out is not None and len(run_dirs) > 1:
+        raise ValueError(f"--out takes a single RUN_DIR, got {len(run_dirs)}: each run's "
+                         "evaluation goes into its own RUN_DIR/evaluation")
+    planned = []
+    for run_dir in dict.fromkeys(Path(r) for r in run_dirs):  # each once, in order
+        run = RunDir(run_dir)
+        scenario = EnvSettings.of(_env_config(run)).load_scenario()
+        if options.learning == "online" and is_ppo_settings(run.read_settings() or {}):
+            raise ValueError(f"{run.path}: a PPO run; --learning online evaluates FQL "
+                             "tables only")
+        where = Path(out) if out is not None else run.file(options.folder)
+        prior = None if force or not run.is_finished() else read_summary(where)
+        if not run.is_finished():
+            planned.append(RunEvaluation(run.path, where, NOT_FINISHED))
+        elif prior is not None and options.matches(prior, scenario):
+            planned.append(RunEvaluation(run.path, where, EVALUATED_BEFORE, prior))
+        else:
+            planned.append(RunEvaluation(run.path, where))
+    return planned
+
+
+def evaluate_run(run_dir: str, options: dict[str, Any], out: str) -> dict[str, Any]:
+    """Evaluate the run in ``run_dir`` greedily with ``options``
+    (:class:`EvaluationOptions` as a dict), write its files into ``out``, and return its
+    ``evaluation.json``. Plain data in and out: it runs in a process of its own."""
+    import numpy as np
+
+    settings = EvaluationOptions(**options)
+    run = RunDir(run_dir)
+    config = _env_config(run)
+    run_settings = run.read_settings()
+    if is_ppo_settings(run_settings):
+        from evofql.learners.ppo.run import greedy_ppo_agent
+        ppo_config = PPOConfig.from_dict(run_settings)
+        agent = greedy_ppo_agent(run, ppo_config)
+        label = f"ppo-{ppo_config.observation}-greedy"
+    else:
+        q = run.load_qtable(num_rules=2 ** config.perception.num_regions,
+                            num_actions=robot.NUM_ACTIONS)
+        common = dict(perception=config.perception, fql=config.fql,
+                      rng=np.random.default_rng(settings.seed), q=q,
+                      safety_distance_m=config.safety_distance_m, drive=config.drive,
+                      camera_fov_deg=config.camera_fov_deg)
+        online = settings.learning == "online"
+        agent = OnlineGreedyAgent(**common) if online else FQLAgent(**common, greedy=True)
+        label = "fql-greedy-online" if online else "fql-greedy"
+    scenario = settings.scenario(EnvSettings.of(config).load_scenario())
+    backend = settings.make_backend(scenario, camera_fov_deg=config.camera_fov_deg)
+    env = make_env(EnvSettings.of(config), backend, scenario=scenario)
+    try:
+        rows, summary = evaluate_policy(env, agent, num_episodes=settings.num_episodes,
+                                        seed=settings.seed)
+    finally:
+        env.close()
+    return write_evaluation(Path(out), rows, summary, {
+        "policy": label, "run_dir": str(run_dir), "scenario": config.scenario,
+        "success": settings.success_rule or "scenario", "learning": settings.learning})
+
+
+def evaluate_runs(planned: Sequence[RunEvaluation], options: EvaluationOptions, *,
+                  workers: int = 1,
+                  on_change: Callable[[RunEvaluation], None] | None = None
+                  ) -> list[RunEvaluation]:
+    """Evaluate the runs of ``planned`` that are :data:`TO_DO`, ``workers`` at a time (1:
+    in this process); return every run with what became of it, in the order given.
+    ``on_change`` sees each run as it is skipped, done or failed. A run that fails is
+    reported with its error and the others go on."""
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    results = {run.run_dir: run for run in planned}
+
+    def settle(run: RunEvaluation) -> None:
+        results[run.run_dir] = run
+        if on_change is not None:
+            on_change(run)
+
+    for run in planned:
+        if run.status != TO_DO:
+            settle(run)
+    todo = [run for run in planned if run.status == TO_DO]
+    settings = dataclasses.asdict(options)
+    if workers == 1:
+        for run in todo:
+            settle(_evaluated(run, functools.partial(evaluate_run, str(run.run_dir), settings,
+                                                     str(run.out))))
+        return [results[run.run_dir] for run in planned]
+
+    threads = cf.ThreadPoolExecutor(max_workers=workers)
+    try:
+        futures = {threads.submit(call_in_own_process, evaluate_run, str(run.run_dir),
+                                  settings, str(run.out)): run for run in todo}
+        for future in cf.as_completed(futures):
+            settle(_evaluated(futures[future], future.result))
+    except KeyboardInterrupt:
+        threads.shutdown(wait=False, cancel_futures=True)
+        raise
+    threads.shutdown()
+    return [results[run.run_dir] for run in planned]
+
+
+def _evaluated(run: RunEvaluation, evaluate: Callable[[], dict[str, Any]]) -> RunEvaluation:
+    """``run`` done with the document ``evaluate()`` returns, or failed with its error."""
+
+    try:
+        return dataclasses.replace(run, status=DONE, document=evaluate())
+    except JobProcessError as error:  # its message names the error raised in the process
+        return dataclasses.replace(run, status=FAILED, error=str(error))
+    except Exception as error:  # reported with the run; the other runs go on
+        return dataclasses.replace(run, status=FAILED, error=f"{type(error).__name__}: {error}")
+
+
+@dataclass(frozen=True)
+class PooledEvaluations:
+    """The evaluations of several runs, pooled: one success rate per run."""
+
+    num_runs: int
+    mean_success_rate: float
+    median_success_rate: float
+    min_success_rate: float
+    max_success_rate: float
+    mean_spl: float
+    num_reaching: int
+    """Runs whose success rate is at least :data:`SUCCESS_CRITERION`."""
+
+
+def pool_evaluations(documents: Sequence[dict[str, Any]]) -> PooledEvaluations:
+    """Pool ``evaluation.json`` documents (at least one)."""
+    if not documents:
+        raise ValueError("no evaluation to pool")
+    rates = [float(document["success_rate"]) for document in documents]
+    return PooledEvaluations(
+        num_runs=len(rates), mean_success_rate=statistics.fmean(rates),
+        median_success_rate=statistics.median(rates), min_success_rate=min(rates),
+        max_success_rate=max(rates),
+        mean_spl=statistics.fmean(float(document["spl"]) for document in documents),
+        num_reaching=sum(rate >= SUCCESS_CRITERION for rate in rates))
+
+
+def evaluation_line(document: dict[str, Any], *, kind: str = "greedy",
+                    scenario: str | None = None) -> str:
+    """One line of what an ``evaluation.json`` found: ``kind`` episodes (a baseline's name;
+    "greedy, learning" for a table that learned within each episode) on ``scenario``
+    (default: the document's)."""
+    time = ("no success" if document["median_time_to_target_s"] is None
+            else f"median time to target {document['median_time_to_target_s']:.1f} s")
+    if document.get("learning", "frozen") == "online":
+        kind += ", learning"
+    return (f"{document['num_episodes']} {kind} episodes on "
+            f"{scenario or document['scenario']} (starts within {document['jitter_xy_m']:g} m, "
+            f"±{document['jitter_yaw_deg']:g}°): success {document['success_rate']:.0%}, "
+            f"collision {document['collision_rate']:.0%}, SPL {document['spl']:.2f}, {time}")

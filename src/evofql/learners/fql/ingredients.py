@@ -1,0 +1,115 @@
+"""The ingredients of our navigator, the ``evofql`` preset: each one change of a
+:class:`~evofql.learners.fql.config.TrainConfig`, applied to the ``paper`` preset.
+
+Each ingredient is a setting the project already has; this module only names the value it
+takes in the navigator, so that the preset and its ablation (:mod:`evofql.experiments.ablation`,
+``evofql ablate``: each ingredient added to ``paper`` and removed from the whole combination)
+are built from the same definitions:
+
+- ``tuned-reward``: R1's d_max capped at the sonar range and its progress term × 500 (the
+  ``tuned`` preset, docs/design.md, "Two presets");
+- ``translational``: eq. (3) over the flow minus the robot's own rotational flow, so that
+  a dense region is a near one (:mod:`evofql.perception.pipeline`: translational densities
+  rank nearness about twice as well as total ones);
+- ``regions-5``: n = 5 image regions, 32 rules (Section V proposes more regions);
+- ``fov-90``: a 90° camera instead of 60° (Section V proposes a wider field of view), so
+  that a wall beside the robot in a turn is seen;
+- ``safety``: Section V's hybrid sonar safety routine at 0.3 m (a4 instead of the
+  controller when a central sonar reads less, neither chosen nor learned by it), twice d_l;
+- ``success-patience``: the evolution trigger counts a successful attempt as no decrease
+  (:attr:`~evofql.control.evolution.EvolutionSettings.success_resets_patience`): the closest
+  approach saturates at the success radius, and without it breeding keeps replacing
+  tables that already succeed.
+
+Which of them make up the preset (:data:`EVOFQL_INGREDIENTS`) was chosen by the ablation
+(``results/ablation``, 5 seeds × 50 attempts on ``curve`` and ``s-curve``; the rule and the
+figures in docs/navigator.md): every one but ``regions-5``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from evofql.environment.rewards import R1Settings
+from evofql.learners.fql.config import TrainConfig
+
+WIDE_FOV_DEG = 90.0
+"""The camera's field of view with ``fov-90`` (the paper's is 60°)."""
+SAFETY_DISTANCE_M = 0.3
+"""The central-sonar distance below which ``safety`` runs the escape routine (d_l = 0.14 m)."""
+NUM_REGIONS = 5
+"""n with ``regions-5`` (the paper's is 3)."""
+
+
+@dataclass(frozen=True)
+class Ingredient:
+    """One change of a training configuration, by name."""
+
+    name: str
+    """Short name, used in run directories and the ablation table."""
+    description: str
+    """What it changes, in a few words."""
+    apply: Callable[[TrainConfig], TrainConfig]
+    """The configuration with the ingredient in it (a new one; the argument is unchanged)."""
+
+
+def _replace_in(name: str, **values) -> Callable[[TrainConfig], TrainConfig]:
+    """A change that replaces ``values`` in the config's nested settings ``name``."""
+    def change(config: TrainConfig) -> TrainConfig:
+        nested = dataclasses.replace(getattr(config, name), **values)
+        return dataclasses.replace(config, **{name: nested})
+    return change
+
+
+def _replace(**values) -> Callable[[TrainConfig], TrainConfig]:
+    """A change that replaces top-level ``values`` of the config."""
+    return lambda config: dataclasses.replace(config, **values)
+
+
+INGREDIENTS: tuple[Ingredient, ...] = (
+    Ingredient("tuned-reward", "R1: d_max capped at 1 m, progress term x500",
+               _replace(r1=R1Settings.tuned())),
+    Ingredient("translational", "eq. (3) over the translational flow",
+               _replace_in("perception", densities="translational")),
+    Ingredient("regions-5", f"{NUM_REGIONS} image regions, {2**NUM_REGIONS} rules",
+               _replace_in("perception", num_regions=NUM_REGIONS)),
+    Ingredient("fov-90", f"camera field of view {WIDE_FOV_DEG:g} degrees",
+               _replace(camera_fov_deg=WIDE_FOV_DEG)),
+    Ingredient("safety", f"sonar safety routine below {SAFETY_DISTANCE_M:g} m",
+               _replace(safety_distance_m=SAFETY_DISTANCE_M)),
+    Ingredient("success-patience", "evolution counts a success as no decrease",
+               _replace_in("evolution", success_resets_patience=True)),
+)
+"""Every ingredient the ablation measures, in the order of its table."""
+
+EVOFQL_INGREDIENTS: tuple[str, ...] = ("tuned-reward", "translational", "fov-90", "safety",
+                                        "success-patience")
+"""The ingredients of the ``evofql`` preset: the ablation's ``drop-regions-5`` variant
+(docs/navigator.md). Dropping ``fov-90``, ``tuned-reward`` or ``safety`` from the full
+combination cost successes or first successes at p < 0.05 on a scenario; ``translational``
+and ``success-patience`` had no significant effect but none against them; ``regions-5``'s
+effects in the combination pointed different ways on the two scenarios, and without it the
+combination was as good on every figure, with the paper's 3 regions and 8 rules."""
+
+
+def ingredient(name: str) -> Ingredient:
+    """The ingredient called ``name``."""
+    for candidate in INGREDIENTS:
+        if candidate.name == name:
+            return candidate
+    raise ValueError(f"unknown ingredient {name!r}; the ingredients are "
+                     f"{', '.join(i.name for i in INGREDIENTS)}")
+
+
+def with_ingredients(config: TrainConfig, names: tuple[str, ...] | list[str]) -> TrainConfig:
+    """``config`` with the ingredients ``names`` applied, in :data:`INGREDIENTS` order."""
+    unknown = set(names) - {i.name for i in INGREDIENTS}
+    if unknown:
+        raise ValueError(f"unknown ingredients {sorted(unknown)}; the ingredients are "
+                         f"{', '.join(i.name for i in INGREDIENTS)}")
+    for candidate in INGREDIENTS:
+        if candidate.name in names:
+            config = candidate.apply(config)
+    return config

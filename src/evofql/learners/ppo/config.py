@@ -1,0 +1,156 @@
+"""Every setting of a PPO run: the environment's (as a FQL run's) and PPO's own.
+
+PPO is the baseline a user would try instead of the paper's method (docs/ppo.md;
+Section V proposes "the optical flow as input for ... policy optimization"). A run's
+environment is built exactly as a FQL run's (:func:`evofql.learners.fql.run.make_env` of
+:meth:`PPOConfig.env_config`): the same scenario, reward, preset (R1's settings), time limit,
+camera and d_l. What differs is the learner: Stable-Baselines3's PPO on one of two
+observations,
+
+- ``"features"``: the region densities of eq. (3) and the four central sonars
+  (:func:`evofql.environment.features.flow_feature_vector`), for an MLP policy;
+- ``"image"``: the camera frame, gray, downsampled to ``image_size``² pixels
+  (:func:`evofql.environment.features.downsampled_gray`), for SB3's CNN policy (NatureCNN).
+
+``config.json`` of a PPO run holds :meth:`PPOConfig.to_dict`, whose ``"learner"`` is
+``"ppo"``; :func:`is_ppo_settings` tells the two kinds of run apart.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+from evofql.environment.rewards import COLLISION_DISTANCE_M, R0Settings, R1Settings
+from evofql.learners.fql.config import SETTING_RANGES, TrainConfig
+from evofql.perception.pipeline import PerceptionSettings
+from evofql.training.settings_loader import settings_from_dict
+from evofql.world.robot import CAMERA_FOV_DEG, DriveSettings
+
+LEARNER = "ppo"
+"""The ``"learner"`` of a PPO run's ``config.json``."""
+OBSERVATIONS = ("features", "image")
+ENV_FIELDS = ("scenario", "reward", "preset", "seed", "num_attempts", "backend",
+              "time_limit_s", "camera_fov_deg", "collision_distance_m", "r1", "r0",
+              "perception", "drive")
+"""The fields shared with :class:`~evofql.learners.fql.config.TrainConfig` (their meaning is
+the same there)."""
+
+
+@dataclass(frozen=True)
+class PPOSettings:
+    """Stable-Baselines3 PPO's hyperparameters; SB3's defaults except ``n_steps``.
+
+    ``n_steps`` is 512 instead of SB3's 2048 so that a budget of 50 attempts (a few
+    thousand to some ten thousand steps) holds a useful number of updates; the rest are
+    what a user who tries ``PPO("MlpPolicy", env)`` gets.
+    """
+
+    learning_rate: float = 3e-4
+    """Adam's step size (SB3's default)."""
+    n_steps: int = 512
+    """Steps between updates (the rollout buffer's length; one env)."""
+    batch_size: int = 64
+    """Minibatch size of each gradient step."""
+    n_epochs: int = 10
+    """Passes over the rollout buffer per update."""
+    gamma: float = 0.99
+    """Discount factor of the returns."""
+    gae_lambda: float = 0.95
+    """λ of generalised advantage estimation."""
+    clip_range: float = 0.2
+    """Clipping of the probability ratio in PPO's surrogate objective."""
+    ent_coef: float = 0.0
+    """Weight of the entropy bonus in the loss."""
+    vf_coef: float = 0.5
+    """Weight of the value loss."""
+    max_grad_norm: float = 0.5
+    """Largest norm of the gradient (clipped beyond it)."""
+    num_threads: int = 1
+    """Torch threads (results are bit-for-bit reproducible for the same number)."""
+    reward_scale: float = 1.0
+    """Factor on every reward before PPO learns from it (not on the rewards recorded).
+    R1's unit α is 1e-5 (Table II), so its returns are far below the value network's
+    initial error; 1e5 puts them in units of α, as SB3's advice to normalise rewards would."""
+
+    def __post_init__(self) -> None:
+        if self.n_steps < 2 or self.batch_size < 2:
+            raise ValueError(f"PPO's n_steps and batch_size must be >= 2, got "
+                             f"{self.n_steps} and {self.batch_size}")
+        if self.n_steps % self.batch_size:
+            raise ValueError(f"PPO's n_steps ({self.n_steps}) must be a multiple of its "
+                             f"batch_size ({self.batch_size})")
+        if not self.reward_scale > 0:
+            raise ValueError(f"PPO's reward_scale must be > 0, got {self.reward_scale}")
+        if self.num_threads < 1:
+            raise ValueError(f"PPO's num_threads must be >= 1, got {self.num_threads}")
+
+    def model_kwargs(self) -> dict[str, Any]:
+        """The keyword arguments of ``stable_baselines3.PPO`` (all but ``num_threads`` and
+        ``reward_scale``, which the agent applies)."""
+        return {k: v for k, v in dataclasses.asdict(self).items()
+                if k not in ("num_threads", "reward_scale")}
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    """One PPO training run; the environment's fields mean what they do in a FQL run."""
+
+    observation: str = "features"
+    """One of :data:`OBSERVATIONS`."""
+    image_size: int = 64
+    """Side of the downsampled gray image of the ``"image"`` observation."""
+    ppo: PPOSettings = field(default_factory=PPOSettings)
+    scenario: str = "curve"
+    reward: str = "r1"
+    preset: str = "tuned"
+    seed: int = 0
+    """Root seed: PPO's (torch, NumPy and the action space's) and the env's resets'."""
+    num_attempts: int = 50
+    backend: str = "mujoco"
+    time_limit_s: float | None = None
+    camera_fov_deg: float = CAMERA_FOV_DEG
+    collision_distance_m: float = COLLISION_DISTANCE_M
+    r1: R1Settings = field(default_factory=R1Settings.tuned)
+    r0: R0Settings = field(default_factory=R0Settings)
+    perception: PerceptionSettings = field(default_factory=PerceptionSettings)
+    """The flow perception of the ``"features"`` observation."""
+    drive: DriveSettings = field(default_factory=DriveSettings)
+    learner: str = LEARNER
+
+    def __post_init__(self) -> None:
+        if self.learner != LEARNER:
+            raise ValueError(f"a PPO config's learner must be {LEARNER!r}, got {self.learner!r}")
+        if self.observation not in OBSERVATIONS:
+            raise ValueError(f"PPO's observation must be one of {', '.join(OBSERVATIONS)}, "
+                             f"got {self.observation!r}")
+        if self.image_size < 36:
+            raise ValueError(f"PPO's image_size must be >= 36 (SB3's NatureCNN), "
+                             f"got {self.image_size}")
+        self.env_config()  # checks the environment's fields
+
+    @classmethod
+    def from_train_config(cls, config: TrainConfig, **ppo_fields: Any) -> PPOConfig:
+        """The PPO run of ``config``'s environment (its preset, reward, scenario, seed,
+        budget ...), with ``ppo_fields`` (``observation``, ``image_size``, ``ppo``)."""
+        return cls(**{name: getattr(config, name) for name in ENV_FIELDS}, **ppo_fields)
+
+    def env_config(self) -> TrainConfig:
+        """The :class:`TrainConfig` whose environment this run trains in."""
+        return TrainConfig(**{name: getattr(self, name) for name in ENV_FIELDS})
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: Any) -> PPOConfig:
+        """The inverse of :meth:`to_dict` (e.g. a run's ``config.json``), read through the
+        checked loader as :meth:`TrainConfig.from_dict`:
+        :class:`~evofql.training.settings_loader.SettingsError` naming the key of a bad value."""
+        return settings_from_dict(cls, data, "", ranges=SETTING_RANGES)
+
+
+def is_ppo_settings(settings: dict[str, Any]) -> bool:
+    """Whether a run's settings (``config.json`` less its provenance) are a PPO run's."""
+    return settings.get("learner") == LEARNER

@@ -1,0 +1,123 @@
+"""Tables III–V and the claims as Markdown (``DIR/tables/tables.md`` of a reproduction, and
+the tables and verdicts of ``docs/results.md``, :mod:`evofql.report.results_doc`)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from evofql.analysis.claims import (
+    LOGRANK,
+    NO_CLAIMS,
+    POWER,
+    SIGNIFICANCE,
+    Claim,
+    Comparison,
+)
+from evofql.analysis.fidelity import fidelity_comparisons
+from evofql.analysis.tables import CELL_LEGEND, Table
+from evofql.experiments.jobs import PAPER_FLOW_METHOD
+
+COMPARISON_COLUMNS = ("comparison", "n", "statistic", "p", "Holm p", "effect",
+                      f"detectable ({POWER:.0%} power)", "needed for the observed effect")
+"""Columns of a claim's table of comparisons."""
+
+
+def table_markdown(table: Table) -> str:
+    """One table: a row per model, our cell and the paper's side by side per column."""
+    header = ["Model"] + [f"{c.label} {side}" for c in table.columns
+                          for side in ("ours", "paper")]
+    lines = [f"### {table.title}", "", "| " + " | ".join(header) + " |",
+             "|" + "---|" * len(header)]
+    for row in table.rows:
+        cells = [text for c in table.columns for text in (table.ours(row, c),
+                                                          table.paper(row, c))]
+        lines.append(f"| {row.label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def comparisons_markdown(comparisons: Sequence[Comparison]) -> list[str]:
+    """The lines of a table of ``comparisons``, one row each (:data:`COMPARISON_COLUMNS`)."""
+    return ["| " + " | ".join(COMPARISON_COLUMNS) + " |",
+            "|" + "---|" * len(COMPARISON_COLUMNS),
+            *("| " + " | ".join(_comparison_cells(c)) + " |" for c in comparisons)]
+
+
+def _comparison_cells(comparison: Comparison) -> list[str]:
+    result = comparison.result
+    if result is None:
+        return [comparison.label, "no runs", "", "", "", "", "", ""]
+    if comparison.test == LOGRANK:
+        statistic = f"z = {result.statistic:.2f}"
+        effect = ("HR —" if result.hazard_ratio is None else f"HR {result.hazard_ratio:.2f}")
+        effect += f"; RMST {result.rmst_difference:+.1f} attempts"
+        n = f"{result.n[0]} + {result.n[1]} runs, {result.num_events} successes"
+        detectable = "—" if comparison.detectable is None else f"HR {comparison.detectable:.2f}"
+        needed = "—" if comparison.needed is None else f"{comparison.needed:.0f} successes"
+    else:
+        statistic = f"U = {result.statistic:g}"
+        effect = f"r = {result.rank_biserial:+.2f}"
+        n = f"{result.n[0]} + {result.n[1]} runs"
+        detectable = f"r beyond ±{comparison.detectable:.2f}"
+        needed = "—" if comparison.needed is None else f"{comparison.needed:.0f} runs per cell"
+    return [comparison.label, n, statistic, f"{result.p_value:.3g}",
+            f"{comparison.adjusted_p:.3g}", effect, detectable, needed]
+
+
+def claims_markdown(claims: Sequence[Claim], *, heading: str = "###") -> str:
+    """Each claim's verdict, the test behind it and its comparisons, one table per claim;
+    :data:`~evofql.analysis.claims.NO_CLAIMS` where there is none."""
+    if not claims:
+        return NO_CLAIMS + "\n"
+    parts = [f"Tests are two-sided at α = {SIGNIFICANCE:g}, Holm-adjusted over the comparisons "
+             "of one claim for one preset (`evofql.analysis.claims`). Effects: HR, Peto's "
+             "hazard ratio of the first successes (> 1: the first cell succeeds sooner); "
+             "RMST, the difference of the mean attempts to the first success restricted to "
+             "the budget (< 0: the first cell is faster); r, the rank-biserial correlation "
+             "(> 0: the first cell has more successes). Detectable: the smallest effect found "
+             f"with {POWER:.0%} power at α/m, and the sample the observed effect would need "
+             "(the normal approximations of Schoenfeld for the log-rank test and of Noether "
+             "for Mann–Whitney: rough guides at a few runs a cell).", ""]
+    for claim in claims:
+        parts += [f"{heading} {claim.preset}: {claim.claim}: **{claim.verdict}**", "",
+                  f"{claim.detail}.", ""]
+        if claim.power_note:
+            parts += [f"Power: {claim.power_note}.", ""]
+        parts += [*comparisons_markdown(claim.comparisons), ""]
+    return "\n".join(parts)
+
+
+def tables_markdown(tables: Sequence[Table], claims: Sequence[Claim]) -> str:
+    """The whole document: the legend, every table, then the claims tested and the fidelity
+    rows against the preset's (:mod:`~evofql.analysis.fidelity`)."""
+    parts = ["# Tables III–V reproduced", "", CELL_LEGEND, ""]
+    parts += [table_markdown(t) for t in tables]
+    if tables:
+        parts += ["## The paper's claims against ours", "", claims_markdown(claims)]
+        parts += fidelity_markdown(tables, heading="##")
+    return "\n".join(parts).rstrip("\n") + "\n"
+
+
+def fidelity_markdown(tables: Sequence[Table], *, heading: str = "###") -> list[str]:
+    """The section of :func:`fidelity_comparisons` for every table with fidelity rows (Tables
+    III and IV of preset ``paper``); empty where there are none."""
+    parts = []
+    for table in tables:
+        if table.number not in (3, 4):
+            continue
+        comparisons = fidelity_comparisons(table)
+        if not comparisons:
+            continue
+        significant = sum(c.significant for c in comparisons)
+        tested = sum(c.result is not None for c in comparisons)
+        parts += [f"{heading}# {table.title}: {PAPER_FLOW_METHOD} HS against the preset's "
+                  "flow", "", f"{significant} of {tested} comparisons significant at "
+                  f"α = {SIGNIFICANCE:g}, Holm-adjusted.", "",
+                  *comparisons_markdown(comparisons), ""]
+    if not parts:
+        return []
+    return [f"{heading} The paper's perception against the preset's (fidelity rows)", "",
+            "Not a claim of the paper: how much the flow the package uses instead of the "
+            "paper's single-scale Horn–Schunck matters to learning "
+            "(`evofql.analysis.fidelity`); a fidelity row's seeds are the first of the "
+            "preset's row (all of them once the row is complete). HR > 1 or r > 0: the "
+            "paper's perception does better.", "", *parts]

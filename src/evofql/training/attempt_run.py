@@ -1,0 +1,138 @@
+"""What every learner's training run shares: its attempts through the one control loop, their
+rows of ``attempts.csv``, the trajectory of the attempt in progress, the environment built
+from the run's :class:`~evofql.environment.settings.EnvSettings`, and the summary of
+``summary.json`` (:class:`RunSummary`). The FQL run
+(:class:`~evofql.learners.fql.run.TrainingRun`) and the PPO run
+(:class:`~evofql.learners.ppo.run.PPOTrainingRun`) add their learner and their files.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from evofql.environment.navigation_env import NavigationEnv
+from evofql.environment.rollout import AttemptResult, Callback, Step, rollout
+from evofql.environment.settings import EnvSettings, make_env
+from evofql.sim.backend import Backend
+from evofql.training.run_dir import RunDir
+from evofql.world.metrics import shortest_path_length, success_weighted_by_path_length
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What a finished run achieved (``summary.json``)."""
+
+    num_attempts: int
+    num_successes: int
+    first_success: int | None
+    """1-based attempt of the first success; None if none."""
+    best_distance_m: float
+    num_children_bred: int
+    success_rate: float
+    """Share of the attempts that succeeded."""
+    spl: float
+    """Success weighted by path length over the attempts (:mod:`evofql.world.metrics`)."""
+    shortest_path_m: float
+    """ℓ of SPL: the shortest path from the start to the goal region."""
+
+
+class TrajectoryRecorder(Callback):
+    """Keeps the rows of the attempt in progress (:data:`~evofql.training.run_dir.STEP_FIELDS`)."""
+
+    def __init__(self) -> None:
+        self.rows: list[dict[str, Any]] = []
+
+    def on_attempt_start(self, attempt, observation, info) -> None:
+        self.rows = []
+
+    def on_step(self, step: Step) -> None:
+        self.rows.append(step.record())
+
+
+class AttemptRun(Callback):
+    """What every learner's run shares: the attempts through
+    :func:`evofql.environment.rollout.rollout`, their rows, the lazily built environment and
+    the summary.
+
+    A subclass sets ``config``, ``run_dir``, ``agent`` and ``rows`` (the rows of the attempts
+    done, from its checkpoint when resumed) and calls :meth:`_start_attempts`; it writes each
+    attempt's files in ``on_attempt_end``.
+    """
+
+    config: Any
+    run_dir: RunDir
+    agent: Any
+    rows: list[dict[str, Any]]
+
+    def _start_attempts(self, backend: Backend | None) -> None:
+        self._backend = backend
+        self._env: NavigationEnv | None = None
+        self._trajectory = TrajectoryRecorder()
+
+    def env_settings(self) -> EnvSettings:
+        """The settings of the environment, scenario and reward (:func:`make_env`)."""
+        return EnvSettings.of(self.config)
+
+    @property
+    def num_children_bred(self) -> int:
+        """Tables bred by the evolutionary correction (eq. 7); none for a learner without it."""
+        return 0
+
+    @property
+    def num_attempts_done(self) -> int:
+        return len(self.rows)
+
+    @property
+    def env(self) -> NavigationEnv:
+        if self._env is None:
+            self._env = make_env(self.env_settings(), self._backend)
+        return self._env
+
+    def run(self, callbacks: Sequence[Callback] = ()) -> RunSummary:
+        """Do the remaining attempts; ``callbacks`` (e.g. a progress bar) see every step and
+        every attempt's end after the run has written that attempt's files."""
+        remaining = self.config.num_attempts - self.num_attempts_done
+        try:
+            if remaining > 0:
+                rollout(self.env, self.agent, num_attempts=remaining,
+                        first_attempt=self.num_attempts_done + 1, seed=self.config.seed,
+                        callbacks=[self._trajectory, self, *callbacks])
+        finally:
+            if self._env is not None:
+                self._env.close()
+        summary = self.summary()
+        if self.num_attempts_done >= self.config.num_attempts:
+            self.run_dir.finish(asdict(summary))
+        return summary
+
+    def _append_row(self, result: AttemptResult, *, evolved: int = 0,
+                    num_safety_steps: int = 0) -> None:
+        """Add the attempt's row of ``attempts.csv``."""
+        self.rows.append({
+            "attempt": result.attempt, "outcome": result.outcome,
+            "num_steps": result.num_steps, "sim_time_s": result.sim_time_s,
+            "path_length_m": result.path_length_m,
+            "min_target_distance_m": result.min_target_distance_m,
+            "final_target_distance_m": result.final_target_distance_m,
+            "reward_sum": result.reward_sum, "evolved": evolved,
+            "num_safety_steps": num_safety_steps,
+        })
+
+    def summary(self) -> RunSummary:
+        successes = [r["attempt"] for r in self.rows if r["outcome"] == "success"]
+        shortest = shortest_path_length(self.env_settings().load_scenario())
+        return RunSummary(
+            num_attempts=len(self.rows), num_successes=len(successes),
+            first_success=successes[0] if successes else None,
+            best_distance_m=min((r["min_target_distance_m"] for r in self.rows),
+                                default=math.inf),
+            num_children_bred=self.num_children_bred,
+            success_rate=len(successes) / len(self.rows) if self.rows else 0.0,
+            spl=success_weighted_by_path_length(
+                [r["outcome"] == "success" for r in self.rows],
+                [r["path_length_m"] for r in self.rows], shortest),
+            shortest_path_m=shortest,
+        )
