@@ -235,28 +235,41 @@ def run(args) -> int:
     learner, config, ppo_config = train_configs(args)
     args.backend = config.backend  # the flag's, else the --config's, --set's or preset's
     if learner == "ppo":
-        return run_ppo(args, ppo_config)
-    from evofql.environment.settings import EnvSettings
+        from evofql.learners.ppo.run import PPOTrainingRun
+        return _train(args, ppo_config, PPOTrainingRun, kind=f"ppo-{ppo_config.observation}",
+                      learned=lambda training, _: f"{training.agent.num_updates} PPO updates",
+                      files="ppo-model.zip", final="model")
     from evofql.learners.fql.run import TrainingRun
+    return _train(args, config, TrainingRun,
+                  kind="evo" if config.evolution.enabled else "non-evo",
+                  learned=lambda _, summary: f"{summary.num_children_bred} children bred",
+                  files="evolution.csv, qtable.json", final="table", live=True)
+
+
+def _train(args, config, run_class, *, kind: str, learned, files: str, final: str,
+           live: bool = False) -> int:
+    """Do the run of ``run_class`` (a FQL or a PPO run) with ``config`` in ``args.out``: its
+    progress (and, with ``live``, ``--live``'s picture), then its figures and summary;
+    ``learned(training, summary)`` says what the learner did, ``files`` names its own files
+    and ``final`` what ``evofql evaluate`` freezes."""
+    from evofql.environment.settings import EnvSettings
     from evofql.sim.factory import backend_from_args
     scenario = EnvSettings.of(config).load_scenario()
     backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
-    training = open_run(lambda: TrainingRun(config, args.out, resume=args.resume,
-                                            backend=backend), backend)
-    label = f"{scenario.name} {config.reward} " \
-            f"{'evo' if config.evolution.enabled else 'non-evo'} {config.preset} seed {config.seed}"
+    training = open_run(lambda: run_class(config, args.out, resume=args.resume,
+                                          backend=backend), backend)
+    label = f"{scenario.name} {config.reward} {kind} {config.preset} seed {config.seed}"
     watchers = []
-    if args.live is not None:
+    if live and args.live is not None:
         from evofql.visualisation.live import LiveView
         watchers.append(LiveView(training.agent, config, args.live,
                                  interval_s=args.live_every, caption=label))
     summary = run_attempts(training, label, args, watchers)
     if isinstance(summary, int):
         return summary
-    report_finished_run(scenario, args.out, summary,
-                        learned=f"{summary.num_children_bred} children bred",
-                        files="evolution.csv, qtable.json")
-    print(f"evaluate the final table greedily with: evofql evaluate {args.out}")
+    report_finished_run(scenario, args.out, summary, learned=learned(training, summary),
+                        files=files)
+    print(f"evaluate the final {final} greedily with: evofql evaluate {args.out}")
     return 0
 
 
@@ -265,27 +278,3 @@ FQL_ONLY = ("init_qtable", "safety_distance_m", "fql", "evolution")
 ALSO_FOR_PPO = ("evolution.enabled",)
 """Settings of :data:`FQL_ONLY`'s sections that ``--learner ppo`` takes and ignores
 (``--no-evo``, as before the flags were generated)."""
-
-
-def run_ppo(args, config) -> int:
-    """``evofql train --learner ppo``: the PPO run ``config`` (:func:`train_configs`: the
-    scenario, reward, preset, seed and attempt budget of the FQL run the same flags give);
-    print what it achieved."""
-    from evofql.environment.settings import EnvSettings
-    from evofql.learners.ppo.run import PPOTrainingRun
-    from evofql.sim.factory import backend_from_args
-    train_config = config.env_config()
-    scenario = EnvSettings.of(train_config).load_scenario()
-    backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
-    training = open_run(lambda: PPOTrainingRun(config, args.out, resume=args.resume,
-                                               backend=backend), backend)
-    label = f"{scenario.name} {config.reward} ppo-{config.observation} {config.preset} " \
-            f"seed {config.seed}"
-    summary = run_attempts(training, label, args)
-    if isinstance(summary, int):
-        return summary
-    report_finished_run(scenario, args.out, summary,
-                        learned=f"{training.agent.num_updates} PPO updates",
-                        files="ppo-model.zip")
-    print(f"evaluate the final model greedily with: evofql evaluate {args.out}")
-    return 0
