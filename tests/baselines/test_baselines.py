@@ -271,7 +271,7 @@ def test_flow_balance_sees_the_end_wall_of_a_dead_end_before_it_hits_it():
     (["evaluate"], "needs RUN_DIR"),
     (["evaluate", "somewhere", "--policy", "random", "--scenario", "curve"], "not both"),
     (["evaluate", "--policy", "random"], "needs --scenario"),
-    (["evaluate", "somewhere", "--scenario", "curve"], "--scenario goes with --policy"),
+    (["evaluate", "somewhere", "--scenario", "curve"], "somewhere: no config.json"),
 ])
 def test_evaluate_says_which_form_it_needs(argv, message, capsys):
     assert main(argv) == 2

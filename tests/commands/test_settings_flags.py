@@ -58,10 +58,12 @@ SPECIAL_VALUES = {"scenario": "maze", "reward": "r0", "backend": "coppeliasim",
                   "init_qtable": "q.json", "observation": "image", "time_limit_s": 30.0,
                   "safety_distance_m": 0.25, "perception.tol": 0.01, "r1.d_max_cap": 2.0,
                   "ppo.n_steps": 1024, "ppo.batch_size": 128, "evolution.low": 0.9,
-                  "evolution.high": 1.1}
+                  "evolution.high": 1.1, "layouts": "maze,rooms"}
 """A valid value other than the default, where the rule of :func:`other_value` gives none."""
-BASE_FLAGS = {"perception.warm_start": ["--perception.flow-method", "pyramid"]}
-"""Flags that a setting needs beside it (warm_start does not go with the ego flow)."""
+BASE_FLAGS = {"perception.warm_start": ["--perception.flow-method", "pyramid"],
+              "split": ["--layouts", "corridor"]}
+"""Flags that a setting needs beside it (warm_start does not go with the ego flow, a split
+with no layouts)."""
 
 
 def other_value(key, default):
@@ -123,9 +125,10 @@ def test_every_setting_has_a_flag_named_by_its_key():
 @pytest.mark.parametrize("key", TRAIN_KEYS)
 def test_each_train_setting_changes_exactly_its_field(key, way, tmp_path):
     base = BASE_FLAGS.get(key, [])
-    before = flat(config_from_args(parse(*base)).to_dict())
+    before = flat(dataclasses.asdict(config_from_args(parse(*base))))
     value = other_value(key, before[key])
-    after = flat(config_from_args(parse(*base, *given_by(way, key, value, tmp_path))).to_dict())
+    given = given_by(way, key, value, tmp_path)
+    after = flat(dataclasses.asdict(config_from_args(parse(*base, *given))))
     assert {k for k in after if after[k] != before[k]} == {key}
     assert after[key] == value
 
@@ -134,10 +137,10 @@ def test_each_train_setting_changes_exactly_its_field(key, way, tmp_path):
 @pytest.mark.parametrize("key", PPO_KEYS)
 def test_each_ppo_setting_changes_exactly_its_field(key, way, tmp_path):
     base = ["--learner", "ppo", *BASE_FLAGS.get(key, [])]
-    before = flat(train_configs(parse(*base))[2].to_dict())
+    before = flat(dataclasses.asdict(train_configs(parse(*base))[2]))
     value = other_value(key, before[key])
     learner, _, config = train_configs(parse(*base, *given_by(way, key, value, tmp_path)))
-    after = flat(config.to_dict())
+    after = flat(dataclasses.asdict(config))
     assert learner == "ppo"
     assert {k for k in after if after[k] != before[k]} == {key}
     assert after[key] == value
@@ -156,7 +159,7 @@ def test_the_help_shows_each_flags_default_per_preset_and_its_unit(capsys, monke
             blocks[flag] += " " + line.strip()
         else:
             flag = None
-    presets = {name: flat(preset_config(name).to_dict()) for name in preset_names.PRESETS}
+    presets = {name: flat(dataclasses.asdict(preset_config(name))) for name in preset_names.PRESETS}
     for key in TRAIN_KEYS:
         if key == "backend":  # add_backend_arguments's own flag, with its own help
             continue

@@ -148,6 +148,26 @@ def test_reset_with_a_new_scenario_rebuilds(open_floor):
     backend.close()
 
 
+def test_a_camera_moved_to_a_new_world_draws_what_a_new_camera_draws():
+    """The renderer that a reset into another scenario rebinds (CameraRenderer.rebind) gives
+    the same pixels, depth and segmentation, bit for bit, as a backend built there."""
+    maze, curve = load_scenario("maze"), load_scenario("curve")
+    moved = MujocoBackend(curve)
+    moved.camera_frame()  # the renderer exists, bound to the curve's model
+    moved.reset(maze)
+    fresh = MujocoBackend(maze)
+    try:
+        for backend in (moved, fresh):
+            apply_action(backend, 1, DriveSettings())
+        assert np.array_equal(moved.camera_frame(), fresh.camera_frame())
+        assert np.array_equal(moved.camera_depth(), fresh.camera_depth())
+        assert np.array_equal(moved.camera_segmentation(), fresh.camera_segmentation())
+        assert len(np.unique(fresh.camera_segmentation())) > 2  # walls, floor, and more
+    finally:
+        moved.close()
+        fresh.close()
+
+
 def test_the_body_turns_as_its_wheels_say_when_a_turn_follows_a_straight(open_floor):
     """No skid: after a1, each period of a2 yaws the body by what the wheel angles give
     (differential-drive odometry), and by the kinematics of DriveSettings once settled."""

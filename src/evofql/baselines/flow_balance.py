@@ -66,7 +66,7 @@ from typing import Any
 
 import numpy as np
 
-from evofql.environment.perceiving import AgentPerception, wrapped_angle
+from evofql.environment.perceiving import AgentPerception
 from evofql.environment.rewards import COLLISION_DISTANCE_M
 from evofql.environment.rollout import Transition
 from evofql.perception.groundtruth import focal_length_px
@@ -74,7 +74,7 @@ from evofql.perception.horn_schunck import downsample, to_gray
 from evofql.perception.pipeline import PerceptionOutput, PerceptionSettings
 from evofql.perception.regions import region_means, strip_bounds
 from evofql.world import robot
-from evofql.world.robot import DriveSettings
+from evofql.world.robot import DriveSettings, wrapped_angle
 
 FORWARD, LEFT, RIGHT, ESCAPE = 0, 1, 2, 3
 """a1 … a4 as action indices."""

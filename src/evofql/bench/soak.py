@@ -6,8 +6,9 @@ step. The run is a real :class:`~evofql.learners.fql.run.TrainingRun` (preset ``
 with the evolutionary correction), writing its files after every attempt as ``evofql
 train`` does, into a temporary directory unless ``--out`` is given; attempts are cut short
 (``--time-limit``, 5 simulated seconds by default) so that 500 of them take minutes, not
-hours (24 921 steps; 267 s on the 2-core development machine, MuJoCo, software GL, and
-563 s while other jobs loaded it about tenfold).
+hours. With ``--layouts`` every attempt draws a new generated layout
+(:mod:`evofql.world.layouts`), so that ``--attempts 1000`` watches the memory over 1 000
+layout switches.
 
 Reported, early against late, measured in the same run: the RSS after the baseline
 attempt (50, or the middle attempt of a run shorter than 100) and after the last; the median
@@ -48,6 +49,10 @@ def register(subparsers) -> None:
     parser.add_argument("--time-limit", type=float, default=5.0, metavar="SECONDS",
                         help="simulated seconds per attempt (default: 5)")
     parser.add_argument("--scenario", default="curve", help="scenario name or file")
+    parser.add_argument("--layouts", default=None, metavar="FAMILIES",
+                        help="draw a new layout of these comma-separated families every "
+                             "attempt instead (e.g. corridor,rooms,pillars,maze: one layout "
+                             "switch per attempt)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=None,
                         help="keep the run's files here (default: a temporary directory)")
@@ -144,14 +149,15 @@ class SoakReport:
 
 
 def soak(num_attempts: int, *, time_limit_s: float, scenario: str = "curve", seed: int = 0,
-         out: Path | None = None) -> SoakReport:
-    """Run ``num_attempts`` training attempts in this process and report growth."""
+         out: Path | None = None, layouts: str | None = None) -> SoakReport:
+    """Run ``num_attempts`` training attempts in this process and report growth; with
+    ``layouts`` (comma-separated families) each attempt in a new layout."""
     if num_attempts < 4:
         raise ValueError(f"--attempts must be at least 4, got {num_attempts}")
     if not (math.isfinite(time_limit_s) and time_limit_s > 0):
         raise ValueError(f"--time-limit must be a positive number of seconds, got {time_limit_s}")
     config = preset_config("tuned", scenario=scenario, seed=seed, num_attempts=num_attempts,
-                           time_limit_s=time_limit_s)
+                           time_limit_s=time_limit_s, layouts=layouts)
     with tempfile.TemporaryDirectory(prefix="evofql-soak-") as scratch:
         started = time.perf_counter()
         training = TrainingRun(config, out or Path(scratch))
@@ -190,10 +196,12 @@ def soak(num_attempts: int, *, time_limit_s: float, scenario: str = "curve", see
 
 def run(args) -> int:
     report = soak(args.attempts, time_limit_s=args.time_limit, scenario=args.scenario,
-                  seed=args.seed, out=args.out)
+                  seed=args.seed, out=args.out, layouts=args.layouts)
     verdict = "within" if report.rss_within_tolerance else "beyond"
+    where = (f"a new layout of {args.layouts} every attempt" if args.layouts
+             else f"in {args.scenario}")
     print(f"soak: {report.num_attempts} attempts, {report.num_steps} steps in one process, "
-          f"{report.wall_s:.0f} s")
+          f"{where}, {report.wall_s:.0f} s")
     print(f"memory: RSS {report.rss_baseline_mib:.1f} MiB after attempt "
           f"{report.baseline_attempt}, {report.rss_end_mib:.1f} MiB after attempt "
           f"{report.num_attempts}: {report.rss_growth:+.1%} ({verdict} the "

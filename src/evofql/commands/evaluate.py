@@ -5,23 +5,31 @@ Two forms:
 - ``evofql evaluate RUN_DIR [RUN_DIR ...]``: each run's final Q-table (or a PPO run's saved
   model), greedy (no learning), in the run's scenario, drive and camera
   (:mod:`evofql.experiments.evaluations`); with ``--learning online``, a FQL table greedy but
-  learning within each episode as in training, from the trained table at every start;
+  learning within each episode as in training, from the trained table at every start; with
+  ``--scenario S``, in scenario S instead (a shipped name or a file), every other setting the
+  run's own (perception, drive, camera, safety routine, time limit);
 - ``evofql evaluate --policy NAME --scenario S``: a baseline that needs no learning
   (:data:`evofql.baselines.registry.BASELINES`: ``flow-balance``, ``braitenberg``, ``random``,
-  ``forward``) in scenario S (a shipped name or a file), with the default drive and camera.
+  ``forward``, ``bug2``, ``potential-field``) in scenario S (a shipped name or a file),
+  with the default drive and camera.
 
 Examples::
 
     evofql evaluate runs/demo/train --episodes 20
     evofql evaluate runs/tables/runs/*/*/r1-evo/seed-* --episodes 20 --workers 2
+    evofql evaluate runs/demo/train --scenario heldout/zigzag.yaml --episodes 20
     evofql evaluate --policy flow-balance --scenario curve --episodes 20
 
 Writes ``episodes.csv`` (one row per episode) and ``evaluation.json`` (success rate,
 collision rate, SPL, time to target, and what was evaluated; see :mod:`evofql.evaluation.episodes`)
 into ``--out``; by default ``RUN_DIR/evaluation`` (``evaluation-disc`` with ``--success
 disc``, ``evaluation-online`` with ``--learning online``, ``evaluation-online-disc`` with
-both; each run its own; ``--out`` takes a single RUN_DIR), or for a baseline
-``evaluations/<policy>-<scenario name>`` under the current directory.
+both; with ``--scenario S``, ``evaluation-<name of S>`` and the same suffixes, e.g.
+``evaluation-zigzag-disc``: a scenario whose name would give one of the four folders above,
+``disc``, ``online`` or ``online-disc``, needs ``--out``; each run its own; ``--out`` takes a
+single RUN_DIR), or for a baseline ``evaluations/<policy>-<scenario name>`` under the
+current directory. The ``evaluation.json`` of a run evaluated with ``--scenario`` names the
+scenario as given (``scenario``) and the run's own (``trained_scenario``).
 
 Runs are skipped, and said so, when they are not finished (no ``finished.json``: still
 training, or stopped) or were evaluated before with the same settings (so
@@ -42,7 +50,7 @@ from pathlib import Path
 
 from evofql.sim.factory import add_backend_arguments
 
-BASELINE_NAMES = ("flow-balance", "braitenberg", "random", "forward")
+BASELINE_NAMES = ("flow-balance", "braitenberg", "random", "forward", "bug2", "potential-field")
 """The choices of ``--policy`` (:data:`evofql.baselines.registry.BASELINES`, kept here so that
 the parser does not import the agents)."""
 
@@ -58,7 +66,9 @@ def register(subparsers) -> None:
     parser.add_argument("--policy", choices=BASELINE_NAMES, default=None,
                         help="evaluate this baseline instead of a trained run (with --scenario)")
     parser.add_argument("--scenario", default=None,
-                        help="the baseline's scenario: a shipped name or a scenario file")
+                        help="the scenario: a shipped name or a scenario file; a baseline's, "
+                             "or one a trained run is evaluated in instead of its own (into "
+                             "RUN_DIR/evaluation-NAME)")
     parser.add_argument("--episodes", type=int, default=20, help="episodes (default: 20)")
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of the episodes' starts, tie-breaks and random draws "
@@ -78,7 +88,8 @@ def register(subparsers) -> None:
                              "each episode, from the trained table at every start "
                              "(writes RUN_DIR/evaluation-online)")
     parser.add_argument("--out", type=Path, default=None,
-                        help="where to write the results (default: RUN_DIR/evaluation, or "
+                        help="where to write the results (default: RUN_DIR/evaluation, "
+                             "RUN_DIR/evaluation-SCENARIO with --scenario, or "
                              "evaluations/POLICY-SCENARIO for a baseline); a single RUN_DIR")
     parser.add_argument("--workers", type=int, default=1,
                         help="runs evaluated at once, each in a process of its own (default: "
@@ -100,9 +111,6 @@ def _check_form(args) -> None:
     if args.policy is not None and args.scenario is None:
         raise ValueError(f"--policy {args.policy} needs --scenario (curve, s-curve, maze or "
                          "a scenario file)")
-    if args.run_dirs and args.scenario is not None:
-        raise ValueError("--scenario goes with --policy; a trained run is evaluated in its "
-                         "own scenario")
     if args.policy is not None and args.learning != "frozen":
         raise ValueError("--learning online is for a trained run's table; a baseline "
                          "does not learn")

@@ -81,7 +81,13 @@ import os
 import sys
 from pathlib import Path
 
-from evofql.experiments.jobs import QUICK, SCENARIOS, PlanSettings, fidelity_by_default
+from evofql.experiments.jobs import (
+    MODEL_NAMES,
+    QUICK,
+    SCENARIOS,
+    PlanSettings,
+    fidelity_by_default,
+)
 from evofql.learners.preset_names import PRESETS
 
 DEFAULTS = PlanSettings()
@@ -109,6 +115,9 @@ def register(subparsers) -> None:
                              "and copied into OUT/scenarios/ when the plan is made, so a "
                              "resumed reproduction reads the copy from any directory; the "
                              "file's stem names its runs' directory)")
+    parser.add_argument("--models", nargs="+", choices=MODEL_NAMES, default=None,
+                        help="the models of Tables III-IV to run (default: all four; e.g. "
+                             "r1-evo alone, the paper's proposed model)")
     parser.add_argument("--fidelity", action=argparse.BooleanOptionalAction, default=None,
                         help="add the fidelity rows to Tables III-IV of preset paper: its R1 "
                              "runs with the paper's own flow, classic single-scale HS "
@@ -154,7 +163,8 @@ def settings_from_args(args) -> PlanSettings:
             "num_transfer_attempts": args.transfer_budget,
             "time_limit_s": args.time_limit,
             "presets": tuple(args.presets) if args.presets else None,
-            "scenarios": tuple(args.scenarios) if args.scenarios else None}
+            "scenarios": tuple(args.scenarios) if args.scenarios else None,
+            "models": tuple(args.models) if args.models else None}
     values = {k: v if v is not None else getattr(base, k) for k, v in pick.items()}
     return PlanSettings(tables=tables, fidelity=fidelity_from_args(args, values["presets"]),
                         **values)

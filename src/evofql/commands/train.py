@@ -102,7 +102,7 @@ def preset_defaults() -> dict[str, dict[str, Any]]:
     from evofql.learners.ppo.config import PPOConfig
     ppo = {key: value for key, value in flattened(PPOConfig().to_dict()).items()
            if key.split(".")[0] in PPO_ONLY}
-    return {name: {**flattened(preset_config(name).to_dict()), "preset": DEFAULT_PRESET,
+    return {name: {**flattened(dataclasses.asdict(preset_config(name))), "preset": DEFAULT_PRESET,
                    "learner": LearnerChoice().learner, **ppo} for name in PRESETS}
 
 
@@ -174,8 +174,8 @@ def _configs(overrides: dict[str, Any]):
         raise SettingsError(f"{', '.join(fql_only)}: not for --learner ppo (FQL settings)",
                             fql_only[0] if len(fql_only) == 1 else None)
     environment = config.to_dict()
-    ppo_config = PPOConfig.from_dict({**{name: environment[name] for name in ENV_FIELDS},
-                                      **ppo_own})
+    ppo_config = PPOConfig.from_dict({**{name: environment[name] for name in ENV_FIELDS
+                                         if name in environment}, **ppo_own})
     return learner, config, ppo_config
 
 
@@ -187,10 +187,12 @@ def config_from_args(args):
 
 def report_finished_run(scenario, out: Path, summary, *, learned: str, files: str) -> None:
     """Draw a finished run's figures and print its summary and where its files are
-    (``learned``: what the learner did, e.g. children bred; ``files``: its own files)."""
+    (``learned``: what the learner did, e.g. children bred; ``files``: its own files);
+    ``scenario`` None for a run that draws its layouts (no map of its paths)."""
     from evofql.visualisation.run_figures import plot_learning_curve, plot_trajectories
-    figures = [plot_trajectories(scenario, out, out / "trajectories.png"),
-               plot_learning_curve(out, out / "learning-curve.png")]
+    figures = [plot_learning_curve(out, out / "learning-curve.png")]
+    if scenario is not None:  # a run that draws its layouts has no one map to draw on
+        figures.insert(0, plot_trajectories(scenario, out, out / "trajectories.png"))
     first = summary.first_success if summary.first_success is not None else "none"
     print(f"{summary.num_attempts} attempts: {summary.num_successes} successes, first "
           f"success at attempt {first}, closest approach {summary.best_distance_m:.2f} m, "
@@ -258,7 +260,9 @@ def _train(args, config, run_class, *, kind: str, learned, files: str, final: st
     backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
     training = open_run(lambda: run_class(config, args.out, resume=args.resume,
                                           backend=backend), backend)
-    label = f"{scenario.name} {config.reward} {kind} {config.preset} seed {config.seed}"
+    place = (scenario.name if config.layouts is None
+             else f"layouts {config.layouts} ({config.split})")
+    label = f"{place} {config.reward} {kind} {config.preset} seed {config.seed}"
     watchers = []
     if live and args.live is not None:
         from evofql.visualisation.live import LiveView
@@ -267,8 +271,9 @@ def _train(args, config, run_class, *, kind: str, learned, files: str, final: st
     summary = run_attempts(training, label, args, watchers)
     if isinstance(summary, int):
         return summary
-    report_finished_run(scenario, args.out, summary, learned=learned(training, summary),
-                        files=files)
+    report_finished_run(scenario if config.layouts is None else None, args.out, summary,
+                        learned=learned(training, summary),
+                        files=files if config.layouts is None else f"{files}, layouts.csv")
     print(f"evaluate the final {final} greedily with: evofql evaluate {args.out}")
     return 0
 

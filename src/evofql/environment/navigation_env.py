@@ -8,6 +8,10 @@ scenario="my.yaml")``.
 
 from __future__ import annotations
 
+import dataclasses
+import math
+from collections.abc import Sequence
+from pathlib import Path
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -18,7 +22,8 @@ from evofql.environment.rewards import COLLISION_DISTANCE_M, RewardFunction, Sen
 from evofql.sim.backend import Backend, apply_action
 from evofql.sim.factory import make_backend
 from evofql.world import robot
-from evofql.world.robot import DriveSettings
+from evofql.world.layouts import FAMILIES, SPLITS, draw_layout, generate_layout
+from evofql.world.robot import DriveSettings, Pose, wrapped_angle
 from evofql.world.scenario import Scenario, load_scenario
 
 ENV_IDS = {"evofql/Curve-v0": "curve", "evofql/SCurve-v0": "s-curve", "evofql/Maze-v0": "maze"}
@@ -45,13 +50,25 @@ class NavigationEnv(gym.Env):
     (:meth:`~evofql.world.scenario.Scenario.start_pose`),
     so ``reset(seed=...)`` decides the start. Without jitter the start is deterministic.
 
+    **Layouts**: with ``layouts`` (generated layout families, :mod:`evofql.world.layouts`),
+    every reset first draws the episode's layout from :attr:`np_random`
+    (:func:`~evofql.world.layouts.draw_layout`: a family of ``layouts``, a seed of the
+    ``split``), then its start, so ``reset(seed=...)`` decides both. ``reset(options=
+    {"scenario": S})`` (a :class:`~evofql.world.scenario.Scenario`, a shipped name or a file)
+    puts this and the following episodes in S instead, until the next draw. The layout of the
+    episode in progress is :attr:`scenario`.
+
     **Episode end**: *terminated* on a collision (a central sonar, indices 2–5, reads
     ≤ ``collision_distance_m``, or the body touches a wall) or on success (the scenario's
     rule: inside the target disc, or within a fraction of the initial distance); *truncated*
     when the scenario's time limit of simulated time is reached.
 
     **Info**: ``x``, ``y``, ``yaw`` (m, m, rad), ``target_distance`` (m),
-    ``collision``, ``success``, ``sim_time`` (s).
+    ``target_bearing`` (rad: the target's direction from the robot's heading, > 0 to the
+    left, in [−π, π)), ``collision``, ``success``, ``sim_time`` (s). The pose is the robot's
+    odometry, noise-free: the simulator's pose, which a PointNav agent's "GPS+compass" gives
+    too; with the target's distance and bearing it is what the goal-seeking baselines
+    (:mod:`evofql.baselines.bug2`) and R1's progress term know of the target.
 
     Parameters
     ----------
@@ -78,13 +95,22 @@ class NavigationEnv(gym.Env):
         instead of building ``scenario`` in an empty scene.
     camera_fov_deg : float
         The camera's field of view (60° in the paper; Section V proposes a wider one).
+    layouts : sequence of str, optional
+        Layout families to draw every episode's layout from; ``scenario`` is then only the
+        world the backend is built in before the first reset (default: the split's first
+        layout of the first family).
+    split : str
+        The split of the layouts' seeds (``train``, ``validation`` or ``test``,
+        :data:`~evofql.world.layouts.SPLITS`).
+    time_limit_s : float, optional
+        Replaces the time limit of every layout drawn (and of ``scenario``); None: their own.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
 
     def __init__(
         self,
-        scenario: str | Scenario = "curve",
+        scenario: str | Scenario | None = None,
         *,
         reward: str | RewardFunction = "r1",
         backend: str | Backend = "mujoco",
@@ -96,10 +122,21 @@ class NavigationEnv(gym.Env):
         coppeliasim_timeout_s: float = 5.0,
         use_open_scene: bool = False,
         camera_fov_deg: float = robot.CAMERA_FOV_DEG,
+        layouts: Sequence[str] = (),
+        split: str = "train",
+        time_limit_s: float | None = None,
     ):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
-        self.scenario = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+        self.layouts = tuple(layouts)
+        self.split = split
+        self.time_limit_s = time_limit_s
+        if self.layouts:
+            check_layouts(self.layouts, split)
+            if scenario is None:
+                scenario = generate_layout(self.layouts[0], SPLITS[split].start)
+        self.scenario = self._with_limit(_scenario(scenario if scenario is not None
+                                                   else "curve"))
         self.reward_fn = make_reward(reward) if isinstance(reward, str) else reward
         self.backend = (
             make_backend(backend, self.scenario, host=host, port=port,
@@ -123,6 +160,11 @@ class NavigationEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
+        if options and "scenario" in options:
+            self.scenario = self._with_limit(_scenario(options["scenario"]))
+        elif self.layouts:
+            self.scenario = self._with_limit(draw_layout(self.layouts, self.split,
+                                                         self.np_random))
         jitter = self.scenario.jitter
         start = (self.scenario.start_pose(self.np_random)
                  if jitter.xy_m > 0 or jitter.yaw_deg > 0 else None)
@@ -161,6 +203,11 @@ class NavigationEnv(gym.Env):
     def close(self):
         self.backend.close()
 
+    def _with_limit(self, scenario: Scenario) -> Scenario:
+        if self.time_limit_s is None:
+            return scenario
+        return dataclasses.replace(scenario, time_limit_s=self.time_limit_s)
+
     def _distance(self) -> float:
         return self.backend.pose().distance_to(self.scenario.target.position)
 
@@ -174,9 +221,32 @@ class NavigationEnv(gym.Env):
         return {
             "x": pose.x, "y": pose.y, "yaw": pose.yaw,
             "target_distance": self._target_distance,
+            "target_bearing": _bearing(pose, self.scenario.target.position),
             "collision": collision, "success": success,
             "sim_time": self.backend.sim_time(),
         }
+
+
+def check_layouts(layouts: Sequence[str], split: str) -> None:
+    """A ``ValueError`` (one line) unless ``layouts`` are families of
+    :data:`~evofql.world.layouts.FAMILIES`, at least one, and ``split`` a split."""
+    if not layouts:
+        raise ValueError(f"layouts: name at least one family ({', '.join(FAMILIES)})")
+    unknown = [family for family in layouts if family not in FAMILIES]
+    if unknown:
+        raise ValueError(f"layouts: unknown family {unknown[0]!r}; choose from "
+                         f"{', '.join(FAMILIES)}")
+    if split not in SPLITS:
+        raise ValueError(f"split: must be one of {', '.join(SPLITS)}, got {split!r}")
+
+
+def _scenario(scenario: str | Path | Scenario) -> Scenario:
+    return scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+
+
+def _bearing(pose: Pose, point: tuple[float, float]) -> float:
+    """The direction of ``point`` from ``pose``'s heading, rad in [−π, π), > 0 to the left."""
+    return wrapped_angle(math.atan2(point[1] - pose.y, point[0] - pose.x) - pose.yaw)
 
 
 def register_envs() -> None:

@@ -9,7 +9,6 @@ action of the last control period and the yaw change the env reports over it (th
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -17,12 +16,7 @@ import numpy as np
 from evofql.environment.rollout import Transition
 from evofql.perception.pipeline import FlowPerception, PerceptionOutput, PerceptionSettings
 from evofql.world import robot
-from evofql.world.robot import DriveSettings
-
-
-def wrapped_angle(angle_rad: float) -> float:
-    """``angle_rad`` in [−π, π)."""
-    return (angle_rad + math.pi) % (2 * math.pi) - math.pi
+from evofql.world.robot import DriveSettings, wrapped_angle
 
 
 class AgentPerception:

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from evofql.baselines.scripted import ScriptedAgent
-from evofql.environment.perceiving import AgentPerception, wrapped_angle
+from evofql.environment.perceiving import AgentPerception
 from evofql.environment.rollout import Callback, Step, rollout
 from evofql.environment.settings import EnvSettings, make_env
 from evofql.evaluation.replay import AttemptReplay
@@ -39,7 +39,7 @@ from evofql.perception.pipeline import PerceptionOutput, PerceptionSettings
 from evofql.perception.regions import region_densities
 from evofql.training.run_dir import RunDir
 from evofql.world import robot
-from evofql.world.robot import DriveSettings
+from evofql.world.robot import DriveSettings, wrapped_angle
 
 TRUTH_BACKEND = "mujoco"
 """The one backend that renders depth and segmentation, so the one with a ground truth."""

@@ -33,6 +33,7 @@ from evofql.learners.fql.run import TrainingRun
 from evofql.sim.backend import Backend
 from evofql.training import files
 from evofql.training.run_dir import STEP_FIELDS, RunDir
+from evofql.world.layouts import generate_layout
 from evofql.world.scenario import Scenario
 
 
@@ -154,11 +155,18 @@ class AttemptReplay:
         rng = np.random.default_rng()
         rng.bit_generator.state = start.rng_state
         self.agent = FQLAgent(perception=self.config.perception, fql=self.config.fql, rng=rng,
-                              q=start.q, safety_distance_m=self.config.safety_distance_m)
+                              q=start.q, safety_distance_m=self.config.safety_distance_m,
+                              drive=self.config.drive, camera_fov_deg=self.config.camera_fov_deg)
 
     @property
     def scenario(self) -> Scenario:
-        return EnvSettings.of(self.config).load_scenario()
+        """The scenario of the attempt: the run's, or in a run that draws its layouts the
+        attempt's layout (``layouts.csv``; the rerun's env draws the same one)."""
+        settings = EnvSettings.of(self.config)
+        if settings.layouts is not None:
+            row = self.run_dir.read_layouts()[self.attempt - 1]
+            return settings.with_time_limit(generate_layout(row["family"], row["seed"]))
+        return settings.load_scenario()
 
     def run(self, callbacks: Sequence[Callback] = (), *, backend: Backend | None = None
             ) -> AttemptResult | None:

@@ -11,7 +11,8 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from evofql.experiments.executor import JobCounts, JobResult
 
 
-def _duration(seconds: float | None) -> str:
+def duration_text(seconds: float | None) -> str:
+    """``h:mm:ss``, or "estimating" for None."""
     if seconds is None:
         return "estimating"
     minutes, secs = divmod(round(seconds), 60)
@@ -34,7 +35,7 @@ def job_progress(console: Console, *, disable: bool = False
         progress.update(task, total=counts.total, completed=finished, status=(
             f"done {counts.done}, skipped {counts.skipped}, running {counts.running}, "
             f"left {counts.left}, failed {counts.failed}, "
-            f"time left ≈ {_duration(counts.eta_s())}"))
+            f"time left ≈ {duration_text(counts.eta_s())}"))
         if result is not None and result.status == "failed":
             progress.console.print(f"[red]failed[/] {result.job.key}: {result.error}")
 

@@ -6,12 +6,17 @@ its ``episodes.csv`` and ``evaluation.json`` are written into the run's ``evalua
 another directory). With ``learning="online"`` a FQL table learns within each episode as in
 training, still without exploration, from the trained table at every episode's start
 (``evaluation-online/``): the paper's controller changes its table as it drives, and a table
-that only succeeds while it learns is told apart from one that succeeds frozen.
+that only succeeds while it learns is told apart from one that succeeds frozen. With
+:attr:`EvaluationOptions.in_scenario` the run is evaluated in another scenario, with its own
+perception, drive, camera, safety routine and time limit, into ``evaluation-<scenario name>/``
+(:meth:`EvaluationOptions.folder_in`); its ``evaluation.json`` names the scenario evaluated
+in (``scenario``) and the one trained in (``trained_scenario``). :func:`trained_agent`
+builds the policy of a trained run, for these evaluations and for ``evofql benchmark``.
 :func:`plan_evaluations` says what each run needs:
 
 - a run without ``finished.json`` (still training, or stopped) is skipped, ``not finished``;
 - a run whose ``evaluation.json`` was made with the same settings (episodes, seed, jitter,
-  success rule, learning) is skipped, ``evaluated before`` (unless forced), so that a
+  success rule, learning, scenario) is skipped, ``evaluated before`` (unless forced), so that a
   stopped command resumes;
 - the others are evaluated by :func:`evaluate_runs`: one after another in this process, or
   with ``workers`` > 1 that many at a time, each in a fresh process of its own
@@ -34,6 +39,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from evofql.environment.rollout import Policy
 from evofql.environment.settings import EnvSettings, make_env
 from evofql.evaluation.episodes import (
     evaluate_policy,
@@ -43,7 +49,7 @@ from evofql.evaluation.episodes import (
 )
 from evofql.experiments.own_process import JobProcessError, call_in_own_process
 from evofql.learners.fql.agent import FQLAgent, OnlineGreedyAgent
-from evofql.learners.fql.config import read_train_config
+from evofql.learners.fql.config import TrainConfig, read_train_config
 from evofql.learners.ppo.config import PPOConfig, is_ppo_settings
 from evofql.sim.factory import make_backend
 from evofql.training.run_dir import RunDir
@@ -79,6 +85,9 @@ class EvaluationOptions:
     """``"frozen"``: ε = 0 and no learning; ``"online"`` (FQL runs only): ε = 0, the table
     learning within each episode as in training and restored to the trained one at each
     episode's start (:class:`~evofql.learners.fql.agent.OnlineGreedyAgent`)."""
+    in_scenario: str | None = None
+    """The scenario a trained run is evaluated in (a shipped name or a file, as given), its
+    other settings the run's; None: the run's own scenario."""
     backend: str = "mujoco"
     host: str = "localhost"
     port: int = 23000
@@ -97,9 +106,39 @@ class EvaluationOptions:
 
     @property
     def folder(self) -> str:
-        """The run's folder these options write into (:meth:`RunDir.evaluation_folder`)."""
+        """The run's folder these options write into in its own scenario
+        (:meth:`RunDir.evaluation_folder`)."""
         return RunDir.evaluation_folder(disc=self.success_rule == "disc",
                                         online=self.learning == "online")
+
+    def folder_in(self, scenario_name: str) -> str:
+        """The run's folder these options write into when the run is evaluated in the
+        scenario named ``scenario_name``: :attr:`folder` in its own scenario, else
+        ``evaluation-<name>`` (``evaluation-<name>-disc``, ``-online``, ``-online-disc``).
+
+        Raises
+        ------
+        ValueError
+            The folder would be one of the run's own (:attr:`RunDir.EVALUATION_FOLDERS`: a
+            scenario named ``disc``, ``online`` or ``online-disc``).
+        """
+        if self.in_scenario is None:
+            return self.folder
+        named = self.folder.replace(RunDir.EVALUATION, f"{RunDir.EVALUATION}-{scenario_name}",
+                                    1)
+        if named in RunDir.EVALUATION_FOLDERS:
+            raise ValueError(f"scenario {scenario_name!r}: its folder {named} is that of "
+                             "another evaluation in the run's own scenario; give --out")
+        return named
+
+    def env_settings(self, config) -> EnvSettings:
+        """The environment of the run whose settings are ``config`` in the scenario these
+        options evaluate it in: the run's own, or :attr:`in_scenario` (without the layouts
+        the run may have drawn from in training)."""
+        settings = EnvSettings.of(config)
+        if self.in_scenario is None:
+            return settings
+        return dataclasses.replace(settings, scenario=self.in_scenario, layouts=None)
 
     @classmethod
     def from_args(cls, args) -> EvaluationOptions:
@@ -107,7 +146,9 @@ class EvaluationOptions:
         return cls(num_episodes=args.episodes, seed=args.seed, jitter_xy_m=args.jitter_xy,
                    jitter_yaw_deg=args.jitter_yaw,
                    success_rule=None if args.success == "scenario" else args.success,
-                   learning=args.learning, backend=args.backend, host=args.host,
+                   learning=args.learning,
+                   in_scenario=args.scenario if args.run_dirs else None,
+                   backend=args.backend, host=args.host,
                    port=args.port, coppeliasim_timeout_s=args.coppeliasim_timeout,
                    use_open_scene=args.coppeliasim_scene == "open")
 
@@ -133,11 +174,17 @@ class EvaluationOptions:
 
     def matches(self, document: dict[str, Any], scenario) -> bool:
         """Whether ``document`` (an ``evaluation.json``) was made with these episodes, seed,
-        jitter, success rule and learning, in ``scenario`` (the evaluated run's, without the
+        jitter, success rule and learning, in ``scenario`` (the one evaluated in, without the
         jitter; a document without ``success`` used the scenario's rule, one without
-        ``learning`` a frozen table)."""
+        ``learning`` a frozen table, one without ``trained_scenario`` the run's own
+        scenario)."""
         evaluated = self.scenario(scenario)
-        return (document.get("num_episodes") == self.num_episodes
+        elsewhere = "trained_scenario" in document
+        if self.in_scenario is None:
+            same_place = not elsewhere
+        else:
+            same_place = elsewhere and document.get("scenario") == self.in_scenario
+        return (same_place and document.get("num_episodes") == self.num_episodes
                 and document.get("seed") == self.seed
                 and document.get("jitter_xy_m") == evaluated.jitter.xy_m
                 and document.get("jitter_yaw_deg") == evaluated.jitter.yaw_deg
@@ -161,7 +208,7 @@ class RunEvaluation:
     """Why it failed."""
 
 
-def _env_config(run: RunDir):
+def run_env_config(run: RunDir) -> TrainConfig:
     """The :class:`~evofql.learners.fql.config.TrainConfig` whose environment the run trained
     in (a PPO run's too).
 
@@ -196,11 +243,11 @@ def plan_evaluations(run_dirs: Sequence[Path], options: EvaluationOptions, *,
     planned = []
     for run_dir in dict.fromkeys(Path(r) for r in run_dirs):  # each once, in order
         run = RunDir(run_dir)
-        scenario = EnvSettings.of(_env_config(run)).load_scenario()
+        scenario = options.env_settings(run_env_config(run)).load_scenario()
         if options.learning == "online" and is_ppo_settings(run.read_settings() or {}):
             raise ValueError(f"{run.path}: a PPO run; --learning online evaluates FQL "
                              "tables only")
-        where = Path(out) if out is not None else run.file(options.folder)
+        where = Path(out) if out is not None else run.file(options.folder_in(scenario.name))
         prior = None if force or not run.is_finished() else read_summary(where)
         if not run.is_finished():
             planned.append(RunEvaluation(run.path, where, NOT_FINISHED))
@@ -211,41 +258,62 @@ def plan_evaluations(run_dirs: Sequence[Path], options: EvaluationOptions, *,
     return planned
 
 
+def trained_agent(run: RunDir, *, seed: int, learning: str = "frozen") -> tuple[Policy, str]:
+    """The policy of the trained run in ``run`` and its evaluation's label: a FQL run's final
+    Q-table greedy (ε = 0; frozen, or learning within each episode with ``learning="online"``,
+    :data:`LEARNING_MODES`), with the run's perception, drive, camera and safety routine, its
+    ties broken by ``numpy.random.default_rng(seed)``; or a PPO run's saved model, greedy.
+    What ``evofql evaluate`` and ``evofql benchmark`` drive.
+
+    Raises
+    ------
+    ValueError
+        The directory holds no run, its config or its table is damaged, or ``learning`` is
+        ``"online"`` for a PPO run.
+    """
+    import numpy as np
+
+    config = run_env_config(run)
+    run_settings = run.read_settings()
+    if is_ppo_settings(run_settings):
+        if learning != "frozen":
+            raise ValueError(f"{run.path}: a PPO run; --learning online evaluates FQL "
+                             "tables only")
+        from evofql.learners.ppo.run import greedy_ppo_agent
+        ppo_config = PPOConfig.from_dict(run_settings)
+        return greedy_ppo_agent(run, ppo_config), f"ppo-{ppo_config.observation}-greedy"
+    q = run.load_qtable(num_rules=2 ** config.perception.num_regions,
+                        num_actions=robot.NUM_ACTIONS)
+    common = dict(perception=config.perception, fql=config.fql,
+                  rng=np.random.default_rng(seed), q=q,
+                  safety_distance_m=config.safety_distance_m, drive=config.drive,
+                  camera_fov_deg=config.camera_fov_deg)
+    if learning == "online":
+        return OnlineGreedyAgent(**common), "fql-greedy-online"
+    return FQLAgent(**common, greedy=True), "fql-greedy"
+
+
 def evaluate_run(run_dir: str, options: dict[str, Any], out: str) -> dict[str, Any]:
     """Evaluate the run in ``run_dir`` greedily with ``options``
     (:class:`EvaluationOptions` as a dict), write its files into ``out``, and return its
     ``evaluation.json``. Plain data in and out: it runs in a process of its own."""
-    import numpy as np
-
     settings = EvaluationOptions(**options)
     run = RunDir(run_dir)
-    config = _env_config(run)
-    run_settings = run.read_settings()
-    if is_ppo_settings(run_settings):
-        from evofql.learners.ppo.run import greedy_ppo_agent
-        ppo_config = PPOConfig.from_dict(run_settings)
-        agent = greedy_ppo_agent(run, ppo_config)
-        label = f"ppo-{ppo_config.observation}-greedy"
-    else:
-        q = run.load_qtable(num_rules=2 ** config.perception.num_regions,
-                            num_actions=robot.NUM_ACTIONS)
-        common = dict(perception=config.perception, fql=config.fql,
-                      rng=np.random.default_rng(settings.seed), q=q,
-                      safety_distance_m=config.safety_distance_m, drive=config.drive,
-                      camera_fov_deg=config.camera_fov_deg)
-        online = settings.learning == "online"
-        agent = OnlineGreedyAgent(**common) if online else FQLAgent(**common, greedy=True)
-        label = "fql-greedy-online" if online else "fql-greedy"
-    scenario = settings.scenario(EnvSettings.of(config).load_scenario())
+    config = run_env_config(run)
+    agent, label = trained_agent(run, seed=settings.seed, learning=settings.learning)
+    env_settings = settings.env_settings(config)
+    scenario = settings.scenario(env_settings.load_scenario())
     backend = settings.make_backend(scenario, camera_fov_deg=config.camera_fov_deg)
-    env = make_env(EnvSettings.of(config), backend, scenario=scenario)
+    env = make_env(env_settings, backend, scenario=scenario)
     try:
         rows, summary = evaluate_policy(env, agent, num_episodes=settings.num_episodes,
                                         seed=settings.seed)
     finally:
         env.close()
+    where = ({"scenario": config.scenario} if settings.in_scenario is None else
+             {"scenario": settings.in_scenario, "trained_scenario": config.scenario})
     return write_evaluation(Path(out), rows, summary, {
-        "policy": label, "run_dir": str(run_dir), "scenario": config.scenario,
+        "policy": label, "run_dir": str(run_dir), **where,
         "success": settings.success_rule or "scenario", "learning": settings.learning})
 
 

@@ -51,6 +51,8 @@ TRANSFERS = (("curve", "s-curve"), ("s-curve", "maze"))
 """Table V's transfers: scenario 1 → 2 and 2 → 3."""
 MODELS = (("r0", False), ("r1", False), ("r0", True), ("r1", True))
 """Table III's rows, in the paper's order: (reward, evolution)."""
+MODEL_NAMES = tuple(f"{reward}-{'evo' if evolution else 'noevo'}" for reward, evolution in MODELS)
+"""The models by name (``r0-noevo`` … ``r1-evo``), as :attr:`PlanSettings.models` takes them."""
 FIDELITY_PRESET = "paper"
 """The preset whose Tables III and IV get the fidelity rows (:attr:`PlanSettings.fidelity`)."""
 PAPER_FLOW_METHOD = "classic"
@@ -141,6 +143,10 @@ class PlanSettings:
     :attr:`presets`): its R1 runs with the paper's own flow, :data:`PAPER_FLOW_METHOD`.
     ``reproduce`` turns it on by default where that flow is not the preset's
     (:func:`fidelity_by_default`); a ``plan.json`` made before it existed has none."""
+    models: tuple[str, ...] = MODEL_NAMES
+    """The models of Tables III and IV that are run (:data:`MODEL_NAMES`; all by default):
+    e.g. only ``r1-evo``, the paper's proposed model, to learn in many scenarios at a quarter
+    of the cost. Table V's transfers are R1's and need both R1 models."""
 
     def __post_init__(self) -> None:
         if min(self.num_seeds, self.num_attempts, self.num_transfer_attempts) < 1:
@@ -153,6 +159,12 @@ class PlanSettings:
         if files and not {3, 4} & set(self.tables):
             raise ValueError(f"scenario files ({', '.join(files)}) are for Tables III and IV: "
                              "Table V's transfers are between the paper's scenarios")
+        unknown = sorted(set(self.models) - set(MODEL_NAMES))
+        if unknown or not self.models:
+            raise ValueError(f"models must be some of {', '.join(MODEL_NAMES)}, got "
+                             f"{', '.join(self.models) or 'none'}")
+        if 5 in self.tables and not {"r1-evo", "r1-noevo"} <= set(self.models):
+            raise ValueError("Table V's transfers need both R1 models (r1-evo, r1-noevo)")
         if self.fidelity and FIDELITY_PRESET not in self.presets:
             raise ValueError(f"the fidelity rows are preset {FIDELITY_PRESET}'s, which is not "
                              f"among the presets {', '.join(self.presets)}")
@@ -164,11 +176,13 @@ class PlanSettings:
         return [t for t in TRANSFERS if t[0] in self.scenarios and t[1] in self.scenarios]
 
     def to_dict(self) -> dict[str, Any]:
+        """``plan.json``'s settings; ``models`` only where not all (as before it existed)."""
         return {"tables": list(self.tables), "presets": list(self.presets),
                 "scenarios": list(self.scenarios), "num_seeds": self.num_seeds,
                 "num_attempts": self.num_attempts,
                 "num_transfer_attempts": self.num_transfer_attempts,
-                "time_limit_s": self.time_limit_s, "fidelity": self.fidelity}
+                "time_limit_s": self.time_limit_s, "fidelity": self.fidelity,
+                **({} if self.models == MODEL_NAMES else {"models": list(self.models)})}
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PlanSettings:
@@ -262,6 +276,8 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
             for reward, evolution in MODELS:
                 if not ({3, 4} & set(settings.tables)) and reward != "r1":
                     continue
+                if variant_name(reward, evolution) not in settings.models:
+                    continue
                 for seed in seeds:
                     add(run_place(preset, scenario_group(scenario), reward, evolution, seed),
                         job_config(preset, run_scenario(out_dir, scenario), reward, evolution,
@@ -279,6 +295,8 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
         if settings.fidelity and preset == FIDELITY_PRESET and {3, 4} & set(settings.tables):
             for scenario in settings.scenarios:
                 for evolution in (False, True):
+                    if variant_name("r1", evolution) not in settings.models:
+                        continue
                     for seed in seeds:
                         add(run_place(preset, scenario_group(scenario), "r1", evolution, seed,
                                       PAPER_FLOW_METHOD),

@@ -29,13 +29,13 @@ PLAN_FILE = "plan.json"
 
 _PLAN_TYPES = {"tables": list, "presets": list, "scenarios": list, "num_seeds": int,
                "num_attempts": int, "num_transfer_attempts": int,
-               "time_limit_s": (int, float, type(None)), "fidelity": bool}
+               "time_limit_s": (int, float, type(None)), "fidelity": bool, "models": list}
 """The JSON type of each field of ``plan.json`` (beside them, ``provenance``: the versions
 the reproduction was started with, :mod:`evofql.training.provenance`)."""
-_ADDED_PLAN_KEYS = {"fidelity"}
+_ADDED_PLAN_KEYS = {"fidelity", "models"}
 """Fields that a ``plan.json`` of an older evofql lacks: it gets their default."""
 PROVENANCE_KEY = "provenance"
-_PLAN_ITEM_TYPES = {"tables": int, "presets": str, "scenarios": str}
+_PLAN_ITEM_TYPES = {"tables": int, "presets": str, "scenarios": str, "models": str}
 
 
 def read_plan(path: Path) -> PlanSettings:

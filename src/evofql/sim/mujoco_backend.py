@@ -26,6 +26,32 @@ import mujoco  # noqa: E402  (MUJOCO_GL must be set before the import)
 _NO_SENSORS = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
 
 
+class CameraRenderer(mujoco.Renderer):
+    """MuJoCo's offscreen renderer, able to move to another model of the same assets.
+
+    Making a :class:`mujoco.Renderer` makes a GL context, a scene and a render context:
+    100–200 ms, most of it the GL context, and more than the reset of a whole attempt when
+    every attempt is in a new layout. Every model of :func:`~evofql.sim.mjcf.build_mjcf`
+    has the same textures and materials and no meshes, skins or flexes, so the GL context
+    and the scene can stay: :meth:`rebind` makes only the render context of the new model
+    (its textures uploaded again; a few ms). It sets the renderer's model and render
+    context, which :class:`mujoco.Renderer` keeps in private attributes;
+    ``tests/sim/test_mujoco_backend.py`` checks that a rebound renderer draws the same
+    pixels, depth and segmentation as a new one, so a MuJoCo release that changes them
+    fails there, not silently.
+    """
+
+    def rebind(self, model: mujoco.MjModel) -> None:
+        """Draw ``model`` from now on (a model of :func:`~evofql.sim.mjcf.build_mjcf`)."""
+        if self._gl_context:
+            self._gl_context.make_current()
+        self._mjr_context.free()
+        self._model = model
+        self._mjr_context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._mjr_context)
+        self._mjr_context.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
+
+
 class MujocoBackend:
     """A P3-DX in ``scenario``, simulated by MuJoCo; see :class:`~evofql.sim.backend.Backend`.
 
@@ -46,11 +72,12 @@ class MujocoBackend:
         self._build(scenario)
 
     def _build(self, scenario: Scenario) -> None:
-        self.close()
         self.scenario = scenario
         self.model = mujoco.MjModel.from_xml_string(
             build_mjcf(scenario, camera_fov_deg=self.camera_fov_deg))
         self.data = mujoco.MjData(self.model)
+        if self._renderer is not None:  # a new world: the camera keeps its GL context
+            self._renderer.rebind(self.model)
         model = self.model
         self._camera_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "front")
         robot_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "robot")
@@ -106,7 +133,7 @@ class MujocoBackend:
         if self._renderer is None:
             height, width = robot.CAMERA_RESOLUTION
             try:
-                self._renderer = mujoco.Renderer(self.model, height=height, width=width)
+                self._renderer = CameraRenderer(self.model, height=height, width=width)
             except Exception as error:  # the GL libraries raise many kinds
                 raise RenderingUnavailable(choose_gl(), error) from error
             flags = self._renderer.scene.flags

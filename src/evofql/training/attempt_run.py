@@ -13,6 +13,8 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
+import numpy as np
+
 from evofql.environment.navigation_env import NavigationEnv
 from evofql.environment.rollout import AttemptResult, Callback, Step, rollout
 from evofql.environment.settings import EnvSettings, make_env
@@ -36,7 +38,8 @@ class RunSummary:
     spl: float
     """Success weighted by path length over the attempts (:mod:`evofql.world.metrics`)."""
     shortest_path_m: float
-    """ℓ of SPL: the shortest path from the start to the goal region."""
+    """ℓ of SPL: the shortest path from the start to the goal region (in a run that draws its
+    layouts, the mean over its attempts' layouts)."""
 
 
 class TrajectoryRecorder(Callback):
@@ -71,6 +74,10 @@ class AttemptRun(Callback):
         self._backend = backend
         self._env: NavigationEnv | None = None
         self._trajectory = TrajectoryRecorder()
+        self.layout_rows = self.run_dir.read_layouts()[:len(self.rows)]
+        """Each attempt's layout (``layouts.csv``) in a run that draws its layouts; written
+        before the checkpoint, so that a resumed run has at least the checkpoint's attempts
+        here."""
 
     def env_settings(self) -> EnvSettings:
         """The settings of the environment, scenario and reward (:func:`make_env`)."""
@@ -110,7 +117,15 @@ class AttemptRun(Callback):
 
     def _append_row(self, result: AttemptResult, *, evolved: int = 0,
                     num_safety_steps: int = 0) -> None:
-        """Add the attempt's row of ``attempts.csv``."""
+        """Add the attempt's row of ``attempts.csv`` (and of ``layouts.csv``, written now, in a
+        run that draws its layouts)."""
+        layout = self.env.scenario.layout
+        if self.env.layouts and layout is not None:
+            self.layout_rows.append({
+                "attempt": result.attempt, "layout": self.env.scenario.name,
+                "family": layout.family, "seed": layout.seed,
+                "shortest_path_m": layout.shortest_path_m})
+            self.run_dir.write_layouts(self.layout_rows)
         self.rows.append({
             "attempt": result.attempt, "outcome": result.outcome,
             "num_steps": result.num_steps, "sim_time_s": result.sim_time_s,
@@ -122,8 +137,20 @@ class AttemptRun(Callback):
         })
 
     def summary(self) -> RunSummary:
+        """The run's summary; SPL with each attempt's own ℓ in a run that draws its layouts
+        (and ``shortest_path_m`` their mean)."""
         successes = [r["attempt"] for r in self.rows if r["outcome"] == "success"]
-        shortest = shortest_path_length(self.env_settings().load_scenario())
+        succeeded = [r["outcome"] == "success" for r in self.rows]
+        lengths = [r["path_length_m"] for r in self.rows]
+        if self.env_settings().layouts is not None:
+            shortest_paths = [r["shortest_path_m"] for r in self.layout_rows]
+            shortest = float(np.mean(shortest_paths)) if shortest_paths else math.inf
+            spl = (float(np.mean([success_weighted_by_path_length([s], [p], ell) for s, p, ell
+                                  in zip(succeeded, lengths, shortest_paths, strict=True)]))
+                   if self.rows else 0.0)
+        else:
+            shortest = shortest_path_length(self.env_settings().load_scenario())
+            spl = success_weighted_by_path_length(succeeded, lengths, shortest)
         return RunSummary(
             num_attempts=len(self.rows), num_successes=len(successes),
             first_success=successes[0] if successes else None,
@@ -131,8 +158,5 @@ class AttemptRun(Callback):
                                 default=math.inf),
             num_children_bred=self.num_children_bred,
             success_rate=len(successes) / len(self.rows) if self.rows else 0.0,
-            spl=success_weighted_by_path_length(
-                [r["outcome"] == "success" for r in self.rows],
-                [r["path_length_m"] for r in self.rows], shortest),
-            shortest_path_m=shortest,
+            spl=spl, shortest_path_m=shortest,
         )

@@ -5,6 +5,7 @@ Layout (every file written atomically, :func:`evofql.training.files.write_atomic
 
     config.json          every setting (TrainConfig.to_dict), plus "provenance"
     attempts.csv         one row per attempt (ATTEMPT_FIELDS)
+    layouts.csv          a run that draws its layouts: each attempt's layout (LAYOUT_FIELDS)
     evolution.csv        one row per child bred (EVOLUTION_FIELDS)
     trajectories/attempt-NNNN.csv   every step of attempt NNNN (STEP_FIELDS)
     starts/attempt-NNNN.json        the agent's state when attempt NNNN began (its Q-table
@@ -63,6 +64,12 @@ the action instead. A policy without perception leaves ``densities`` and ``top_r
 EVOLUTION_FIELDS = ("bred_after_attempt", "parent_attempts", "parent_scores_m")
 """Columns of ``evolution.csv``: the attempt after which a child was bred, its parents'
 attempt numbers and scores (closest approaches, m), space-separated."""
+LAYOUT_FIELDS = ("attempt", "layout", "family", "seed", "shortest_path_m")
+"""Columns of ``layouts.csv``: the generated layout of each attempt (its name, family and
+seed, :mod:`evofql.world.layouts`) and ℓ, its shortest path from the nominal start (m)."""
+LAYOUT_COLUMNS: dict[str, files.Column] = {
+    "attempt": files.integer, "layout": str, "family": str, "seed": files.integer,
+    "shortest_path_m": files.number}
 ATTEMPT_INTEGERS = ("attempt", "num_steps", "evolved", "num_safety_steps")
 """The integer columns of ``attempts.csv``; ``outcome`` is text, the others numbers."""
 ATTEMPT_NUMBERS = tuple(n for n in ATTEMPT_FIELDS
@@ -97,6 +104,7 @@ class RunDir:
 
     CONFIG = "config.json"
     ATTEMPTS = "attempts.csv"
+    LAYOUTS = "layouts.csv"
     EVOLUTION = "evolution.csv"
     TRAJECTORIES = "trajectories"
     STARTS = "starts"
@@ -258,6 +266,24 @@ class RunDir:
                 raise files.RunFileError(f"{path}: damaged attempts file (row {number} is "
                                          f"attempt {row['attempt']})")
         return rows
+
+    def write_layouts(self, rows: Sequence[dict[str, Any]]) -> None:
+        files.write_atomic(self.file(self.LAYOUTS), files.csv_text(LAYOUT_FIELDS, rows))
+
+    def read_layouts(self) -> list[dict[str, Any]]:
+        """Rows of ``layouts.csv`` as written (attempt and seed ints, ℓ a float); empty when
+        there is none."""
+        path = self.file(self.LAYOUTS)
+        if not path.exists():
+            return []
+        rows = files.read_table(path, "layouts file", LAYOUT_COLUMNS)
+        for number, row in enumerate(rows, start=1):
+            if int(row["attempt"]) != number:
+                raise files.RunFileError(f"{path}: damaged layouts file (row {number} is "
+                                         f"attempt {row['attempt']})")
+        return [{"attempt": int(r["attempt"]), "layout": r["layout"], "family": r["family"],
+                 "seed": int(r["seed"]), "shortest_path_m": float(r["shortest_path_m"])}
+                for r in rows]
 
     def write_evolution(self, rows: Sequence[dict[str, Any]]) -> None:
         files.write_atomic(self.file(self.EVOLUTION), files.csv_text(EVOLUTION_FIELDS, rows))

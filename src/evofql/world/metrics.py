@@ -43,15 +43,21 @@ def occupancy(scenario: Scenario, *, clearance_m: float, grid_m: float
                             f"(at most {MAX_GRID_CELLS} cells)")
     xs = np.arange(xmin, xmax, grid_m)
     ys = np.arange(ymin, ymax, grid_m)
-    px, py = np.meshgrid(xs, ys, indexing="ij")
-    blocked = np.zeros(px.shape, dtype=bool)
+    blocked = np.zeros((len(xs), len(ys)), dtype=bool)
     for wall in scenario.walls:
+        # Only the cells within the wall's footprint grown by the clearance (and a cell)
+        # can be blocked by it: test those.
+        corners = np.asarray(wall.corners())
+        reach = clearance_m + grid_m
+        i0, i1 = np.searchsorted(xs, (corners[:, 0].min() - reach, corners[:, 0].max() + reach))
+        j0, j1 = np.searchsorted(ys, (corners[:, 1].min() - reach, corners[:, 1].max() + reach))
+        px, py = np.meshgrid(xs[i0:i1], ys[j0:j1], indexing="ij")
         c, s = math.cos(wall.yaw), math.sin(wall.yaw)
         dx, dy = px - wall.center[0], py - wall.center[1]
         along, across = c * dx + s * dy, -s * dx + c * dy
         out_along = np.maximum(np.abs(along) - wall.length / 2, 0)
         out_across = np.maximum(np.abs(across) - wall.thickness / 2, 0)
-        blocked |= np.hypot(out_along, out_across) <= clearance_m
+        blocked[i0:i1, j0:j1] |= np.hypot(out_along, out_across) <= clearance_m
     return blocked, (float(xs[0]), float(ys[0]))
 
 

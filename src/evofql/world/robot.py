@@ -68,6 +68,11 @@ NUM_ACTIONS = 4
 ACTION_NAMES = ("a1 forward", "a2 left", "a3 right", "a4 back then turn right")
 
 
+def wrapped_angle(angle_rad: float) -> float:
+    """``angle_rad`` in [−π, π)."""
+    return (angle_rad + math.pi) % (2 * math.pi) - math.pi
+
+
 @dataclass(frozen=True)
 class Pose:
     """A planar pose: position in metres and yaw in radians (counter-clockwise from x)."""

@@ -12,6 +12,8 @@ format, key by key (lengths in metres, angles in degrees)::
     target: {x: 4.0, y: 4.0, radius: 0.3}
     success: {rule: disc}            # or {rule: fraction, fraction: 0.1}
     wall_defaults: {thickness: 0.1, height: 0.5, texture: noise}   # optional
+    generated: {family: maze, seed: 17, split: train, draw: 0, shortest_path_m: 7.3,
+                time_share: 0.31, greedy_share: 0.42, start_trapped: true}   # optional
     walls:
       - {from: [0, -0.8], to: [2, -0.8]}                       # a straight segment
       - {center: [1, 1], size: [0.4, 0.4], yaw_deg: 30}        # a box (size = full x, y)
@@ -22,6 +24,10 @@ or ``flat``; optical flow needs texture, so ``flat`` walls are nearly invisible
 to it). Success ``disc`` means the robot's centre is inside the target disc; ``fraction``
 means within that fraction of the initial distance to the target (the paper's rule for
 scenario 3).
+
+``generated`` is written by the layout generator (:mod:`evofql.world.layouts`) and read
+into :attr:`Scenario.layout` (a :class:`LayoutRecord`): which family and seed made the file,
+and the reach figures measured when it was made. A scenario without it is not generated.
 
 ``start.jitter`` spreads the start pose of each attempt (:meth:`Scenario.start_pose`): the
 position is drawn uniformly over the disc of radius ``xy_m`` around the nominal start (uniform
@@ -121,6 +127,28 @@ class StartJitter:
 
 
 @dataclass(frozen=True)
+class LayoutRecord:
+    """How a generated layout was made and measured (the file's ``generated`` key)."""
+
+    family: str
+    """The layout family (``evofql.world.layouts.FAMILIES``)."""
+    seed: int
+    split: str
+    """The split of seeds the seed lies in (``evofql.world.layouts.SPLITS``)."""
+    draw: int
+    """Which draw of (family, seed) kept the generator's rules, 0 for the first."""
+    shortest_path_m: float
+    """ℓ from the nominal start to the goal region (``metrics.shortest_path_length``)."""
+    time_share: float
+    """ℓ driven at a1's speed, as a share (0–1) of the time limit (``check_reach``)."""
+    greedy_share: float
+    """Share (0–1) of the reachable free space whose greedy descent of the straight-line
+    distance reaches the goal (``check_reach``)."""
+    start_trapped: bool
+    """Whether the greedy descent from the nominal start's cell sticks before the goal."""
+
+
+@dataclass(frozen=True)
 class Scenario:
     """A validated scenario; build one with :func:`load_scenario`."""
 
@@ -135,6 +163,8 @@ class Scenario:
     success_fraction: float
     walls: tuple[Wall, ...]
     jitter: StartJitter = StartJitter()
+    layout: LayoutRecord | None = None
+    """How the layout generator made it; None for a scenario that is not generated."""
 
     def start_pose(self, rng: np.random.Generator | None = None) -> Pose:
         """The start of an attempt: nominal without ``rng``, else drawn by ``start.jitter``.
@@ -194,7 +224,7 @@ class Scenario:
 
 _TOP_KEYS = {
     "name", "description", "time_limit_s", "start", "target", "success", "wall_defaults",
-    "walls",
+    "generated", "walls",
 }
 _REQUIRED_TOP = ("start", "target", "walls")
 _START_KEYS = {"x", "y", "yaw_deg", "jitter"}
@@ -206,6 +236,8 @@ _SEGMENT_KEYS = {"from", "to"} | _STYLE_KEYS
 _BOX_KEYS = {"center", "size", "yaw_deg"} | _STYLE_KEYS
 _ARC_KEYS = {"arc"} | _STYLE_KEYS
 _ARC_INNER_KEYS = {"center", "radius", "start_deg", "end_deg", "pieces"}
+_GENERATED_KEYS = {"family", "seed", "split", "draw", "shortest_path_m", "time_share",
+                   "greedy_share", "start_trapped"}
 _DEFAULT_STYLE = {"thickness": 0.1, "height": 0.5, "texture": "noise"}
 
 
@@ -266,6 +298,25 @@ class _Reader:
         if name not in mapping:
             raise self.fail(f"{key}.{name}" if key else name, "missing required key")
         return mapping[name]
+
+    def count(self, value: Any, key: str) -> int:
+        """A whole number >= 0 (not a bool)."""
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise self.fail(key, f"expected an integer >= 0, got {_short(value)}")
+        return value
+
+    def text(self, value: Any, key: str) -> str:
+        """A non-empty printable string."""
+        if not isinstance(value, str) or not value or not value.isprintable():
+            raise self.fail(key, f"expected a non-empty printable string, got {_short(value)}")
+        return value
+
+    def share(self, value: Any, key: str) -> float:
+        """A number from 0 to 1."""
+        number = self.number(value, key, non_negative=True)
+        if number > 1:
+            raise self.fail(key, f"must be <= 1, got {number:g}")
+        return number
 
 
 def _style(reader: _Reader, raw: dict[str, Any], defaults: dict[str, Any], key: str):
@@ -340,6 +391,27 @@ def _walls(reader: _Reader, raw_walls: Any, defaults: dict[str, Any]) -> tuple[W
     return tuple(walls)
 
 
+def _layout(reader: _Reader, raw: Any) -> LayoutRecord:
+    """The ``generated`` mapping, every key required."""
+    raw = reader.mapping(raw, "generated", _GENERATED_KEYS)
+    values = {name: reader.required(raw, name, "generated") for name in sorted(_GENERATED_KEYS)}
+    trapped = values["start_trapped"]
+    if not isinstance(trapped, bool):
+        raise reader.fail("generated.start_trapped", f"expected true or false, got "
+                          f"{_short(trapped)}")
+    return LayoutRecord(
+        family=reader.text(values["family"], "generated.family"),
+        seed=reader.count(values["seed"], "generated.seed"),
+        split=reader.text(values["split"], "generated.split"),
+        draw=reader.count(values["draw"], "generated.draw"),
+        shortest_path_m=reader.number(values["shortest_path_m"], "generated.shortest_path_m",
+                                      positive=True),
+        time_share=reader.number(values["time_share"], "generated.time_share", positive=True),
+        greedy_share=reader.share(values["greedy_share"], "generated.greedy_share"),
+        start_trapped=trapped,
+    )
+
+
 def parse_scenario(data: Any, source: str, default_name: str) -> Scenario:
     """Validate the parsed contents of a scenario file; ``source`` names it in errors."""
     reader = _Reader(source)
@@ -390,6 +462,7 @@ def parse_scenario(data: Any, source: str, default_name: str) -> Scenario:
             xy_m=reader.number(jitter.get("xy_m", 0.0), "start.jitter.xy_m", non_negative=True),
             yaw_deg=jitter_yaw,
         ),
+        layout=_layout(reader, top["generated"]) if "generated" in top else None,
     )
 
 

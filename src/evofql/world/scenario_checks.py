@@ -21,10 +21,10 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from evofql.world.metrics import CLEARANCE_M, GRID_M, occupancy, shortest_path_length
 from evofql.world.robot import WHEEL_RADIUS_M, DriveSettings, Pose
@@ -133,17 +133,28 @@ def _start_cell(scenario: Scenario, origin: tuple[float, float], grid_m: float
 def reachable_cells(blocked: np.ndarray, start: tuple[int, int]) -> np.ndarray:
     """Cells connected to ``start`` through free cells, 8-connected (the cells the shortest
     path of :func:`evofql.world.metrics.shortest_path_length` can reach)."""
-    reached = np.zeros(blocked.shape, dtype=bool)
-    reached[start] = True
-    queue = deque([start])
+    return _flood_fill(np.ascontiguousarray(blocked), start[0], start[1])
+
+
+@njit(cache=True)
+def _flood_fill(blocked: np.ndarray, start_i: int, start_j: int) -> np.ndarray:
+    """Breadth-first flood fill of the free cells from (start_i, start_j), 8-connected."""
     nx, ny = blocked.shape
-    while queue:
-        i, j = queue.popleft()
-        for di, dj in _NEIGHBOURS:
-            a, b = i + di, j + dj
-            if 0 <= a < nx and 0 <= b < ny and not blocked[a, b] and not reached[a, b]:
-                reached[a, b] = True
-                queue.append((a, b))
+    reached = np.zeros((nx, ny), dtype=np.bool_)
+    queue = np.empty(nx * ny, dtype=np.int64)
+    reached[start_i, start_j] = True
+    queue[0], head, tail = start_i * ny + start_j, 0, 1
+    while head < tail:
+        i, j = divmod(queue[head], ny)
+        head += 1
+        for di in (-1, 0, 1):
+            for dj in (-1, 0, 1):
+                a, b = i + di, j + dj
+                if ((di or dj) and 0 <= a < nx and 0 <= b < ny and not blocked[a, b]
+                        and not reached[a, b]):
+                    reached[a, b] = True
+                    queue[tail] = a * ny + b
+                    tail += 1
     return reached
 
 

@@ -13,11 +13,12 @@ from __future__ import annotations
 import dataclasses
 import json
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 from evofql.control.evolution import EvolutionSettings
 from evofql.control.fuzzy_q import FQLSettings
 from evofql.environment.rewards import COLLISION_DISTANCE_M, R0Settings, R1Settings
+from evofql.environment.settings import EnvSettings, without_unset_layouts
 from evofql.learners.preset_names import PRESETS
 from evofql.perception.pipeline import PerceptionSettings
 from evofql.training.files import RunFileError
@@ -81,6 +82,13 @@ class TrainConfig:
     evolution: EvolutionSettings = field(default_factory=EvolutionSettings)
     perception: PerceptionSettings = field(default_factory=PerceptionSettings)
     drive: DriveSettings = field(default_factory=DriveSettings)
+    layouts: str | None = None
+    """Comma-separated layout families (corridor, rooms, pillars, maze) that each attempt's
+    layout is drawn from, a new one every attempt (docs/layouts.md); None: every attempt in
+    the scenario."""
+    split: Literal["train", "validation", "test"] = "train"
+    """The split of the layouts' seeds: train (learning), validation (choosing), test (the
+    benchmark only)."""
 
     def __post_init__(self) -> None:
         if self.reward not in REWARDS:
@@ -92,12 +100,15 @@ class TrainConfig:
         if not self.collision_distance_m >= 0:
             raise ValueError(
                 f"collision_distance_m must be >= 0, got {self.collision_distance_m}")
+        EnvSettings.of(self)  # checks the layouts
 
     def reward_settings(self) -> R0Settings | R1Settings:
         return self.r1 if self.reward == "r1" else self.r0
 
     def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        """The settings as plain data (``config.json``), without the layout settings when
+        there are no layouts (:func:`~evofql.environment.settings.without_unset_layouts`)."""
+        return without_unset_layouts(dataclasses.asdict(self))
 
     def to_json(self) -> str:
         return json.dumps(self.to_dict(), indent=2, sort_keys=True)

@@ -20,9 +20,10 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 from evofql.environment.rewards import COLLISION_DISTANCE_M, R0Settings, R1Settings
+from evofql.environment.settings import without_unset_layouts
 from evofql.learners.fql.config import SETTING_RANGES, TrainConfig
 from evofql.perception.pipeline import PerceptionSettings
 from evofql.training.settings_loader import settings_from_dict
@@ -33,7 +34,7 @@ LEARNER = "ppo"
 OBSERVATIONS = ("features", "image")
 ENV_FIELDS = ("scenario", "reward", "preset", "seed", "num_attempts", "backend",
               "time_limit_s", "camera_fov_deg", "collision_distance_m", "r1", "r0",
-              "perception", "drive")
+              "perception", "drive", "layouts", "split")
 """The fields shared with :class:`~evofql.learners.fql.config.TrainConfig` (their meaning is
 the same there)."""
 
@@ -117,6 +118,8 @@ class PPOConfig:
     perception: PerceptionSettings = field(default_factory=PerceptionSettings)
     """The flow perception of the ``"features"`` observation."""
     drive: DriveSettings = field(default_factory=DriveSettings)
+    layouts: str | None = None
+    split: Literal["train", "validation", "test"] = "train"
     learner: str = LEARNER
 
     def __post_init__(self) -> None:
@@ -141,7 +144,9 @@ class PPOConfig:
         return TrainConfig(**{name: getattr(self, name) for name in ENV_FIELDS})
 
     def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        """The settings as plain data (``config.json``), without the layout settings when
+        there are no layouts, as :meth:`TrainConfig.to_dict`."""
+        return without_unset_layouts(dataclasses.asdict(self))
 
     @classmethod
     def from_dict(cls, data: Any) -> PPOConfig:

@@ -1,0 +1,244 @@
+"""``evofql benchmark``: trained runs and baselines driven on a fixed suite of generated
+layouts, with the navigation metrics and their intervals, and the page that shows them.
+
+Two forms::
+
+    evofql benchmark RUN_DIR ... --policy NAME ... --suite test --out DIR
+    evofql benchmark --report DIR --markdown docs/benchmark.md [--check]
+
+The first drives every subject (a finished training run's final Q-table, greedy and frozen,
+or a PPO run's saved model, each in its own perception, drive, camera and safety routine;
+``--policy NAME``, repeatable, a baseline of :data:`evofql.baselines.registry.BASELINES` with
+the defaults) for ``--episodes`` episodes (default 2) on every layout of the suite
+(``--per-family`` of each family, default 25: 100 layouts) and on each ``--scenario`` (a
+shipped name or a file, repeatable: its own group in the tables, ``scenario <name>``, outside
+the overall figures), from the same seeded jittered starts for every subject (``--seed``). It
+writes into DIR, per subject and layout, ``cells/<subject>/<layout>/`` with ``episodes.csv``,
+``paths.csv`` (the position every second) and ``cell.json``, and once every cell is done
+``benchmark.csv`` and ``benchmark.json`` (per subject, family and overall: the success,
+collision and timeout rates with Wilson 95 % intervals, SPL with a cluster-bootstrap 95 %
+interval, the layouts resampled, and the median time to target) and a ``README.md`` of the
+directory (the layout of DIR:
+:mod:`evofql.experiments.benchmark_run`; the method: :mod:`evofql.analysis.benchmark`).
+``--time-limit`` replaces every layout's time limit (default: each layout's own, 120 s).
+
+A subject's label comes from its ``config.json`` (learner, preset, reward and evolution, what
+it trained in, seed) or its baseline's name, and names its row and directory; two subjects
+with one label are refused in one line. ``DIR/benchmark-plan.json`` records the plan: the
+same command resumes a stopped benchmark (the done cells are skipped, and it ends with the
+same files as one never stopped), another plan in the same DIR is refused in one line.
+``--workers N`` drives N cells at a time in a pool of processes (default: one per core; 1:
+in this process), ``--scheduler tcp://HOST:PORT`` on a Dask cluster, as ``evofql reproduce``
+runs its jobs (the workers must see DIR and the runs at the same paths); the files are the
+same whichever. A cell that fails is reported and the others go on; the exit status is then
+1 and ``benchmark.csv`` waits for a rerun.
+
+Measured on the shared 2-core development machine (MuJoCo, EGL, one cell at a time, other
+work beside it), on 8 layouts of the test suite, 2 episodes each: a FQL run (preset
+``evofql``) took 1.9 ms a control step and 1.39 s an episode (mean; 729 steps), the baselines
+``flow-balance`` 2.3 ms and 0.73 s (320 steps) and ``braitenberg`` 1.4 ms and 1.21 s (853
+steps), building the scene and the shortest paths included. An episode that runs to the time
+limit, 1200 steps, takes about 2.3 s; the default benchmark (100 layouts × 2 episodes) at
+most about 8 min a subject on one core.
+
+The second form writes the page of a finished benchmark (the method, the subjects, the table
+by family, the overall figures) to ``--markdown`` and the figure of every subject's paths on
+16 layouts of the suite to ``figures/benchmark-paths.png`` beside it
+(:mod:`evofql.report.benchmark_markdown`); with ``--check`` it writes nothing and exits 1
+when the page differs from what DIR generates.
+"""
+
+from __future__ import annotations
+
+import collections
+import contextlib
+import os
+import sys
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+from evofql.commands.evaluate import BASELINE_NAMES
+
+SUITES = ("train", "validation", "test")
+"""The splits of :data:`evofql.world.layouts.SPLITS`, kept here so that the parser does not
+import the layouts."""
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "benchmark", help="drive trained runs and baselines on a fixed suite of generated "
+                          "layouts; or write the page of a benchmark (--report)")
+    parser.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR",
+                        help="finished training runs (FQL or PPO) to benchmark")
+    parser.add_argument("--policy", action="append", choices=BASELINE_NAMES, default=[],
+                        help="a baseline to benchmark (repeatable)")
+    parser.add_argument("--suite", choices=SUITES, default="test",
+                        help="the split whose fixed suite of layouts is driven (default: test)")
+    parser.add_argument("--per-family", type=int, default=None, metavar="N",
+                        help="layouts of each family (default: 25; 0: the --scenario only)")
+    parser.add_argument("--episodes", type=int, default=None,
+                        help="episodes per subject and layout (default: 2)")
+    parser.add_argument("--scenario", action="extend", nargs="+", default=[],
+                        metavar="SCENARIO",
+                        help="shipped scenarios or scenario files to drive in as well, each "
+                             "its own group (copied into DIR/scenarios/)")
+    parser.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
+                        help="simulated seconds per episode on every layout (default: each "
+                             "layout's own)")
+    parser.add_argument("--seed", type=int, default=0,
+                        help="seed of every layout's starts and the policies' draws "
+                             "(default: 0)")
+    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
+                        help="the benchmark's directory (a rerun resumes it)")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="cells driven at once (default: one per core; 1: in this process)")
+    parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                        help="drive the cells on this Dask scheduler instead of a local pool")
+    parser.add_argument("--quiet", action="store_true", help="no progress display")
+    parser.add_argument("--report", type=Path, default=None, metavar="DIR",
+                        help="write the page of the finished benchmark in DIR instead "
+                             "(with --markdown)")
+    parser.add_argument("--markdown", type=Path, default=None, metavar="FILE",
+                        help="the page to write with --report (docs/benchmark.md); its figure "
+                             "goes into figures/ beside it")
+    parser.add_argument("--check", action="store_true",
+                        help="with --report: write nothing; exit 1 if FILE differs from what "
+                             "DIR generates")
+    parser.set_defaults(run=run)
+
+
+def _plan(args):
+    """The plan the flags ask for (a one-line error for a subject that is none)."""
+    from evofql.experiments.benchmark_plan import (
+        DEFAULT_EPISODES,
+        DEFAULT_PER_FAMILY,
+        BenchmarkPlan,
+        baseline_subject,
+        run_subject,
+    )
+
+    subjects = ([run_subject(path) for path in args.run_dirs]
+                + [baseline_subject(name) for name in args.policy])
+    return BenchmarkPlan(
+        subjects=tuple(subjects), suite=args.suite,
+        per_family=DEFAULT_PER_FAMILY if args.per_family is None else args.per_family,
+        num_episodes=DEFAULT_EPISODES if args.episodes is None else args.episodes,
+        scenarios=tuple(args.scenario), seed=args.seed, time_limit_s=args.time_limit)
+
+
+@contextlib.contextmanager
+def _progress(console, *, disable: bool) -> Iterator[Callable]:
+    """Yield the ``on_change`` of :func:`~evofql.experiments.benchmark_run.run_cells`: a bar
+    of the cells settled, with the time left; each failure printed as it happens."""
+    from rich.markup import escape
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+    )
+
+    from evofql.experiments.batch_progress import duration_text
+
+    progress = Progress(TextColumn("cells"), BarColumn(), MofNCompleteColumn(),
+                        TextColumn("{task.fields[status]}"), TimeElapsedColumn(),
+                        console=console, disable=disable)
+    task = progress.add_task("cells", total=None, status="")
+
+    def on_change(counts, result) -> None:
+        progress.update(task, total=counts.total,
+                        completed=counts.done + counts.skipped + counts.failed, status=(
+                            f"done {counts.done}, skipped {counts.skipped}, running "
+                            f"{counts.running}, failed {counts.failed}, time left ≈ "
+                            f"{duration_text(counts.eta_s())}"))
+        if result is not None and result.error is not None:
+            progress.console.print(f"[red]failed[/] {escape(result.cell.key)}: "
+                                   f"{escape(result.error)}", highlight=False)
+
+    with progress:
+        yield on_change
+
+
+def _overall_line(results, subject) -> str:
+    from evofql.experiments.benchmark_plan import OVERALL
+
+    group = OVERALL if OVERALL in results.groups else results.groups[0]
+    cell = results.cell(subject, group)
+    time = ("no success" if cell.median_time_s is None
+            else f"median time to target {cell.median_time_s:.1f} s")
+    return (f"{subject.label}: {group}, {cell.num_episodes} episodes: success "
+            f"{cell.success.rate:.0%} [{cell.success.low:.0%}, {cell.success.high:.0%}], "
+            f"collision {cell.collision.rate:.0%}, timeout {cell.timeout.rate:.0%}, SPL "
+            f"{cell.spl:.2f} [{cell.spl_interval[0]:.2f}, {cell.spl_interval[1]:.2f}], {time}")
+
+
+def _benchmark(args) -> int:
+    from rich.console import Console
+
+    from evofql.analysis.benchmark import read_benchmark
+    from evofql.experiments.benchmark_plan import save_plan
+    from evofql.experiments.benchmark_run import FAILED, plan_cells, run_cells
+    from evofql.report.benchmark_files import write_benchmark_files
+
+    plan = _plan(args)
+    save_plan(plan, args.out)
+    cells = plan_cells(plan, args.out)
+    console = Console()
+    try:
+        with _progress(console, disable=args.quiet) as on_change:
+            ended = run_cells(plan, cells, workers=args.workers, scheduler=args.scheduler,
+                              on_change=on_change)
+    except KeyboardInterrupt:
+        print(f"\nstopped; the cells done are kept in {args.out}: resume with the same "
+              "command", file=sys.stderr)
+        return 130
+    counts = collections.Counter(result.status for result in ended)
+    print(f"{len(cells)} cells ({len(plan.subjects)} subjects × {len(cells) // len(plan.subjects)}"
+          f" layouts): {counts['done']} done, {counts['skipped']} done before, "
+          f"{counts[FAILED]} failed")
+    if counts[FAILED]:
+        print(f"{counts[FAILED]} cells failed (their errors above): rerun the same command "
+              "to retry them; benchmark.csv is written once every cell is done",
+              file=sys.stderr)
+        return 1
+    results = read_benchmark(args.out)
+    written = write_benchmark_files(args.out, results)
+    for subject in plan.subjects:
+        print(_overall_line(results, subject))
+    print(f"wrote {', '.join(map(str, written))}; the page: evofql benchmark --report "
+          f"{args.out} --markdown FILE")
+    return 0
+
+
+def _report(args) -> int:
+    from evofql.report.benchmark_markdown import benchmark_page, write_benchmark_page
+
+    if args.check:
+        _, document = benchmark_page(args.report)
+        current = args.markdown.read_text(encoding="utf-8") if args.markdown.exists() else None
+        if current != document:
+            print(f"{args.markdown} differs from what {args.report} generates: rerun evofql "
+                  f"benchmark --report {args.report} --markdown {args.markdown}",
+                  file=sys.stderr)
+            return 1
+        print(f"{args.markdown} is what {args.report} generates")
+        return 0
+    written = write_benchmark_page(args.report, args.markdown)
+    print(f"wrote {', '.join(map(str, written))}")
+    return 0
+
+
+def run(args) -> int:
+    if args.report is not None:
+        if args.markdown is None:
+            raise ValueError("--report DIR needs --markdown FILE, the page to write")
+        if args.run_dirs or args.policy or args.out is not None:
+            raise ValueError("--report writes the page of a benchmark; it takes no subject "
+                             "and no --out")
+        return _report(args)
+    if args.markdown is not None or args.check:
+        raise ValueError("--markdown and --check go with --report DIR")
+    if args.out is None:
+        raise ValueError("benchmark needs --out DIR, the benchmark's directory")
+    return _benchmark(args)

@@ -1,0 +1,230 @@
+"""The page of a benchmark (``docs/benchmark.md``), generated from its directory by ``evofql
+benchmark --report DIR --markdown FILE``: what was driven and how (the method, written here so
+that the page explains itself), the subjects, the table of every subject by group, the overall
+figures, and the figure of the paths (``figures/benchmark-paths.png`` beside the page).
+
+Nothing on the page depends on where the benchmark's directory lies or when the page is
+made, so the committed page can be checked against the committed data.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from evofql.analysis.benchmark import (
+    MIN_SUCCESSES_FOR_INTERVAL,
+    BenchmarkCell,
+    BenchmarkResults,
+    Rate,
+    read_benchmark,
+)
+from evofql.analysis.statistics import BOOTSTRAP_RESAMPLES
+from evofql.environment.rewards import COLLISION_DISTANCE_M
+from evofql.evaluation.episodes import DEFAULT_JITTER
+from evofql.evaluation.paths import PATH_EVERY
+from evofql.experiments.benchmark_plan import (
+    OVERALL,
+    BenchmarkLayout,
+    Subject,
+    read_provenance,
+)
+from evofql.experiments.benchmark_run import cell_dir, read_paths
+from evofql.visualisation.benchmark_paths import PathsPanel, plot_benchmark_paths
+from evofql.world.layouts import FAMILIES
+
+COMMAND = "evofql benchmark --report results/benchmark --markdown docs/benchmark.md"
+"""The command that writes the committed page (from the repository's root)."""
+FIGURE = "figures/benchmark-paths.png"
+"""The figure of the paths, relative to the page."""
+FIGURE_PER_FAMILY = 4
+"""Layouts of each family in the figure: the first four of the suite's, 16 in all."""
+
+
+def _percent(value: float) -> str:
+    return f"{100 * value:.0f}"
+
+
+def _rate(share: Rate) -> str:
+    """``62 % [48–74]``: the rate and its Wilson interval, in per cent."""
+    return f"{_percent(share.rate)} % [{_percent(share.low)}–{_percent(share.high)}]"
+
+
+def _spl(cell: BenchmarkCell) -> str:
+    low, high = cell.spl_interval
+    return f"{cell.spl:.2f} [{low:.2f}–{high:.2f}]"
+
+
+def _time(cell: BenchmarkCell) -> str:
+    if cell.median_time_s is None:
+        return "no success"
+    if cell.time_interval is None:
+        return f"{cell.median_time_s:.1f} s"
+    low, high = cell.time_interval
+    return f"{cell.median_time_s:.1f} s [{low:.1f}–{high:.1f}]"
+
+
+def _group_cell(cell: BenchmarkCell) -> str:
+    return (f"**{_rate(cell.success)}**<br>SPL {_spl(cell)}<br>collisions "
+            f"{_percent(cell.collision.rate)} %, timeouts {_percent(cell.timeout.rate)} %")
+
+
+def _group_label(results: BenchmarkResults, group: str) -> str:
+    count = sum(1 for layout in results.layouts
+                if layout.group == group or (group == OVERALL and layout.generated))
+    return f"{group} ({count} layout{'s' * (count != 1)})"
+
+
+def _subject_settings(subject: Subject) -> str:
+    if subject.policy is not None:
+        return (f"baseline `{subject.policy}` (`evofql.baselines.registry`), the default "
+                "drive and camera, no safety routine")
+    safety = ("off" if subject.safety_distance_m is None
+              else f"on below {subject.safety_distance_m:g} m")
+    return (f"`{subject.run_dir}`: {subject.learner}, preset `{subject.preset}`, "
+            f"{subject.variant}, trained in {subject.trained_in}, seed {subject.seed}; its "
+            f"own perception, drive and camera; sonar safety routine {safety}")
+
+
+def _command(results: BenchmarkResults) -> str:
+    plan = results.plan
+    words = ["evofql benchmark"]
+    words += [subject.run_dir for subject in plan.subjects if subject.run_dir is not None]
+    words += [f"--policy {subject.policy}" for subject in plan.subjects
+              if subject.policy is not None]
+    words += [f"--suite {plan.suite}", f"--per-family {plan.per_family}",
+              f"--episodes {plan.num_episodes}", f"--seed {plan.seed}"]
+    words += [f"--scenario {scenario}" for scenario in plan.scenarios]
+    if plan.time_limit_s is not None:
+        words.append(f"--time-limit {plan.time_limit_s:g}")
+    return " ".join([*words, "--out results/benchmark"])
+
+
+def _method(results: BenchmarkResults) -> list[str]:
+    plan = results.plan
+    suite = len([layout for layout in results.layouts if layout.generated])
+    given = [layout.group for layout in results.layouts if not layout.generated]
+    time_limit = ("each layout's own (120 s for a generated one)" if plan.time_limit_s is None
+                  else f"{plan.time_limit_s:g} s of simulated time on every layout")
+    lines = [
+        "## Method", "",
+        f"- **Suite.** The fixed `{plan.suite}` suite of the layout generator "
+        f"(`evofql.world.layouts`): {plan.per_family} layout{'s' * (plan.per_family != 1)} "
+        "of each family "
+        f"({', '.join(FAMILIES)}), {suite} in all, each generated from its seed alone, the "
+        "same every time. The seeds of the splits (train, validation, test) do not overlap, "
+        "so a subject trained on the train split meets none of these layouts in training."
+        + (f" Beside the suite: {', '.join(f'`{g}`' for g in given)}, each a column of its "
+           "own and not part of the overall figures." if given else ""),
+        f"- **Episodes.** {plan.num_episodes} per subject and layout, each from a start "
+        "drawn within the layout's `start.jitter` (a layout without one: within "
+        f"{DEFAULT_JITTER.xy_m:g} m and ±{DEFAULT_JITTER.yaw_deg:g}° of its start), until "
+        f"the target, a collision or the time limit, {time_limit}. The starts are seeded from "
+        f"the benchmark's seed ({plan.seed}) and the layout's name only, so every subject "
+        "meets the same starts on a layout: the comparison is paired.",
+        "- **Subjects.** A trained run drives its final Q-table greedily and frozen (ε = 0, "
+        "no learning), or a PPO run its saved model greedily, each with the perception, "
+        "drive, camera and sonar safety routine of its own config; a baseline drives with "
+        "the default drive and camera. Every subject runs in MuJoCo.",
+        "- **Metrics.** Success, collision and timeout: the share of the episodes that "
+        "reached the target, hit a wall (a central sonar at or below d_l = "
+        f"{COLLISION_DISTANCE_M:g} m for every subject, or a contact of the body), or ran "
+        "out of time. SPL (Anderson et al. 2018): the mean over the episodes of "
+        "Sᵢ ℓᵢ / max(pᵢ, ℓᵢ), with ℓᵢ the any-angle shortest path around the walls from "
+        "episode i's own start to the goal (`evofql.world.metrics.shortest_path_length`) "
+        "and pᵢ the path driven. Time to target: the median simulated time of the "
+        "successful episodes.",
+        "- **Intervals (95 %).** Rates: Wilson's score interval (Wilson 1927) over the "
+        "episodes. SPL and the median time: a percentile cluster bootstrap (Efron 1979), "
+        f"{BOOTSTRAP_RESAMPLES} resamples of the layouts with replacement, each layout "
+        "drawn with all its episodes (they share its walls, so they are not independent); "
+        "seeded, so the same data give the same interval. A median time gets an interval "
+        f"from {MIN_SUCCESSES_FOR_INTERVAL} successes on.",
+        "- **Table.** Each cell by family: the success rate in bold with its interval, the "
+        "SPL with its interval, the collision and timeout rates; the overall figures, each "
+        "with its interval, follow it.", ""]
+    return lines
+
+
+def benchmark_markdown(results: BenchmarkResults, provenance: dict, *,
+                       figure: str | None = FIGURE) -> str:
+    """The page of ``results``; ``provenance`` is the plan's (the code that started the
+    benchmark); ``figure``, the path of the paths' figure relative to the page, None for
+    none."""
+    plan = results.plan
+    parts = ["# Navigation benchmark", "",
+             f"Generated by `{COMMAND}` from the benchmark committed in "
+             "`results/benchmark` (`evofql benchmark`: per subject and layout its episodes "
+             "and their paths). Do not edit it by hand: rerun the command; a test checks "
+             "that this file is what the command generates.", "",
+             *_method(results),
+             "Produced and made into this page by:", "", "```", _command(results), COMMAND,
+             "```", "",
+             f"Started with evofql {provenance.get('evofql', 'unknown')}, commit "
+             f"{provenance.get('git_commit') or 'unknown'}.", "",
+             "## Subjects", "", "| Subject | What it is |", "|---|---|"]
+    parts += [f"| {s.label} | {_subject_settings(s)} |" for s in plan.subjects]
+    parts += ["", "## Success, SPL, collisions and timeouts by family", "",
+              "| Subject | " + " | ".join(_group_label(results, g) for g in results.groups)
+              + " |", "|---" * (len(results.groups) + 1) + "|"]
+    for subject in plan.subjects:
+        parts.append(f"| {subject.label} | " + " | ".join(
+            _group_cell(results.cell(subject, group)) for group in results.groups) + " |")
+    summary = OVERALL if OVERALL in results.groups else results.groups[0]
+    parts += ["", f"## {'Overall' if summary == OVERALL else summary}: every figure", "",
+              "| Subject | episodes | success | collision | timeout | SPL | time to target |",
+              "|---|---|---|---|---|---|---|"]
+    for subject in plan.subjects:
+        cell = results.cell(subject, summary)
+        parts.append(f"| {subject.label} | {cell.num_episodes} | {_rate(cell.success)} | "
+                     f"{_rate(cell.collision)} | {_rate(cell.timeout)} | {_spl(cell)} | "
+                     f"{_time(cell)} |")
+    if figure is not None:
+        parts += ["", "## Paths", "",
+                  f"Every subject's episodes on {len(figure_layouts(results))} layouts of "
+                  f"the suite (the first {FIGURE_PER_FAMILY} of each family), the robot's "
+                  f"position every {PATH_EVERY} control steps (1 s); a marker ends each "
+                  "episode: a green dot at the target, a red cross at a collision, a grey "
+                  "square at the time limit.", "",
+                  f"![Every subject's paths on the suite's layouts]({figure})"]
+    return "\n".join(parts) + "\n"
+
+
+def figure_layouts(results: BenchmarkResults) -> list[BenchmarkLayout]:
+    """The layouts the figure shows: the first :data:`FIGURE_PER_FAMILY` of each family."""
+    return [layout for family in FAMILIES
+            for layout in [lay for lay in results.layouts if lay.family == family]
+            [:FIGURE_PER_FAMILY]]
+
+
+def write_benchmark_figure(root: Path, results: BenchmarkResults, path: Path) -> Path | None:
+    """Write the figure of the paths of the benchmark in ``root``; None (nothing written)
+    when its suite has no layout."""
+    layouts = figure_layouts(results)
+    if not layouts:
+        return None
+    subjects = results.plan.subjects
+    panels = [PathsPanel(
+        layout.load(results.plan.time_limit_s),
+        tuple(tuple(read_paths(cell_dir(root, s, layout))) for s in subjects),
+        tuple(results.episodes[s.name, layout.name].outcomes for s in subjects))
+        for layout in layouts]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return plot_benchmark_paths(panels, [s.label for s in subjects], path)
+
+
+def benchmark_page(root: Path) -> tuple[BenchmarkResults, str]:
+    """The figures of the benchmark in ``root`` and its page."""
+    results = read_benchmark(root)
+    figure = FIGURE if figure_layouts(results) else None
+    return results, benchmark_markdown(results, read_provenance(root), figure=figure)
+
+
+def write_benchmark_page(root: Path, markdown: Path) -> list[Path]:
+    """Write the page of the benchmark in ``root`` to ``markdown`` and its figure beside it
+    (:data:`FIGURE`); the paths written."""
+    results, document = benchmark_page(root)
+    markdown = Path(markdown)
+    markdown.parent.mkdir(parents=True, exist_ok=True)
+    markdown.write_text(document, encoding="utf-8")
+    figure = write_benchmark_figure(root, results, markdown.parent / FIGURE)
+    return [markdown] + ([figure] if figure is not None else [])
