@@ -99,6 +99,7 @@ def test_the_committed_page_is_what_the_committed_benchmark_generates():
     if not committed.is_dir():
         pytest.skip("the repository holds no results/benchmark yet")
     page = REPOSITORY / "docs" / "benchmark.md"
-    assert page.read_text(encoding="utf-8") == benchmark_page(committed)[1], (
+    learning = REPOSITORY / "results" / "layout-learning"
+    assert page.read_text(encoding="utf-8") == benchmark_page(committed, learning)[1], (
         f"docs/benchmark.md is stale: run {COMMAND}")
     assert (page.parent / FIGURE).is_file(), f"{FIGURE} is missing: run {COMMAND}"

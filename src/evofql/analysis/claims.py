@@ -51,6 +51,7 @@ from evofql.analysis.statistics import (
     runs_needed_rank_biserial,
 )
 from evofql.analysis.tables import Table
+from evofql.experiments.jobs import MODELS
 
 SIGNIFICANCE = 0.05
 """Family-wise level of each claim for each preset (two-sided tests, Holm-adjusted)."""
@@ -66,8 +67,8 @@ TESTS = {3: "log-rank test of the attempts to the first success, R1 against R0",
             "scratch"}
 """The test behind each claim, by table."""
 NOT_SHOWN = "not shown at this sample size"
-NO_CLAIMS = ("No claim is tested: the claims are the paper's, about its scenarios, and these "
-             "tables have scenario files only.")
+NO_CLAIMS = ("No claim is tested: the claims are the paper's, about its scenarios and its "
+             "four models, and these tables have scenario files only, or not every model.")
 """What the outputs say where :func:`check_claims` finds no table to test."""
 LOGRANK, MANN_WHITNEY = "log-rank", "Mann–Whitney U"
 
@@ -254,5 +255,8 @@ def judge_claim(table: Table) -> Claim:
 
 def check_claims(tables: Sequence[Table]) -> list[Claim]:
     """The paper's three claims, one per table and preset, from our tables; none from a
-    table with none of the paper's scenarios (scenario files only)."""
-    return [judge_claim(table) for table in tables if _tested_columns(table)]
+    table with none of the paper's scenarios (scenario files only), nor from a Table III or
+    IV without every model (``reproduce --models``): the claims compare them."""
+    every_model = {ModelRow(reward, evolution) for reward, evolution in MODELS}
+    return [judge_claim(table) for table in tables if _tested_columns(table)
+            and (table.number == 5 or every_model <= set(table.rows))]

@@ -57,6 +57,7 @@ from evofql.experiments.jobs import (
     is_finished,
     run_key,
     transfer_group,
+    variant_name,
 )
 from evofql.training.run_dir import RunDir
 
@@ -175,10 +176,12 @@ def build_tables(settings: PlanSettings, jobs: Sequence[Job], *, distinct: bool 
             return _finished_runs(by_key, [run_key(preset, group, row.reward, row.evolution, s,
                                                    row.flow_method) for s in seeds], finished)
 
-        rows = tuple(ModelRow(reward, evolution) for reward, evolution in MODELS)
+        rows = tuple(ModelRow(reward, evolution) for reward, evolution in MODELS
+                     if variant_name(reward, evolution) in settings.models)
         if settings.fidelity and preset == FIDELITY_PRESET:
             rows += tuple(ModelRow("r1", evolution, flow_method=PAPER_FLOW_METHOD)
-                          for evolution in (False, True))
+                          for evolution in (False, True)
+                          if variant_name("r1", evolution) in settings.models)
         columns = tuple(ScenarioColumn(s) for s in settings.scenarios)
         for number in (3, 4):
             if number not in settings.tables:

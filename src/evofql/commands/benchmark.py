@@ -98,6 +98,10 @@ def register(subparsers) -> None:
     parser.add_argument("--report", type=Path, default=None, metavar="DIR",
                         help="write the page of the finished benchmark in DIR instead "
                              "(with --markdown)")
+    parser.add_argument("--learning", type=Path, default=None, metavar="RESULTS",
+                        help="with --report: also tabulate this exported reproduction on "
+                             "generated layouts (learning in the layout itself, e.g. "
+                             "results/layout-learning)")
     parser.add_argument("--markdown", type=Path, default=None, metavar="FILE",
                         help="the page to write with --report (docs/benchmark.md); its figure "
                              "goes into figures/ beside it")
@@ -215,7 +219,7 @@ def _report(args) -> int:
     from evofql.report.benchmark_markdown import benchmark_page, write_benchmark_page
 
     if args.check:
-        _, document = benchmark_page(args.report)
+        _, document = benchmark_page(args.report, args.learning)
         current = args.markdown.read_text(encoding="utf-8") if args.markdown.exists() else None
         if current != document:
             print(f"{args.markdown} differs from what {args.report} generates: rerun evofql "
@@ -224,7 +228,7 @@ def _report(args) -> int:
             return 1
         print(f"{args.markdown} is what {args.report} generates")
         return 0
-    written = write_benchmark_page(args.report, args.markdown)
+    written = write_benchmark_page(args.report, args.markdown, args.learning)
     print(f"wrote {', '.join(map(str, written))}")
     return 0
 

@@ -102,14 +102,16 @@ class Setting:
 
 
 def leaf_settings(cls: type, prefix: str = "") -> Iterator[Setting]:
-    """The leaf settings of the settings dataclass ``cls``, in field order, depth first."""
+    """The leaf settings of the settings dataclass ``cls``, in field order, depth first; each
+    owned by the class that declares it (``cls`` or a base class of it)."""
     hints = typing.get_type_hints(cls)
     for field in dataclasses.fields(cls):
         hint = hints[field.name]
         if isinstance(hint, type) and dataclasses.is_dataclass(hint):
             yield from leaf_settings(hint, f"{prefix}{field.name}.")
         else:
-            yield Setting(f"{prefix}{field.name}", cls, hint)
+            owner = next(c for c in cls.__mro__ if field.name in vars(c).get("__annotations__", {}))
+            yield Setting(f"{prefix}{field.name}", owner, hint)
 
 
 @functools.cache

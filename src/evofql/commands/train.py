@@ -110,7 +110,8 @@ def add_train_arguments(parser) -> None:
     """The flags that make a :class:`~evofql.learners.fql.config.TrainConfig` (and a PPO
     run's :class:`~evofql.learners.ppo.config.PPOConfig`): one per setting, and
     ``--config`` and ``--set``."""
-    from evofql.learners.fql.config import REWARDS, TrainConfig
+    from evofql.environment.settings import REWARDS, EnvSettings
+    from evofql.learners.fql.config import TrainConfig
     from evofql.learners.ppo.config import OBSERVATIONS, PPOConfig, PPOSettings
     add_settings_flags(
         parser, [s for s in train_settings() if s.key not in EXTERNAL_FLAGS],
@@ -126,6 +127,8 @@ def add_train_arguments(parser) -> None:
                          "written; 'tuned' d_max capped at 1 m and the progress term x500 "
                          "(docs/design.md); 'evofql' our navigator (docs/navigator.md)."},
         titles={LearnerChoice: "the learner (PPO needs: pip install 'evofql[rl]')",
+                EnvSettings: "the environment (every learner's; defaults: the preset's, "
+                             "each preset's listed where they differ)",
                 TrainConfig: "the run (defaults: the preset's; evofql train --help lists "
                              "each preset's where they differ)",
                 PPOConfig: "PPO's input (--learner ppo)",

@@ -5,8 +5,8 @@ camera, d_l and the drive.
 :class:`EnvSettings` is what a FQL run (:class:`~evofql.learners.fql.config.TrainConfig`), a
 PPO run (:class:`~evofql.learners.ppo.config.PPOConfig`), the evaluation and the baselines
 build their :class:`~evofql.environment.navigation_env.NavigationEnv` from
-(:func:`make_env`); each learner's settings hold these fields under the same names (a run's
-``config.json`` keeps them at its top level) and give them with ``env_settings()``. The
+(:func:`make_env`); each learner's settings are an :class:`EnvSettings` with fields of its
+own (a run's ``config.json`` keeps them all at its top level). The
 layout settings (``layouts``, ``split``) are written into ``config.json`` only when
 ``layouts`` is set (:func:`without_unset_layouts`), so that the config of a run from before
 layouts is the config of the same run now, and it resumes.
@@ -26,10 +26,15 @@ from evofql.world.layouts import SPLITS, generate_layout
 from evofql.world.robot import CAMERA_FOV_DEG, DriveSettings
 from evofql.world.scenario import Scenario, load_scenario
 
+REWARDS = ("r0", "r1")
+"""The rewards a run may learn from: R0 (the fixed reward of [31]) and R1 (Table II)."""
+
 
 @dataclass(frozen=True)
 class EnvSettings:
-    """The environment of a run (the meaning of each field: the learners' settings)."""
+    """The environment of a run, whatever its learner: the base of every learner's settings
+    (:class:`~evofql.learners.fql.config.TrainConfig`,
+    :class:`~evofql.learners.ppo.config.PPOConfig`), which add their own fields."""
 
     scenario: str = "curve"
     """Built-in scenario name or path of a scenario file."""
@@ -40,23 +45,40 @@ class EnvSettings:
     time_limit_s: float | None = None
     """Simulated seconds before an attempt is truncated; None: the scenario's own."""
     camera_fov_deg: float = CAMERA_FOV_DEG
-    """Field of view of the camera (the paper's 60°)."""
+    """Field of view of the camera (the paper's 60°; Section V proposes a wider one)."""
     collision_distance_m: float = COLLISION_DISTANCE_M
-    """d_l of Table II: a central sonar at or below it is a collision."""
+    """d_l of Table II: a central sonar at or below it is a collision. The one owner of d_l:
+    the env's collision test, R1's condition 1 and the failure modes all read it here."""
     r1: R1Settings = field(default_factory=R1Settings.tuned)
     r0: R0Settings = field(default_factory=R0Settings)
     drive: DriveSettings = field(default_factory=DriveSettings)
     layouts: str | None = None
     """Comma-separated layout families (corridor, rooms, pillars, maze) that each attempt's
-    layout is drawn from (a new one every attempt); None: every attempt in the scenario."""
+    layout is drawn from, a new one every attempt (docs/layouts.md); None: every attempt in
+    the scenario."""
     split: Literal["train", "validation", "test"] = "train"
-    """The split of seeds the layouts are drawn from: train, validation or test."""
+    """The split of the layouts' seeds: train (learning), validation (choosing), test (the
+    benchmark only)."""
 
     def __post_init__(self) -> None:
+        if self.reward not in REWARDS:
+            raise ValueError(f"reward must be one of {', '.join(REWARDS)}, got {self.reward!r}")
+        if not self.collision_distance_m >= 0:
+            raise ValueError(
+                f"collision_distance_m must be >= 0, got {self.collision_distance_m}")
         if self.layouts is not None:
             check_layouts(self.layout_families, self.split)
         elif self.split != "train":
             raise ValueError(f"split: {self.split!r} goes with layouts (none are set)")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The settings as plain data (a run's ``config.json``), without the layout settings
+        when there are no layouts (:func:`without_unset_layouts`)."""
+        return without_unset_layouts(dataclasses.asdict(self))
+
+    def reward_settings(self) -> R0Settings | R1Settings:
+        """The settings of the reward learnt from."""
+        return self.r1 if self.reward == "r1" else self.r0
 
     @property
     def layout_families(self) -> tuple[str, ...]:
@@ -66,9 +88,8 @@ class EnvSettings:
         return tuple(family.strip() for family in self.layouts.split(","))
 
     @classmethod
-    def of(cls, settings) -> EnvSettings:
-        """The environment fields of any learner's settings (the fields of this class that
-        ``settings`` has under the same names)."""
+    def of(cls, settings: EnvSettings) -> EnvSettings:
+        """The environment alone of any learner's settings (its fields of this class)."""
         return cls(**{f.name: getattr(settings, f.name) for f in dataclasses.fields(cls)})
 
     def load_scenario(self) -> Scenario:
@@ -94,8 +115,7 @@ def make_env(settings: EnvSettings, backend: Backend | None = None, *,
     scenario = scenario or settings.load_scenario()
     backend = backend or make_backend(settings.backend, scenario,
                                       camera_fov_deg=settings.camera_fov_deg)
-    reward_settings = settings.r1 if settings.reward == "r1" else settings.r0
-    reward = make_reward(settings.reward, **dataclasses.asdict(reward_settings))
+    reward = make_reward(settings.reward, **dataclasses.asdict(settings.reward_settings()))
     return NavigationEnv(scenario, reward=reward, backend=backend, drive=settings.drive,
                          collision_distance_m=settings.collision_distance_m,
                          layouts=settings.layout_families, split=settings.split,

@@ -46,6 +46,7 @@ from evofql.experiments.export import (
 )
 from evofql.experiments.jobs import (
     FIDELITY_PRESET,
+    MODEL_NAMES,
     PAPER_FLOW_METHOD,
     R0_SHARED_PRESETS,
     SCENARIOS,
@@ -180,7 +181,8 @@ def _provenance(experiment: Experiment, finished) -> str:
     return text
 
 
-def _reproduce_flags(settings) -> str:
+def reproduce_flags(settings) -> str:
+    """The flags of ``evofql reproduce`` that plan ``settings`` (a reproduction's)."""
     tables = sorted(settings.tables)
     flags = ["--table " + ("all" if tables == [3, 4, 5] else " / ".join(map(str, tables))),
              f"--seeds {settings.num_seeds}", f"--budget {settings.num_attempts}"]
@@ -190,6 +192,8 @@ def _reproduce_flags(settings) -> str:
         flags.append(f"--time-limit {settings.time_limit_s:g}")
     flags += ["--presets " + " ".join(settings.presets),
               "--scenarios " + " ".join(settings.scenarios)]
+    if settings.models != MODEL_NAMES:
+        flags.append("--models " + " ".join(settings.models))
     if FIDELITY_PRESET in settings.presets:
         flags.append("--fidelity" if settings.fidelity else "--no-fidelity")
     return " ".join(flags)
@@ -221,7 +225,7 @@ def _notes(experiment: Experiment) -> list[str]:
 def _reproduction_section(experiment: Experiment) -> list[str]:
     name, settings = experiment.root.name, experiment.settings
     finished = _finished(experiment)
-    flags = _reproduce_flags(settings)
+    flags = reproduce_flags(settings)
     tables = build_tables(settings, list(experiment.jobs), distinct=False,
                           finished=lambda job: is_exported_finished(job, experiment.root))
     done, planned = len(finished), len(experiment.jobs)

@@ -20,6 +20,8 @@ Layout (every file written atomically, :func:`evofql.training.files.write_atomic
     evaluation-disc/     the same with success only inside the target disc (--success disc)
     evaluation-online/   the same with the table learning within each episode (--learning
                          online); evaluation-online-disc/ with both
+    evaluation-NAME/     the evaluation in another scenario, NAME (evaluate --scenario;
+                         -disc, -online, -online-disc as above)
 
 A run counts as finished only when ``finished.json`` exists (and, for a planned job, its
 ``config.json`` holds the job's settings): a run killed while writing its last attempt has

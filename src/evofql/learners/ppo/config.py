@@ -20,23 +20,20 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
-from evofql.environment.rewards import COLLISION_DISTANCE_M, R0Settings, R1Settings
-from evofql.environment.settings import without_unset_layouts
+from evofql.environment.settings import EnvSettings
 from evofql.learners.fql.config import SETTING_RANGES, TrainConfig
 from evofql.perception.pipeline import PerceptionSettings
 from evofql.training.settings_loader import settings_from_dict
-from evofql.world.robot import CAMERA_FOV_DEG, DriveSettings
 
 LEARNER = "ppo"
 """The ``"learner"`` of a PPO run's ``config.json``."""
 OBSERVATIONS = ("features", "image")
-ENV_FIELDS = ("scenario", "reward", "preset", "seed", "num_attempts", "backend",
-              "time_limit_s", "camera_fov_deg", "collision_distance_m", "r1", "r0",
-              "perception", "drive", "layouts", "split")
+ENV_FIELDS = (*(f.name for f in dataclasses.fields(EnvSettings)), "preset", "seed",
+              "num_attempts", "perception")
 """The fields shared with :class:`~evofql.learners.fql.config.TrainConfig` (their meaning is
-the same there)."""
+the same there): the environment's, and the preset, seed, budget and perception."""
 
 
 @dataclass(frozen=True)
@@ -95,34 +92,25 @@ class PPOSettings:
 
 
 @dataclass(frozen=True)
-class PPOConfig:
-    """One PPO training run; the environment's fields mean what they do in a FQL run."""
+class PPOConfig(EnvSettings):
+    """One PPO training run: its environment (:class:`EnvSettings`, as a FQL run's) and PPO's
+    own settings."""
 
     observation: str = "features"
     """One of :data:`OBSERVATIONS`."""
     image_size: int = 64
     """Side of the downsampled gray image of the ``"image"`` observation."""
     ppo: PPOSettings = field(default_factory=PPOSettings)
-    scenario: str = "curve"
-    reward: str = "r1"
     preset: str = "tuned"
     seed: int = 0
     """Root seed: PPO's (torch, NumPy and the action space's) and the env's resets'."""
     num_attempts: int = 50
-    backend: str = "mujoco"
-    time_limit_s: float | None = None
-    camera_fov_deg: float = CAMERA_FOV_DEG
-    collision_distance_m: float = COLLISION_DISTANCE_M
-    r1: R1Settings = field(default_factory=R1Settings.tuned)
-    r0: R0Settings = field(default_factory=R0Settings)
     perception: PerceptionSettings = field(default_factory=PerceptionSettings)
     """The flow perception of the ``"features"`` observation."""
-    drive: DriveSettings = field(default_factory=DriveSettings)
-    layouts: str | None = None
-    split: Literal["train", "validation", "test"] = "train"
     learner: str = LEARNER
 
     def __post_init__(self) -> None:
+        super().__post_init__()
         if self.learner != LEARNER:
             raise ValueError(f"a PPO config's learner must be {LEARNER!r}, got {self.learner!r}")
         if self.observation not in OBSERVATIONS:
@@ -131,7 +119,7 @@ class PPOConfig:
         if self.image_size < 36:
             raise ValueError(f"PPO's image_size must be >= 36 (SB3's NatureCNN), "
                              f"got {self.image_size}")
-        self.env_config()  # checks the environment's fields
+        self.env_config()  # checks the preset and the budget as a FQL run's
 
     @classmethod
     def from_train_config(cls, config: TrainConfig, **ppo_fields: Any) -> PPOConfig:
@@ -142,11 +130,6 @@ class PPOConfig:
     def env_config(self) -> TrainConfig:
         """The :class:`TrainConfig` whose environment this run trains in."""
         return TrainConfig(**{name: getattr(self, name) for name in ENV_FIELDS})
-
-    def to_dict(self) -> dict[str, Any]:
-        """The settings as plain data (``config.json``), without the layout settings when
-        there are no layouts, as :meth:`TrainConfig.to_dict`."""
-        return without_unset_layouts(dataclasses.asdict(self))
 
     @classmethod
     def from_dict(cls, data: Any) -> PPOConfig:
