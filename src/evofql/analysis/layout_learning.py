@@ -95,7 +95,7 @@ def read_layout_learning(root: Path) -> LayoutLearning:
         for family in (*order, ALL_FAMILIES):
             scenarios = [s for s in generated if family in (ALL_FAMILIES, families[s])]
             cells.append(_cell(experiment.root, jobs, preset, family, scenarios,
-                               range(settings.num_seeds), settings.num_attempts))
+                               settings.seeds, settings.num_attempts))
     return LayoutLearning(root=Path(root), presets=tuple(settings.presets),
                           families=(*order, ALL_FAMILIES),
                           layouts=tuple(scenario_group(s) for s in generated),

@@ -169,7 +169,7 @@ def build_tables(settings: PlanSettings, jobs: Sequence[Job], *, distinct: bool 
         an exported copy: :func:`evofql.experiments.export.is_exported_finished`).
     """
     by_key = {job.key: job for job in jobs}
-    seeds = range(settings.num_seeds)
+    seeds = settings.seeds
     tables = []
     for preset in settings.presets:
         def runs(group: str, row: ModelRow, preset: str = preset):

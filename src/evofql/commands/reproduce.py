@@ -100,6 +100,9 @@ def register(subparsers) -> None:
     parser.add_argument("--out", type=Path, required=True, help="output directory")
     parser.add_argument("--seeds", type=int, default=None,
                         help=f"seeds per cell (default: {DEFAULTS.num_seeds})")
+    parser.add_argument("--first-seed", type=int, default=None,
+                        help="the first seed of every cell (default: 0); e.g. 10 to confirm "
+                             "on seeds 10-19 what seeds 0-9 chose")
     parser.add_argument("--budget", type=int, default=None,
                         help=f"attempts per run, Tables III-IV (default: {DEFAULTS.num_attempts})")
     parser.add_argument("--transfer-budget", type=int, default=None,
@@ -159,7 +162,8 @@ def seed_from_args(args, console) -> None:
 def settings_from_args(args) -> PlanSettings:
     base = QUICK if args.quick else DEFAULTS
     tables = (3, 4, 5) if args.table == "all" else (int(args.table),)
-    pick = {"num_seeds": args.seeds, "num_attempts": args.budget,
+    pick = {"num_seeds": args.seeds, "first_seed": args.first_seed,
+            "num_attempts": args.budget,
             "num_transfer_attempts": args.transfer_budget,
             "time_limit_s": args.time_limit,
             "presets": tuple(args.presets) if args.presets else None,

@@ -132,6 +132,9 @@ class PlanSettings:
     :mod:`~evofql.experiments.scenario_files`)."""
     num_seeds: int = 10
     """Seeds per cell: the project asks at least 10 of a learning claim."""
+    first_seed: int = 0
+    """The first of the cells' seeds (:attr:`seeds`): e.g. 10, for seeds that took no part in
+    an experiment of seeds 0–9, to confirm on fresh ones what was chosen there."""
     num_attempts: int = 50
     """Attempts per run for Tables III and IV (the budget)."""
     num_transfer_attempts: int = 50
@@ -152,6 +155,8 @@ class PlanSettings:
         if min(self.num_seeds, self.num_attempts, self.num_transfer_attempts) < 1:
             raise ValueError("the numbers of seeds, attempts and transfer attempts must all "
                              "be >= 1")
+        if self.first_seed < 0:
+            raise ValueError(f"the first seed must be >= 0, got {self.first_seed}")
         if set(self.tables) - {3, 4, 5}:
             raise ValueError(f"tables must be among 3, 4, 5, got {self.tables}")
         check_scenarios(self.scenarios)
@@ -169,6 +174,11 @@ class PlanSettings:
             raise ValueError(f"the fidelity rows are preset {FIDELITY_PRESET}'s, which is not "
                              f"among the presets {', '.join(self.presets)}")
 
+    @property
+    def seeds(self) -> range:
+        """The seeds of every cell: :attr:`num_seeds` from :attr:`first_seed` on."""
+        return range(self.first_seed, self.first_seed + self.num_seeds)
+
     def transfers(self) -> list[tuple[str, str]]:
         """Table V's transfers whose two scenarios are both among :attr:`scenarios`."""
         if 5 not in self.tables:
@@ -176,13 +186,15 @@ class PlanSettings:
         return [t for t in TRANSFERS if t[0] in self.scenarios and t[1] in self.scenarios]
 
     def to_dict(self) -> dict[str, Any]:
-        """``plan.json``'s settings; ``models`` only where not all (as before it existed)."""
+        """``plan.json``'s settings; ``models`` only where not all, ``first_seed`` only where
+        not 0 (as before they existed)."""
         return {"tables": list(self.tables), "presets": list(self.presets),
                 "scenarios": list(self.scenarios), "num_seeds": self.num_seeds,
                 "num_attempts": self.num_attempts,
                 "num_transfer_attempts": self.num_transfer_attempts,
                 "time_limit_s": self.time_limit_s, "fidelity": self.fidelity,
-                **({} if self.models == MODEL_NAMES else {"models": list(self.models)})}
+                **({} if self.models == MODEL_NAMES else {"models": list(self.models)}),
+                **({} if self.first_seed == 0 else {"first_seed": self.first_seed})}
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PlanSettings:
@@ -267,7 +279,7 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
                                        fidelity, place))
 
     transfers = settings.transfers()
-    seeds = range(settings.num_seeds)
+    seeds = settings.seeds
     for preset in settings.presets:
         sources = {source for source, _ in transfers}
         for scenario in settings.scenarios:

@@ -29,10 +29,11 @@ PLAN_FILE = "plan.json"
 
 _PLAN_TYPES = {"tables": list, "presets": list, "scenarios": list, "num_seeds": int,
                "num_attempts": int, "num_transfer_attempts": int,
-               "time_limit_s": (int, float, type(None)), "fidelity": bool, "models": list}
+               "time_limit_s": (int, float, type(None)), "fidelity": bool, "models": list,
+               "first_seed": int}
 """The JSON type of each field of ``plan.json`` (beside them, ``provenance``: the versions
 the reproduction was started with, :mod:`evofql.training.provenance`)."""
-_ADDED_PLAN_KEYS = {"fidelity", "models"}
+_ADDED_PLAN_KEYS = {"fidelity", "models", "first_seed"}
 """Fields that a ``plan.json`` of an older evofql lacks: it gets their default."""
 PROVENANCE_KEY = "provenance"
 _PLAN_ITEM_TYPES = {"tables": int, "presets": str, "scenarios": str, "models": str}

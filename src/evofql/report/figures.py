@@ -41,14 +41,13 @@ def _save(figure: Figure, path: Path) -> Path:
 
 
 def _finished(jobs: dict[str, Job], preset: str, scenario: str, reward: str, evolution: bool,
-              seeds: int, finished: Callable[[Job], bool] = is_finished) -> list[Job]:
-    keys = [run_key(preset, scenario_group(scenario), reward, evolution, s)
-            for s in range(seeds)]
+              seeds: Sequence[int], finished: Callable[[Job], bool] = is_finished) -> list[Job]:
+    keys = [run_key(preset, scenario_group(scenario), reward, evolution, s) for s in seeds]
     return [jobs[k] for k in keys if k in jobs and finished(jobs[k])]
 
 
 def plot_learning_curves(jobs: dict[str, Job], preset: str, scenarios: Sequence[str],
-                         seeds: int, path: Path, *,
+                         seeds: Sequence[int], path: Path, *,
                          finished: Callable[[Job], bool] = is_finished) -> Path:
     """Closest approach to the target so far, per attempt: median over seeds and the band
     from the 25th to the 75th percentile, one line per model, one panel per scenario."""
@@ -80,8 +79,8 @@ def plot_learning_curves(jobs: dict[str, Job], preset: str, scenarios: Sequence[
     return _save(figure, path)
 
 
-def plot_successes(jobs: dict[str, Job], preset: str, scenarios: Sequence[str], seeds: int,
-                   path: Path, *, root: Path) -> Path:
+def plot_successes(jobs: dict[str, Job], preset: str, scenarios: Sequence[str],
+                   seeds: Sequence[int], path: Path, *, root: Path) -> Path:
     """Fig. 8: successful attempts over each map, coloured by model (at most
     :data:`MAX_TRAJECTORIES` per scenario, in model then seed order); a scenario file's map
     is the copy in ``root``, the experiment's directory, that its runs were made on."""

@@ -175,7 +175,7 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
         body.append("</ul>")
     body.append("<h2>Learning curves</h2>")
     for preset in settings.presets:
-        path = figures.plot_learning_curves(by_key, preset, settings.scenarios, settings.num_seeds,
+        path = figures.plot_learning_curves(by_key, preset, settings.scenarios, settings.seeds,
                                             report / f"learning-{preset}.png",
                                             finished=finished_of)
         body.append(_image(path, f"closest approach so far, median and 25–75 % band over "
@@ -188,7 +188,7 @@ def write_report(out_dir: Path, *, max_videos: int = MAX_VIDEOS, workers: int = 
         return _write_page(report, body + _fixed_figures(report))
     body.append("<h2>Successful attempts (Fig. 8)</h2>")
     for preset in settings.presets:
-        path = figures.plot_successes(by_key, preset, settings.scenarios, settings.num_seeds,
+        path = figures.plot_successes(by_key, preset, settings.scenarios, settings.seeds,
                                       report / f"successes-{preset}.png", root=out_dir)
         body.append(_image(path, f"successful attempts, preset '{preset}'"))
     body.append(videos_section(settings, by_key, report, max_videos=max_videos,

@@ -186,6 +186,8 @@ def reproduce_flags(settings) -> str:
     tables = sorted(settings.tables)
     flags = ["--table " + ("all" if tables == [3, 4, 5] else " / ".join(map(str, tables))),
              f"--seeds {settings.num_seeds}", f"--budget {settings.num_attempts}"]
+    if settings.first_seed:
+        flags.append(f"--first-seed {settings.first_seed}")
     if 5 in tables:
         flags.append(f"--transfer-budget {settings.num_transfer_attempts}")
     if settings.time_limit_s is not None:

@@ -125,7 +125,7 @@ def shown_runs(settings: PlanSettings, jobs: dict[str, Job]) -> list[ShownRun]:
     """The best run of every cell of the tables of ``settings``, in table order, each run
     once (an R0 cell of the second preset is the first's)."""
     cells: list[tuple[str, list[str]]] = []
-    seeds = range(settings.num_seeds)
+    seeds = settings.seeds
     for preset in settings.presets:
         if {3, 4} & set(settings.tables):
             for scenario in settings.scenarios:
