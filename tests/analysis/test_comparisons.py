@@ -8,14 +8,17 @@ from scipy import stats
 
 from evofql.analysis.statistics import (
     detectable_hazard_ratio,
+    detectable_paired_rank_biserial,
     detectable_rank_biserial,
     events_needed,
     first_success_km,
     holm_adjusted,
     logrank_test,
     mann_whitney_test,
+    pairs_needed_rank_biserial,
     restricted_mean,
     runs_needed_rank_biserial,
+    wilcoxon_signed_rank_test,
 )
 
 ALPHA, POWER = 0.05, 0.8
@@ -72,6 +75,29 @@ def test_mann_whitney_counts_pairs_and_gives_the_rank_biserial_correlation():
     assert (tied.p_value, tied.rank_biserial) == (1.0, 0.0)
     exact = mann_whitney_test([5, 6, 7], [1, 2, 3])  # complete separation, 3 vs 3
     assert exact.rank_biserial == 1.0 and exact.p_value == pytest.approx(2 / 20)
+
+
+def test_wilcoxon_drops_equal_pairs_and_gives_the_matched_pairs_rank_biserial():
+    # Differences 3, 0, -1, 2, 0, 4: zeros dropped; |d| ranks 3 -> 3, 1 -> 1, 2 -> 2, 4 -> 4.
+    result = wilcoxon_signed_rank_test([3, 1, 0, 4, 2, 5], [0, 1, 1, 2, 2, 1])
+    assert result.paired and result.n == (6, 6)
+    assert result.statistic == 9.0  # W+ = 3 + 2 + 4; W- = 1
+    assert result.rank_biserial == pytest.approx((9 - 1) / 10)
+    assert result.p_value == pytest.approx(stats.wilcoxon([3, -1, 2, 4]).pvalue)
+    same = wilcoxon_signed_rank_test([2, 0, 1], [2, 0, 1])
+    assert (same.p_value, same.rank_biserial) == (1.0, 0.0)
+    # Six pairs all the same way: the exact two-sided p of the sign pattern, 2 / 2**6.
+    assert wilcoxon_signed_rank_test([1] * 6, [0] * 6).p_value == pytest.approx(2 / 64)
+    with pytest.raises(ValueError, match="same seeds"):
+        wilcoxon_signed_rank_test([1, 2], [1])
+
+
+def test_paired_power_round_trip_for_large_samples():
+    r = detectable_paired_rank_biserial(400, alpha=ALPHA, power=POWER)
+    assert 0 < r < 1
+    assert pairs_needed_rank_biserial(r, alpha=ALPHA, power=POWER) == pytest.approx(400, rel=0.01)
+    assert detectable_paired_rank_biserial(3, alpha=ALPHA, power=POWER) > 1
+    assert pairs_needed_rank_biserial(0.0, alpha=ALPHA, power=POWER) is None
 
 
 def test_holm_adjustment_by_hand():

@@ -128,15 +128,31 @@ def test_a_small_difference_is_not_shown_and_gets_a_power_note():
     assert all(c.detectable > claim.comparisons[0].effect for c in claim.comparisons)
 
 
-def test_evolution_claim_compares_successes_by_mann_whitney():
-    many = CellStats((6.0, 8.0, 7.0, 9.0, 6.0, 7.0), 6, 6)
-    few = CellStats((0.0, 1.0, 0.0, 0.0, 2.0, 1.0), 6, 3)
+def test_evolution_claim_compares_successes_paired_by_seed():
+    seeds = tuple(range(6))
+    many = CellStats((6.0, 8.0, 7.0, 9.0, 6.0, 7.0), 6, 6, seeds)
+    few = CellStats((0.0, 1.0, 0.0, 0.0, 2.0, 1.0), 6, 3, seeds)
     table4 = _table(4, {R0: (few,), R1: (few,), R0_EVO: (many,), R1_EVO: (few,)})
     claim = check_claims([table4])[0]
-    assert claim.verdict == "agrees"
+    assert claim.verdict == "not shown at this sample size"  # 6 pairs: p = 2/64 before Holm
     evo_r0, evo_r1 = claim.comparisons
-    assert evo_r0.test == "Mann–Whitney U" and evo_r0.effect == 1.0 and evo_r0.significant
-    assert evo_r1.effect == 0.0 and evo_r1.for_claim is None
+    assert evo_r0.test == "Wilcoxon signed-rank" and evo_r0.effect == 1.0
+    assert evo_r0.result.p_value == pytest.approx(2 / 64)  # exact: all 6 differences > 0
+    assert evo_r1.effect == 0.0 and evo_r1.for_claim is None and evo_r1.result.p_value == 1.0
+    ten = tuple(range(10))
+    table4 = _table(4, {R0: (CellStats((0.0,) * 10, 10, 0, ten),), R1: (few,),
+                        R0_EVO: (CellStats((3.0,) * 10, 10, 10, ten),), R1_EVO: (few,)})
+    claim = check_claims([table4])[0]
+    assert claim.verdict == "agrees" and claim.comparisons[0].significant
+
+
+def test_evo_and_non_evo_are_paired_by_their_seeds_not_by_their_order():
+    """The same six counts, one cell's seeds in another order: pairing follows the seeds."""
+    a = CellStats((1.0, 2.0, 3.0, 4.0, 5.0, 6.0), 6, 6, (0, 1, 2, 3, 4, 5))
+    b = CellStats((5.0, 1.0, 0.0, 3.0, 2.0, 4.0), 6, 5, (4, 0, 1, 2, 3, 5))  # seed s: a - 1
+    table4 = _table(4, {R0: (b,), R1: (b,), R0_EVO: (a,), R1_EVO: (b,)})
+    evo_r0 = check_claims([table4])[0].comparisons[0]
+    assert evo_r0.effect == 1.0 and evo_r0.result.n == (6, 6)
 
 
 def test_transfer_claim_agrees_when_transfer_is_slower_and_disagrees_when_faster():

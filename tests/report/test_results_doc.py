@@ -72,7 +72,12 @@ def test_the_document_covers_every_experiment_with_verdicts(results):
     assert document.index("## Ablation") < document.index("## Reproduction")  # by name
     assert "Runs finished: **60 of 60**." in document
     assert "#### tuned: R1 needs fewer attempts than R0 (Table III): **agrees**" in document
-    assert "#### tuned: evolution finds more solutions (Table IV): **agrees**" in document
+    # R1 evo has more successes than R1 non evo in every one of the 6 seeds, on both
+    # scenarios; paired by seed that is p = 2/64 each, 0.125 after Holm over the 4 tests:
+    # not shown with 6 seeds (as independent samples it was).
+    assert ("#### tuned: evolution finds more solutions (Table IV): **not shown at this "
+            "sample size**") in document
+    assert "6 pairs of seeds | W⁺ = 21 | 0.0312 | 0.125 |" in document
     assert ("#### tuned: starting from the previous scenario's model does not help "
             "(Table V): **not shown at this sample size**") in document
     assert "Power: with 80% power" in document

@@ -43,12 +43,15 @@ from evofql.analysis.statistics import (
     CountComparison,
     SurvivalComparison,
     detectable_hazard_ratio,
+    detectable_paired_rank_biserial,
     detectable_rank_biserial,
     events_needed,
     holm_adjusted,
     logrank_test,
     mann_whitney_test,
+    pairs_needed_rank_biserial,
     runs_needed_rank_biserial,
+    wilcoxon_signed_rank_test,
 )
 from evofql.analysis.tables import Table
 from evofql.experiments.jobs import MODELS
@@ -62,7 +65,8 @@ CLAIMS = {3: "R1 needs fewer attempts than R0 (Table III)",
           5: "starting from the previous scenario's model does not help (Table V)"}
 """Each claim by the table that tests it."""
 TESTS = {3: "log-rank test of the attempts to the first success, R1 against R0",
-         4: "Mann–Whitney U test of the successes per run, evo against non evo",
+         4: "Wilcoxon signed-rank test of the successes per run, evo against non evo, paired "
+            "by seed (a seed's two runs are one run until the first bred child)",
          5: "log-rank test of the attempts to the first success, transferred against from "
             "scratch"}
 """The test behind each claim, by table."""
@@ -70,7 +74,7 @@ NOT_SHOWN = "not shown at this sample size"
 NO_CLAIMS = ("No claim is tested: the claims are the paper's, about its scenarios and its "
              "four models, and these tables have scenario files only, or not every model.")
 """What the outputs say where :func:`check_claims` finds no table to test."""
-LOGRANK, MANN_WHITNEY = "log-rank", "Mann–Whitney U"
+LOGRANK, MANN_WHITNEY, WILCOXON = "log-rank", "Mann–Whitney U", "Wilcoxon signed-rank"
 
 
 @dataclass(frozen=True)
@@ -80,7 +84,7 @@ class Comparison:
     label: str
     """``Scenario 2 (s-curve), evo: R1 against R0``."""
     test: str
-    """:data:`LOGRANK` or :data:`MANN_WHITNEY`."""
+    """:data:`LOGRANK`, :data:`MANN_WHITNEY` or :data:`WILCOXON`."""
     result: SurvivalComparison | CountComparison | None
     """None: a cell has no finished run, nothing tested."""
     for_claim: bool | None
@@ -92,8 +96,9 @@ class Comparison:
     """The smallest effect (hazard ratio ≥ 1 or |rank-biserial r|) detectable with
     :data:`POWER` at level α/m; None where none is (no first success at all)."""
     needed: float | None = None
-    """Events (log-rank, both cells) or runs per cell (Mann–Whitney) that the observed
-    effect would need to be detected with :data:`POWER` at level α/m; None for no effect."""
+    """Events (log-rank, both cells), runs per cell (Mann–Whitney) or pairs (Wilcoxon) that
+    the observed effect would need to be detected with :data:`POWER` at level α/m; None for
+    no effect."""
 
     @property
     def significant(self) -> bool:
@@ -144,6 +149,20 @@ def count_comparison(label: str, a, b) -> Comparison:
     return Comparison(label, MANN_WHITNEY, result, direction)
 
 
+def paired_count_comparison(label: str, a, b) -> Comparison:
+    """The Wilcoxon signed-rank test of two :class:`CellStats` paired by seed (the seeds of
+    both, :attr:`CellStats.run_seeds`), ``a`` against ``b``; it goes the claim's way when
+    ``a`` has more. Untested where the cells share no seed."""
+    by_seed_b = dict(zip(b.run_seeds, b.values, strict=True))
+    pairs = [(value, by_seed_b[seed]) for seed, value in zip(a.run_seeds, a.values, strict=True)
+             if seed in by_seed_b]
+    if not pairs:
+        return Comparison(label, WILCOXON, None, None)
+    result = wilcoxon_signed_rank_test([p[0] for p in pairs], [p[1] for p in pairs])
+    direction = None if result.rank_biserial == 0 else result.rank_biserial > 0
+    return Comparison(label, WILCOXON, result, direction)
+
+
 def _tested_columns(table: Table) -> list[Column]:
     """The columns of ``table`` that its claim is tested on: the paper's scenarios."""
     return [c for c in table.columns if not isinstance(c, ScenarioColumn) or c.in_paper]
@@ -161,7 +180,7 @@ def _comparisons(table: Table) -> list[Comparison]:
                     table.cells[(ModelRow("r0", evolution), column)][0], True))
         elif table.number == 4:
             for reward in ("r0", "r1"):
-                found.append(count_comparison(
+                found.append(paired_count_comparison(
                     f"{column.label}, {reward.upper()}: evo against non evo",
                     table.cells[(ModelRow(reward, True), column)][0],
                     table.cells[(ModelRow(reward, False), column)][0]))
@@ -191,6 +210,9 @@ def _with_power(comparison: Comparison, adjusted_p: float, level: float) -> Comp
         detectable = detectable_hazard_ratio(result.num_events, alpha=level, power=POWER)
         needed = (None if result.hazard_ratio is None
                   else events_needed(result.hazard_ratio, alpha=level, power=POWER))
+    elif result.paired:
+        detectable = detectable_paired_rank_biserial(result.n[0], alpha=level, power=POWER)
+        needed = pairs_needed_rank_biserial(result.rank_biserial, alpha=level, power=POWER)
     else:
         detectable = detectable_rank_biserial(*result.n, alpha=level, power=POWER)
         needed = runs_needed_rank_biserial(result.rank_biserial, alpha=level, power=POWER)
@@ -202,23 +224,29 @@ def _power_note(tested: Sequence[Comparison], level: float) -> str:
     if not tested:
         return "no comparison could be tested: no finished runs"
     survival = tested[0].test == LOGRANK
+    paired = tested[0].test == WILCOXON
     detectable = [c.detectable for c in tested if c.detectable is not None]
     what = "hazard ratio" if survival else "|rank-biserial r|"
-    if not survival and min(detectable) > 1:
-        note = (f"with {POWER:.0%} power at α/m = {level:.3g} not even the largest effect "
-                f"(|rank-biserial r| = 1) is detectable with "
-                f"{min(min(c.result.n) for c in tested)} runs a cell")
-    elif detectable:
-        reach = (f"{what} ≥ {min(detectable):.2f}" if min(detectable) == max(detectable)
-                 else f"{what} ≥ {min(detectable):.2f} to {max(detectable):.2f}")
+    reachable = [d for d in detectable if survival or d <= 1]
+    if not survival and not reachable:
+        size = (f"{min(c.result.n[0] for c in tested)} pairs of seeds" if paired
+                else f"{min(min(c.result.n) for c in tested)} runs a cell")
+        note = (f"with {POWER:.0%} power at α/m = {level:.3g} no effect is detectable at "
+                f"this size ({size}: not even |rank-biserial r| = 1)")
+    elif reachable:
+        reach = (f"{what} ≥ {min(reachable):.2f}" if min(reachable) == max(reachable)
+                 else f"{what} ≥ {min(reachable):.2f} to {max(reachable):.2f}")
         note = (f"with {POWER:.0%} power at α/m = {level:.3g} these comparisons detect a "
                 f"{reach}")
+        if len(reachable) < len(detectable):
+            note += f" ({len(detectable) - len(reachable)} of them no effect at this size)"
     else:
         note = "no run of either cell succeeded in any comparison, so nothing is detectable"
     with_effect = [c for c in tested if c.needed is not None]
     if with_effect:
         strongest = min(with_effect, key=lambda c: c.needed)
-        unit = "first successes in the two cells" if survival else "runs per cell"
+        unit = ("first successes in the two cells" if survival
+                else "pairs of seeds" if paired else "runs per cell")
         shown = (f"hazard ratio {strongest.effect:.2f}" if survival
                  else f"r = {strongest.effect:.2f}")
         note += (f"; the strongest observed effect ({shown}, {strongest.label}) would need "

@@ -90,6 +90,9 @@ class CellStats:
     """Seeds whose run finished."""
     succeeded: int
     """Seeds that reached at least one solution within the budget."""
+    run_seeds: tuple[int, ...] = ()
+    """The root seed of the run of each of :attr:`values` (where the cell knows them): what
+    pairs two cells whose runs share their seeds (:func:`wilcoxon_signed_rank_test`)."""
 
     @property
     def median(self) -> float | None:
@@ -358,8 +361,10 @@ def _logrank_sums(times_a, event_a, times_b, event_b) -> tuple[float, float]:
 
 @dataclass(frozen=True)
 class CountComparison:
-    """The Mann–Whitney U test of two cells' successes per run within the budget, ``a``
-    against ``b``."""
+    """A rank test of two cells' successes per run within the budget, ``a`` against ``b``:
+    the Mann–Whitney U test of independent cells (:func:`mann_whitney_test`), or with
+    ``paired`` the Wilcoxon signed-rank test of cells paired by seed
+    (:func:`wilcoxon_signed_rank_test`, whose docstring says what the fields then hold)."""
 
     statistic: float
     """U of ``a``: the pairs (run of a, run of b) where a's count is larger, ties counted ½."""
@@ -370,6 +375,7 @@ class CountComparison:
     rank_biserial: float
     """2U/(n_a·n_b) − 1, in [−1, 1]: > 0 when ``a`` tends to have more successes."""
     n: tuple[int, int]
+    paired: bool = False
 
 
 def mann_whitney_test(a: Sequence[float], b: Sequence[float]) -> CountComparison:
@@ -382,6 +388,36 @@ def mann_whitney_test(a: Sequence[float], b: Sequence[float]) -> CountComparison
     result = stats.mannwhitneyu(a, b, alternative="two-sided")
     u = float(result.statistic)
     return CountComparison(u, float(result.pvalue), 2 * u / (n[0] * n[1]) - 1, n)
+
+
+def wilcoxon_signed_rank_test(a: Sequence[float], b: Sequence[float]) -> CountComparison:
+    """Compare two cells' successes per run, paired by seed, with the Wilcoxon signed-rank
+    test of the differences ``a[i] − b[i]`` (neither empty, the same length).
+
+    For two cells whose runs of a seed share their random streams, e.g. R1 with and without
+    the evolutionary correction, which are the same run until the first bred child: treated
+    as independent samples, such a pair counts one result twice. Pairs of equal counts are
+    dropped (Wilcoxon's zero method: they say nothing about the direction); the p-value is
+    two-sided, exact for small samples without ties, else the normal approximation, as
+    :func:`scipy.stats.wilcoxon` chooses; 1 when every difference is 0. In the returned
+    :class:`CountComparison`, ``statistic`` is W⁺ (the rank sum of the positive differences),
+    ``rank_biserial`` the matched-pairs rank-biserial r = (W⁺ − W⁻)/(W⁺ + W⁻) (Kerby 2014),
+    in [−1, 1], > 0 when ``a`` tends to have more, and ``n`` the pairs twice.
+    """
+    if not len(a) or len(a) != len(b):
+        raise ValueError("wilcoxon_signed_rank_test needs two cells of the same seeds, at "
+                         f"least one, got {len(a)} and {len(b)}")
+    differences = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    n = (len(a), len(a))
+    nonzero = differences[differences != 0]
+    if not len(nonzero):
+        return CountComparison(0.0, 1.0, 0.0, n)
+    ranks = stats.rankdata(np.abs(nonzero))
+    positive = float(ranks[nonzero > 0].sum())
+    negative = float(ranks[nonzero < 0].sum())
+    result = stats.wilcoxon(nonzero, alternative="two-sided")
+    return CountComparison(positive, float(result.pvalue),
+                           (positive - negative) / (positive + negative), n, paired=True)
 
 
 def holm_adjusted(p_values: Sequence[float]) -> list[float]:
@@ -426,6 +462,27 @@ def detectable_rank_biserial(n_a: int, n_b: int, *, alpha: float, power: float) 
     total = n_a + n_b
     share = n_a / total
     return 2 * _z_sum(alpha, power) / math.sqrt(12 * share * (1 - share) * total)
+
+
+def detectable_paired_rank_biserial(pairs: int, *, alpha: float, power: float) -> float:
+    """The smallest |matched-pairs rank-biserial r| a two-sided Wilcoxon signed-rank test at
+    ``alpha`` detects with probability ``power`` from ``pairs`` pairs, by the normal
+    approximation of W⁺ (mean T/2, variance n(n+1)(2n+1)/24, T = n(n+1)/2, r = (2W⁺ − T)/T):
+    r = 2σ(z₁₋α/₂ + z_power)/T, counting every pair (pairs of equal counts lower the power
+    further); may exceed 1, meaning that no effect is detectable at that size."""
+    total = pairs * (pairs + 1) / 2
+    sigma = math.sqrt(pairs * (pairs + 1) * (2 * pairs + 1) / 24)
+    return 2 * sigma * _z_sum(alpha, power) / total
+
+
+def pairs_needed_rank_biserial(rank_biserial: float, *, alpha: float, power: float
+                               ) -> float | None:
+    """Pairs a Wilcoxon signed-rank test needs to detect ``rank_biserial``, from the large-n
+    form of :func:`detectable_paired_rank_biserial` (r ≈ 2(z₁₋α/₂ + z_power)/√(3n)); None
+    for 0."""
+    if rank_biserial == 0:
+        return None
+    return 4 * _z_sum(alpha, power) ** 2 / (3 * rank_biserial ** 2)
 
 
 def runs_needed_rank_biserial(rank_biserial: float, *, alpha: float, power: float

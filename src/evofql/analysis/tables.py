@@ -108,8 +108,10 @@ def solutions_cells(runs: Sequence[tuple[Job, list[dict[str, str]]]], *, distinc
             different.append(float(count_distinct(success_trajectories(
                 Path(job.run_dir), rows[:job.num_attempts]))))
     succeeded = sum(s > 0 for s in solutions)
-    cells = (CellStats(tuple(solutions), len(runs), succeeded),)
-    return (*cells, CellStats(tuple(different), len(runs), succeeded)) if distinct else cells
+    seeds = tuple(job.seed for job, _ in runs)
+    cells = (CellStats(tuple(solutions), len(runs), succeeded, seeds),)
+    return ((*cells, CellStats(tuple(different), len(runs), succeeded, seeds)) if distinct
+            else cells)
 
 
 @dataclass(frozen=True)

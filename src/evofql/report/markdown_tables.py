@@ -54,11 +54,15 @@ def _comparison_cells(comparison: Comparison) -> list[str]:
         detectable = "—" if comparison.detectable is None else f"HR {comparison.detectable:.2f}"
         needed = "—" if comparison.needed is None else f"{comparison.needed:.0f} successes"
     else:
-        statistic = f"U = {result.statistic:g}"
+        statistic = (f"W⁺ = {result.statistic:g}" if result.paired
+                     else f"U = {result.statistic:g}")
         effect = f"r = {result.rank_biserial:+.2f}"
-        n = f"{result.n[0]} + {result.n[1]} runs"
-        detectable = f"r beyond ±{comparison.detectable:.2f}"
-        needed = "—" if comparison.needed is None else f"{comparison.needed:.0f} runs per cell"
+        n = (f"{result.n[0]} pairs of seeds" if result.paired
+             else f"{result.n[0]} + {result.n[1]} runs")
+        detectable = (f"r beyond ±{comparison.detectable:.2f}" if comparison.detectable <= 1
+                      else "no effect detectable at this size")
+        unit = "pairs" if result.paired else "runs per cell"
+        needed = "—" if comparison.needed is None else f"{comparison.needed:.0f} {unit}"
     return [comparison.label, n, statistic, f"{result.p_value:.3g}",
             f"{comparison.adjusted_p:.3g}", effect, detectable, needed]
 
@@ -73,10 +77,15 @@ def claims_markdown(claims: Sequence[Claim], *, heading: str = "###") -> str:
              "hazard ratio of the first successes (> 1: the first cell succeeds sooner); "
              "RMST, the difference of the mean attempts to the first success restricted to "
              "the budget (< 0: the first cell is faster); r, the rank-biserial correlation "
-             "(> 0: the first cell has more successes). Detectable: the smallest effect found "
-             f"with {POWER:.0%} power at α/m, and the sample the observed effect would need "
-             "(the normal approximations of Schoenfeld for the log-rank test and of Noether "
-             "for Mann–Whitney: rough guides at a few runs a cell).", ""]
+             "(> 0: the first cell has more successes; matched-pairs for the Wilcoxon "
+             "signed-rank test, which compares cells whose runs share their seeds, as evo and "
+             "non evo do: a seed's two runs are one run until the first bred child). "
+             f"Detectable: the smallest effect found with {POWER:.0%} power at α/m ('no effect "
+             "detectable at this size' where even |r| = 1 is not), and the sample the observed "
+             "effect would need (the normal approximations of Schoenfeld for the log-rank "
+             "test, of Noether for Mann–Whitney and of the signed-rank statistic for "
+             "Wilcoxon: rough guides at a few runs a cell, which an exact test at the extremes "
+             "can beat).", ""]
     for claim in claims:
         parts += [f"{heading} {claim.preset}: {claim.claim}: **{claim.verdict}**", "",
                   f"{claim.detail}.", ""]
