@@ -252,3 +252,15 @@ def test_fidelity_rows_are_paper_only_beside_the_paper_values_and_out_of_the_cla
         assert claim.verdict == NOT_SHOWN
         assert not any("classic" in c.label for c in claim.comparisons)
         assert len(claim.comparisons) == 2 * 2
+
+
+def test_an_overall_verdict_says_which_scenarios_it_rests_on():
+    """R1 is faster in curve, and the same as R0 in s-curve: the claim agrees overall, on
+    curve, and is not shown on s-curve."""
+    s2 = ScenarioColumn("s-curve")
+    cells = {(R1, S1): (FAST,), (R0, S1): (SLOW,), (R1_EVO, S1): (FAST,), (R0_EVO, S1): (SLOW,),
+             (R1, s2): (SLOW,), (R0, s2): (SLOW,), (R1_EVO, s2): (SLOW,), (R0_EVO, s2): (SLOW,)}
+    table = Table(3, "tuned", (R0, R1, R0_EVO, R1_EVO), (S1, s2), cells)
+    claim = check_claims([table])[0]
+    assert claim.verdict == "agrees"
+    assert claim.by_scenario() == [(S1.label, "agrees"), (s2.label, NOT_SHOWN)]

@@ -35,6 +35,7 @@ equivalence test would need a margin the paper does not give).
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -99,6 +100,8 @@ class Comparison:
     """Events (log-rank, both cells), runs per cell (Mann–Whitney) or pairs (Wilcoxon) that
     the observed effect would need to be detected with :data:`POWER` at level α/m; None for
     no effect."""
+    scenario: str | None = None
+    """The label of the table's column (scenario or transfer) it compares in."""
 
     @property
     def significant(self) -> bool:
@@ -125,6 +128,14 @@ class Claim:
     comparisons: tuple[Comparison, ...] = ()
     power_note: str = ""
     """Where the claim is not shown: what these comparisons could have detected."""
+
+    def by_scenario(self) -> list[tuple[str, str]]:
+        """(column, verdict) for each column of the table, by :func:`verdict_of` over that
+        column's comparisons (their p-values Holm-adjusted with the whole claim's): the
+        scenarios an overall verdict rests on, and those it does not."""
+        columns = dict.fromkeys(c.scenario for c in self.comparisons if c.scenario)
+        return [(column, verdict_of([c for c in self.comparisons if c.scenario == column]))
+                for column in columns]
 
 
 def survival_comparison(label: str, a, b, for_claim_when_faster: bool) -> Comparison:
@@ -174,24 +185,26 @@ def _comparisons(table: Table) -> list[Comparison]:
     for column in _tested_columns(table):
         if table.number == 3:
             for evolution in (False, True):
-                found.append(survival_comparison(
+                found.append(dataclasses.replace(survival_comparison(
                     f"{column.label}, {'evo' if evolution else 'non evo'}: R1 against R0",
                     table.cells[(ModelRow("r1", evolution), column)][0],
-                    table.cells[(ModelRow("r0", evolution), column)][0], True))
+                    table.cells[(ModelRow("r0", evolution), column)][0], True),
+                    scenario=column.label))
         elif table.number == 4:
             for reward in ("r0", "r1"):
-                found.append(paired_count_comparison(
+                found.append(dataclasses.replace(paired_count_comparison(
                     f"{column.label}, {reward.upper()}: evo against non evo",
                     table.cells[(ModelRow(reward, True), column)][0],
-                    table.cells[(ModelRow(reward, False), column)][0]))
+                    table.cells[(ModelRow(reward, False), column)][0]),
+                    scenario=column.label))
         else:
             for evolution in (False, True):
-                found.append(survival_comparison(
+                found.append(dataclasses.replace(survival_comparison(
                     f"{column.label}, {'evo' if evolution else 'non evo'}: transferred "
                     "against from scratch",
                     table.cells[(ModelRow("r1", evolution), column)][0],
                     table.cells[(ModelRow("r1", evolution, scratch_baseline=True), column)][0],
-                    False))
+                    False), scenario=column.label))
     return found
 
 
@@ -216,8 +229,8 @@ def _with_power(comparison: Comparison, adjusted_p: float, level: float) -> Comp
     else:
         detectable = detectable_rank_biserial(*result.n, alpha=level, power=POWER)
         needed = runs_needed_rank_biserial(result.rank_biserial, alpha=level, power=POWER)
-    return Comparison(comparison.label, comparison.test, result, comparison.for_claim,
-                      adjusted_p, detectable, needed)
+    return dataclasses.replace(comparison, adjusted_p=adjusted_p, detectable=detectable,
+                               needed=needed)
 
 
 def _power_note(tested: Sequence[Comparison], level: float) -> str:
@@ -254,6 +267,22 @@ def _power_note(tested: Sequence[Comparison], level: float) -> str:
     return note
 
 
+def verdict_of(comparisons: Sequence[Comparison]) -> str:
+    """The rule of a verdict: "agrees" when at least one comparison is significant (Holm-
+    adjusted over the claim) the claim's way and none the other way, "disagrees" the
+    reverse, "mixed" when both, else :data:`NOT_SHOWN`."""
+    significant = [c for c in comparisons if c.result is not None and c.significant]
+    yes = sum(c.for_claim is True for c in significant)
+    no = sum(c.for_claim is False for c in significant)
+    if yes and no:
+        return "mixed"
+    if yes:
+        return "agrees"
+    if no:
+        return "disagrees"
+    return NOT_SHOWN
+
+
 def judge_claim(table: Table) -> Claim:
     """The claim of ``table`` (:data:`CLAIMS`) for its preset, with its comparisons."""
     found = holm_with_power(_comparisons(table))
@@ -262,14 +291,7 @@ def judge_claim(table: Table) -> Claim:
     significant = [c for c in tested if c.significant]
     yes = sum(c.for_claim is True for c in significant)
     no = sum(c.for_claim is False for c in significant)
-    if yes and no:
-        verdict = "mixed"
-    elif yes:
-        verdict = "agrees"
-    elif no:
-        verdict = "disagrees"
-    else:
-        verdict = NOT_SHOWN
+    verdict = verdict_of(found)
     detail = (f"{TESTS[table.number]}; of {len(tested)} comparisons tested "
               f"({len(found) - len(tested)} without runs), {yes} significant for the claim "
               f"and {no} against it at α = {SIGNIFICANCE:g}, Holm-adjusted")

@@ -86,9 +86,16 @@ def claims_markdown(claims: Sequence[Claim], *, heading: str = "###") -> str:
              "test, of Noether for Mann–Whitney and of the signed-rank statistic for "
              "Wilcoxon: rough guides at a few runs a cell, which an exact test at the extremes "
              "can beat).", ""]
+    parts += ["A verdict (`evofql.analysis.claims.verdict_of`): **agrees** when at least one "
+              "comparison is significant the claim's way and none the other way, "
+              "**disagrees** the reverse, **mixed** when both, else not shown at this sample "
+              "size; the same rule scenario by scenario, on that scenario's comparisons (their "
+              "p-values adjusted with the whole claim's), says which scenarios an overall "
+              "verdict rests on.", ""]
     for claim in claims:
+        by_scenario = "; ".join(f"{column}: {verdict}" for column, verdict in claim.by_scenario())
         parts += [f"{heading} {claim.preset}: {claim.claim}: **{claim.verdict}**", "",
-                  f"{claim.detail}.", ""]
+                  f"{claim.detail}.", "", f"By scenario: {by_scenario}.", ""]
         if claim.power_note:
             parts += [f"Power: {claim.power_note}.", ""]
         parts += [*comparisons_markdown(claim.comparisons), ""]
