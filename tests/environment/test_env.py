@@ -6,7 +6,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import evofql  # noqa: F401  (registers the environments)
-from evofql.environment.navigation_env import ENV_IDS, NavigationEnv
+from evofql.environment.navigation_env import ENV_IDS, LAYOUTS_ENV_ID, NavigationEnv
 from evofql.world import robot
 from evofql.world.scenario import parse_scenario
 
@@ -20,13 +20,21 @@ def scenario(walls, target=(5.0, 5.0), time_limit_s=120.0, **start):
     }, "test", "test")
 
 
-@pytest.mark.parametrize("env_id", sorted(ENV_IDS))
+@pytest.mark.parametrize("env_id", sorted([*ENV_IDS, LAYOUTS_ENV_ID]))
 def test_registered_envs_pass_the_checker(env_id):
     env = gym.make(env_id)
     check_env(env.unwrapped, skip_render_check=True)
     obs, info = env.reset(seed=1)
     assert obs["image"].shape == (256, 256, 3) and obs["sonar"].dtype == np.float32
     assert set(info) >= {"x", "y", "yaw", "target_distance", "collision", "success"}
+    env.close()
+
+
+def test_the_layouts_env_draws_a_layout_of_the_families_asked_for():
+    env = gym.make(LAYOUTS_ENV_ID, layouts=("maze",), split="validation")
+    env.reset(seed=4)
+    layout = env.unwrapped.scenario.layout
+    assert layout.family == "maze" and layout.split == "validation"
     env.close()
 
 

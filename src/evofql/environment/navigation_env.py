@@ -3,7 +3,9 @@
 Registered as ``evofql/Curve-v0``, ``evofql/SCurve-v0`` and ``evofql/Maze-v0`` (the paper's
 three scenarios, Section IV, Fig. 7) when :mod:`evofql` is imported; any scenario file works
 through ``NavigationEnv(scenario="my.yaml")`` or ``gymnasium.make("evofql/Curve-v0",
-scenario="my.yaml")``.
+scenario="my.yaml")``. ``evofql/Layouts-v0`` draws a new generated layout of every family
+(:mod:`evofql.world.layouts`) at each reset, from the train split; ``gymnasium.make(
+"evofql/Layouts-v0", layouts=("maze",), split="validation")`` picks others.
 """
 
 from __future__ import annotations
@@ -27,6 +29,8 @@ from evofql.world.robot import DriveSettings, Pose, wrapped_angle
 from evofql.world.scenario import Scenario, load_scenario
 
 ENV_IDS = {"evofql/Curve-v0": "curve", "evofql/SCurve-v0": "s-curve", "evofql/Maze-v0": "maze"}
+LAYOUTS_ENV_ID = "evofql/Layouts-v0"
+"""The env that draws a generated layout of every family at each reset (train split)."""
 
 
 class NavigationEnv(gym.Env):
@@ -250,8 +254,11 @@ def _bearing(pose: Pose, point: tuple[float, float]) -> float:
 
 
 def register_envs() -> None:
-    """Register the three scenarios with Gymnasium (idempotent)."""
+    """Register the three scenarios and :data:`LAYOUTS_ENV_ID` with Gymnasium (idempotent)."""
+    entry_point = "evofql.environment.navigation_env:NavigationEnv"
     for env_id, scenario in ENV_IDS.items():
         if env_id not in gym.registry:
-            gym.register(env_id, entry_point="evofql.environment.navigation_env:NavigationEnv",
-                         kwargs={"scenario": scenario})
+            gym.register(env_id, entry_point=entry_point, kwargs={"scenario": scenario})
+    if LAYOUTS_ENV_ID not in gym.registry:
+        gym.register(LAYOUTS_ENV_ID, entry_point=entry_point,
+                     kwargs={"layouts": FAMILIES, "split": "train"})
