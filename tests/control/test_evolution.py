@@ -182,7 +182,28 @@ def test_disabled_never_breeds_but_archives():
         q_next, event = correction.end_attempt(attempt, _q(attempt), 10.0 + attempt)
         assert event is None
         np.testing.assert_array_equal(q_next, _q(attempt))
-    assert len(correction.archive) == 10 and correction.events == []
+    assert len(correction.archive) == 3 and correction.events == []  # the 3 best, parents
+    assert [e.attempt for e in correction.archive.best(3)] == [0, 1, 2]
+
+
+def test_an_archive_of_the_parents_best_breeds_what_an_unbounded_one_would():
+    """Bounded to ``parents`` entries, the archive gives the same best parents at every
+    attempt as one that keeps every table, so the run is the same; it stays that size."""
+    rng = np.random.default_rng(11)
+    bounded, unbounded = Archive(capacity=3), Archive()
+    for attempt in range(1, 201):
+        score = float(rng.choice([0.5, 1.0, 1.5, rng.uniform(0, 3)]))  # ties included
+        q = rng.normal(size=(2, 2))
+        bounded.add(attempt, score, q)
+        unbounded.add(attempt, score, q)
+        got, want = bounded.best(3), unbounded.best(3)
+        assert [(e.attempt, e.score) for e in got] == [(e.attempt, e.score) for e in want]
+        assert all(np.array_equal(g.q, w.q) for g, w in zip(got, want, strict=True))
+    assert len(bounded) == 3 and len(bounded.state_dict()["q_tables"]) == 3
+    with pytest.raises(ValueError, match="keeps the 3 best"):
+        bounded.best(4)
+    restored = Archive.from_state(unbounded.state_dict(), capacity=3)  # an older checkpoint
+    assert [e.attempt for e in restored.best(3)] == [e.attempt for e in unbounded.best(3)]
 
 
 def test_end_attempt_does_not_mutate_or_alias_q():

@@ -131,10 +131,22 @@ class BreedEvent:
         )
 
 
-class Archive:
-    """The q tables at the end of each attempt, with their scores."""
+def _rank(entry: ArchiveEntry) -> tuple[float, int]:
+    """Smallest score first; ties go to the earlier attempt."""
+    return (entry.score, entry.attempt)
 
-    def __init__(self) -> None:
+
+class Archive:
+    """The q tables at the end of each attempt, with their scores.
+
+    With a ``capacity`` it keeps only that many, the best (:meth:`best`'s ranking): all that
+    eq. (7) can use when it breeds from the ``capacity`` best. :meth:`best` of at most
+    ``capacity`` entries then gives what an unbounded archive gives, and the archive, and a
+    checkpoint holding it, stays the same size however long the run.
+    """
+
+    def __init__(self, capacity: int | None = None) -> None:
+        self.capacity = capacity
         self._entries: list[ArchiveEntry] = []
 
     def __len__(self) -> int:
@@ -146,13 +158,17 @@ class Archive:
         if np.isnan(score):
             raise ValueError(f"score of attempt {attempt} is NaN")
         self._entries.append(ArchiveEntry(int(attempt), score, np.array(q, dtype=float)))
+        if self.capacity is not None and len(self._entries) > self.capacity:
+            self._entries = sorted(self._entries, key=_rank)[:self.capacity]
 
     def best(self, k: int = 3) -> list[ArchiveEntry]:
         """The ``k`` entries of smallest score, best first; ties go to the earlier attempt.
 
         Fewer than ``k`` if fewer are archived. The entries' tables are copies.
         """
-        ranked = sorted(self._entries, key=lambda entry: (entry.score, entry.attempt))
+        if self.capacity is not None and k > self.capacity:
+            raise ValueError(f"the archive keeps the {self.capacity} best, asked for {k}")
+        ranked = sorted(self._entries, key=_rank)
         return [ArchiveEntry(e.attempt, e.score, e.q.copy()) for e in ranked[:k]]
 
     def state_dict(self) -> dict[str, Any]:
@@ -164,9 +180,10 @@ class Archive:
         }
 
     @classmethod
-    def from_state(cls, state: dict[str, Any]) -> Archive:
-        """Rebuild an archive saved with :meth:`state_dict`."""
-        archive = cls()
+    def from_state(cls, state: dict[str, Any], capacity: int | None = None) -> Archive:
+        """Rebuild an archive saved with :meth:`state_dict` (one saved unbounded, by an
+        earlier evofql, is cut to ``capacity`` as it is read)."""
+        archive = cls(capacity)
         for attempt, score, q in zip(
             state["attempts"], state["scores"], state["q_tables"], strict=True
         ):
@@ -187,7 +204,8 @@ class EvolutionaryCorrection:
     Attributes
     ----------
     archive : Archive
-        Every attempt's final table (kept also when ``settings.enabled`` is False).
+        The ``settings.parents`` best of the attempts' final tables, all eq. (7) breeds from
+        (kept also when ``settings.enabled`` is False).
     best_score : float or None
         The best (smallest) score so far; None before the first attempt.
     attempts_without_improvement : int
@@ -199,7 +217,7 @@ class EvolutionaryCorrection:
     def __init__(self, settings: EvolutionSettings, rng: np.random.Generator) -> None:
         self.settings = settings
         self.rng = rng
-        self.archive = Archive()
+        self.archive = Archive(capacity=settings.parents)
         self.best_score: float | None = None
         self.attempts_without_improvement = 0
         self.events: list[BreedEvent] = []
@@ -269,7 +287,8 @@ class EvolutionaryCorrection:
     ) -> EvolutionaryCorrection:
         """Rebuild from :meth:`state_dict` (restore ``rng``'s state separately)."""
         correction = cls(EvolutionSettings(**state["settings"]), rng)
-        correction.archive = Archive.from_state(state["archive"])
+        correction.archive = Archive.from_state(state["archive"],
+                                                capacity=correction.settings.parents)
         correction.best_score = state["best_score"]
         correction.attempts_without_improvement = int(state["attempts_without_improvement"])
         correction.events = [BreedEvent.from_dict(event) for event in state["events"]]
