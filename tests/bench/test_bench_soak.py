@@ -23,6 +23,10 @@ def test_soak_reports_memory_and_time_per_step_early_against_late(tmp_path, caps
     assert report["rss_growth"] == (report["rss_end_mib"] - report["rss_baseline_mib"]
                                     ) / report["rss_baseline_mib"]
     assert report["rss_within_tolerance"] == (report["rss_growth"] <= 0.10)
+    assert report["checkpoint_kib_end"] == (out / "checkpoint.json").stat().st_size / 1024
+    assert math.isfinite(report["checkpoint_kib_per_1000"]) and report[
+        "checkpoint_kib_per_1000"] > 0  # its rows still grow with every attempt
+    assert math.isfinite(report["bookkeeping_ms_per_1000"])
     assert math.isclose(report["relative_step_ratio"],
                         report["step_ratio"] * report["peer_ms_early"] / report["peer_ms_late"])
     # It was a real run of 20 attempts, finished, its files where --out said.

@@ -18,7 +18,9 @@ the env's scene timed after every attempt (so that a machine busier late than ea
 not read as growth: the verdict is on the ratio of those); and the median time the run
 takes between an attempt's last step and the next attempt (the evolutionary correction and
 writing the attempt's files, which grow with the number of attempts: ``attempts.csv`` and
-the checkpoint hold every row so far, the checkpoint every archived Q-table).
+the checkpoint hold every row so far), with its slope over the attempts after the baseline,
+and the checkpoint's size and its slope (the archive it holds is bounded to the tables eq. (7)
+breeds from; its rows still grow).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ from evofql.environment.rollout import AttemptResult, Callback, Step
 from evofql.learners.fql.presets import preset_config
 from evofql.learners.fql.run import TrainingRun
 from evofql.training.files import write_atomic
+from evofql.training.run_dir import RunDir
 
 RSS_TOLERANCE = 0.10
 """The bound on memory growth: the final RSS within 10 % of the baseline's."""
@@ -86,8 +89,10 @@ class SoakMonitor(Callback):
     so that an attempt's end is seen after the run wrote its files.
     """
 
-    def __init__(self, peer: Callable[[], object]) -> None:
+    def __init__(self, peer: Callable[[], object], checkpoint: Path | None = None) -> None:
         self.peer = peer
+        self.checkpoint = checkpoint
+        self.checkpoint_bytes: dict[int, int] = {}
         self.rss_bytes: dict[int, int] = {}
         self.step_seconds: dict[int, list[float]] = {}
         self.bookkeeping_seconds: dict[int, float] = {}
@@ -106,6 +111,8 @@ class SoakMonitor(Callback):
     def on_attempt_end(self, result: AttemptResult) -> None:
         self.bookkeeping_seconds[result.attempt] = time.perf_counter() - self._last
         self.rss_bytes[result.attempt] = resident_set_bytes()
+        if self.checkpoint is not None:
+            self.checkpoint_bytes[result.attempt] = self.checkpoint.stat().st_size
         seconds = []
         for _ in range(PEER_REPEATS):
             started = time.perf_counter()
@@ -143,6 +150,14 @@ class SoakReport:
     bookkeeping_ms_early: float
     """Median time from an attempt's last step to the next (evolution and files), early."""
     bookkeeping_ms_late: float
+    bookkeeping_ms_per_1000: float
+    """Least-squares slope of that time over the attempts after the baseline, ms per 1000
+    attempts: 0 for a cost per attempt that does not grow with the run."""
+    checkpoint_kib_end: float
+    """The checkpoint's size after the last attempt."""
+    checkpoint_kib_per_1000: float
+    """Least-squares slope of the checkpoint's size over the attempts after the baseline,
+    KiB per 1000 attempts."""
 
     def to_json(self) -> str:
         return json.dumps(asdict(self), indent=1)
@@ -161,7 +176,8 @@ def soak(num_attempts: int, *, time_limit_s: float, scenario: str = "curve", see
     with tempfile.TemporaryDirectory(prefix="evofql-soak-") as scratch:
         started = time.perf_counter()
         training = TrainingRun(config, out or Path(scratch))
-        monitor = SoakMonitor(peer=lambda: training.env.backend.camera_frame())
+        monitor = SoakMonitor(peer=lambda: training.env.backend.camera_frame(),
+                              checkpoint=training.run_dir.file(RunDir.CHECKPOINT))
         training.run([monitor])
         wall = time.perf_counter() - started
     base = baseline_attempt(num_attempts)
@@ -174,6 +190,11 @@ def soak(num_attempts: int, *, time_limit_s: float, scenario: str = "curve", see
 
     def steps_of(attempts) -> list[float]:
         return [s for a in attempts for s in monitor.step_seconds[a]]
+
+    after = np.arange(base, num_attempts + 1)
+
+    def slope_per_1000(values: dict[int, float]) -> float:
+        return float(np.polyfit(after, [values[a] for a in after], 1)[0]) * 1000
 
     rss_base, rss_end = monitor.rss_bytes[base], monitor.rss_bytes[num_attempts]
     growth = (rss_end - rss_base) / rss_base
@@ -191,6 +212,9 @@ def soak(num_attempts: int, *, time_limit_s: float, scenario: str = "curve", see
         relative_step_ratio=(step_late / peer_late) / (step_early / peer_early),
         bookkeeping_ms_early=median_ms(monitor.bookkeeping_seconds[a] for a in early),
         bookkeeping_ms_late=median_ms(monitor.bookkeeping_seconds[a] for a in late),
+        bookkeeping_ms_per_1000=slope_per_1000(monitor.bookkeeping_seconds) * 1e3,
+        checkpoint_kib_end=monitor.checkpoint_bytes[num_attempts] / 2**10,
+        checkpoint_kib_per_1000=slope_per_1000(monitor.checkpoint_bytes) / 2**10,
     )
 
 
@@ -212,7 +236,11 @@ def run(args) -> int:
           f"{report.peer_ms_early:.2f} ms and {report.peer_ms_late:.2f} ms: "
           f"{report.relative_step_ratio:.2f}x relative to the peer")
     print(f"between attempts (evolution, files): median {report.bookkeeping_ms_early:.1f} ms "
-          f"early, {report.bookkeeping_ms_late:.1f} ms late")
+          f"early, {report.bookkeeping_ms_late:.1f} ms late, slope "
+          f"{report.bookkeeping_ms_per_1000:+.1f} ms per 1000 attempts")
+    print(f"checkpoint: {report.checkpoint_kib_end:.1f} KiB after attempt "
+          f"{report.num_attempts}, slope {report.checkpoint_kib_per_1000:+.1f} KiB per 1000 "
+          "attempts")
     if args.json is not None:
 
         write_atomic(args.json, report.to_json() + "\n")
