@@ -51,10 +51,8 @@ when the page differs from what DIR generates.
 from __future__ import annotations
 
 import collections
-import contextlib
 import os
 import sys
-from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from evofql.commands.evaluate import BASELINE_NAMES
@@ -130,40 +128,6 @@ def _plan(args):
         scenarios=tuple(args.scenario), seed=args.seed, time_limit_s=args.time_limit)
 
 
-@contextlib.contextmanager
-def _progress(console, *, disable: bool) -> Iterator[Callable]:
-    """Yield the ``on_change`` of :func:`~evofql.experiments.benchmark_run.run_cells`: a bar
-    of the cells settled, with the time left; each failure printed as it happens."""
-    from rich.markup import escape
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-    )
-
-    from evofql.experiments.batch_progress import duration_text
-
-    progress = Progress(TextColumn("cells"), BarColumn(), MofNCompleteColumn(),
-                        TextColumn("{task.fields[status]}"), TimeElapsedColumn(),
-                        console=console, disable=disable)
-    task = progress.add_task("cells", total=None, status="")
-
-    def on_change(counts, result) -> None:
-        progress.update(task, total=counts.total,
-                        completed=counts.done + counts.skipped + counts.failed, status=(
-                            f"done {counts.done}, skipped {counts.skipped}, running "
-                            f"{counts.running}, failed {counts.failed}, time left ≈ "
-                            f"{duration_text(counts.eta_s())}"))
-        if result is not None and result.error is not None:
-            progress.console.print(f"[red]failed[/] {escape(result.cell.key)}: "
-                                   f"{escape(result.error)}", highlight=False)
-
-    with progress:
-        yield on_change
-
-
 def _overall_line(results, subject) -> str:
     from evofql.experiments.benchmark_plan import OVERALL
 
@@ -181,6 +145,7 @@ def _benchmark(args) -> int:
     from rich.console import Console
 
     from evofql.analysis.benchmark import read_benchmark
+    from evofql.experiments.batch_progress import job_progress
     from evofql.experiments.benchmark_plan import save_plan
     from evofql.experiments.benchmark_run import FAILED, plan_cells, run_cells
     from evofql.report.benchmark_files import write_benchmark_files
@@ -190,7 +155,8 @@ def _benchmark(args) -> int:
     cells = plan_cells(plan, args.out)
     console = Console()
     try:
-        with _progress(console, disable=args.quiet) as on_change:
+        with job_progress(console, disable=args.quiet, what="cells",
+                          key=lambda result: result.cell.key) as on_change:
             ended = run_cells(plan, cells, workers=args.workers, scheduler=args.scheduler,
                               on_change=on_change)
     except KeyboardInterrupt:
