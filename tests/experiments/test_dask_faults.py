@@ -75,7 +75,7 @@ def training_in(process: psutil.Process) -> str | None:
 
 def attempts_checkpointed(run_dir: Path) -> int:
     try:
-        return len(json.loads((run_dir / "checkpoint.json").read_text())["rows"])
+        return json.loads((run_dir / "checkpoint.json").read_text())["attempts_done"]
     except FileNotFoundError:
         return 0
 

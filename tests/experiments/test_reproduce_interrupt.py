@@ -29,7 +29,7 @@ def checkpointed_runs(out: Path) -> dict[Path, int]:
     found = {}
     for checkpoint in (out / "runs").rglob("checkpoint.json"):
         try:
-            found[checkpoint.parent] = len(load_checkpoint(checkpoint)["rows"])
+            found[checkpoint.parent] = load_checkpoint(checkpoint)["attempts_done"]
         except RunFileError:
             continue
     return found

@@ -208,11 +208,11 @@ def test_a_damaged_ppo_checkpoint_is_refused_with_its_name(finished_ppo_run, tmp
     with zipfile.ZipFile(directory / "ppo-checkpoint.zip") as archive:
         state = json.loads(archive.read("checkpoint.json"))
         members = {name: archive.read(name) for name in archive.namelist()}
-    state["rows"][1]["attempt"] = 7
+    state["attempts_done"] = 99
     with zipfile.ZipFile(checkpoint, "w") as archive:
         for name, content in members.items():
             archive.writestr(name, json.dumps(state) if name == "checkpoint.json" else content)
-    with pytest.raises(CheckpointError, match=r"rows\[1\]\.attempt: expected 2, got 7"):
+    with pytest.raises(CheckpointError, match=r"attempts_done: expected an integer from 0 to \d+, got 99"):
         PPOTrainingRun(tiny_config(), tmp_path, resume=True)
 
 

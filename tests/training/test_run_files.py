@@ -129,8 +129,8 @@ def test_damaged_rows_of_the_real_files(real_run, tmp_path):
 
 
 @pytest.mark.parametrize(("part", "value", "reason"), [
-    ("rows", 5, r"rows: expected a list, got int"),
-    ("rows", [{"attempt": 1}], r"rows\[0\]: missing outcome"),
+    ("attempts_done", "5", r"attempts_done: expected an integer from 0 to \d+, got '5'"),
+    ("appended", {"attempts.csv": 10}, r"appended: missing layouts.csv, evolution.csv"),
     ("controller", {"settings": {}, "q": [["a"]], "pending": None}, r"controller.q: is not"),
     ("controller", {"settings": {}, "q": [[0.0] * 4] * 7, "pending": None},
      r"controller.q: a table of shape \(7, 4\), expected \(8, 4\)"),
@@ -168,13 +168,17 @@ def test_mutated_json_files_give_a_result_or_the_loaders_error(real_run, tmp_pat
     text = json.dumps(mutate(tree, path, action, value))  # NaN and Infinity as JS writes them
     loaded = assert_loads_or_refuses(tmp_path, name, text.encode())
     if name == "checkpoint.json" and loaded is not None:
-        # Accepted at load: a resumed run must then start, or refuse the other settings.
+        # Accepted at load: a resumed run (beside the run's other files) must then start,
+        # refuse the other settings, or refuse files the checkpoint's counts do not fit.
+        for other in ("attempts.csv", "evolution.csv"):
+            (tmp_path / other).write_bytes(real_run[other])
         try:
             TrainingRun(TrainConfig.from_dict(loaded["config"]), tmp_path, resume=True)
         except CheckpointError as error:
-            assert "other settings" in str(error)
-        except RunFileError as error:  # settings naming an initial Q-table that is not there
-            assert str(error).startswith(f"{loaded['config']['init_qtable']}: ")
+            assert "other settings" in str(error) or "cannot be resumed" in str(error)
+        except RunFileError as error:  # an initial Q-table that is not there, or damaged
+            assert (str(error).startswith(f"{loaded['config']['init_qtable']}: ")
+                    or "cannot be resumed" in str(error)), error
 
 
 @FUZZ
@@ -242,14 +246,14 @@ def test_the_commands_refuse_bad_files_in_one_line_and_write_nothing(real_run, t
 
     copy_run(real_run, run)
     checkpoint = json.loads(real_run["checkpoint.json"])
-    checkpoint["rows"] = 5
+    checkpoint["attempts_done"] = -1
     bad = json.dumps(checkpoint).encode()
     (run / "checkpoint.json").write_bytes(bad)
     (run / "finished.json").unlink()
     before = {p: p.read_bytes() for p in run.rglob("*") if p.is_file()}
     assert main([*TRAIN, "--out", str(run), "--resume"]) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "rows: expected a list, got int" in err
+    assert err.count("\n") == 1 and "attempts_done: expected an integer from 0 to" in err
     assert {p: p.read_bytes() for p in run.rglob("*") if p.is_file()} == before
 
     (tmp_path / "q.json").write_text('{"format": "evofql-qtable", "q": [[1, 2]]}')

@@ -6,6 +6,8 @@
   OpenCV, in one run;
 - :mod:`~evofql.bench.learners`: ``evofql bench learners``: milliseconds per training step of
   each learner, on the real loop;
+- :mod:`~evofql.bench.page`: ``evofql bench page``: ``docs/speed.md`` from the benchmarks'
+  JSON files;
 - :mod:`~evofql.bench.perception`: ``evofql bench perception``: each flow method scored against
   the true image motion;
 - :mod:`~evofql.bench.soak`: ``evofql bench soak``: a long training run in one process, watched

@@ -10,13 +10,16 @@ iteration count as ours.
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
 from evofql.perception.horn_schunck import horn_schunck, to_gray
 from evofql.perception.pipeline import PerceptionSettings, estimate_flow
+from evofql.training.files import write_atomic
 
 MOTIONS = {
     "shift 0.5 px": ("shift", 0.5),
@@ -236,6 +239,10 @@ def run(args) -> int:
     console.print(table)
     difference = agreement_with_pyoptflow(size=args.size)
     console.print(f"max |ours − pyoptflow| with zero boundaries: {difference:.2e} px")
+    if args.json is not None:
+        document = {"size": args.size, "repeats": args.repeats, "methods": rows,
+                    "max_difference_from_pyoptflow_px": difference}
+        write_atomic(args.json, json.dumps(document, indent=1) + "\n")
     return 0
 
 
@@ -244,4 +251,7 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser("flow", help="Horn–Schunck vs pyoptflow and OpenCV")
     parser.add_argument("--repeats", type=int, default=20, help="timed calls per method")
     parser.add_argument("--size", type=int, default=256, help="frame side in pixels")
+    parser.add_argument("--json", type=Path, default=None, metavar="PATH",
+                        help="also write the table as JSON to PATH (e.g. results/speed/"
+                             "flow.json, which docs/speed.md is generated from)")
     parser.set_defaults(run=run)

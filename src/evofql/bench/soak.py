@@ -17,10 +17,10 @@ kernels) and over as many last attempts, each also in units of its peer, a bare 
 the env's scene timed after every attempt (so that a machine busier late than early does
 not read as growth: the verdict is on the ratio of those); and the median time the run
 takes between an attempt's last step and the next attempt (the evolutionary correction and
-writing the attempt's files, which grow with the number of attempts: ``attempts.csv`` and
-the checkpoint hold every row so far), with its slope over the attempts after the baseline,
-and the checkpoint's size and its slope (the archive it holds is bounded to the tables eq. (7)
-breeds from; its rows still grow).
+writing the attempt's files: the rows are appended, the checkpoint holds the archive bounded
+to the tables eq. (7) breeds from and the lengths of the appended files, so neither grows
+with the number of attempts), with its slope over the attempts after the baseline, and the
+checkpoint's size and its slope.
 """
 
 from __future__ import annotations

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import importlib
 
-BENCH_MODULES = ("env", "flow", "layouts", "learners", "perception", "soak", "step", "sweep")
+BENCH_MODULES = ("env", "flow", "layouts", "learners", "page", "perception", "soak", "step",
+                 "sweep")
 """Modules of :mod:`evofql.bench`; each has ``register(subparsers)`` like a command."""
 
 

@@ -19,6 +19,7 @@ from evofql.environment.navigation_env import NavigationEnv
 from evofql.environment.rollout import AttemptResult, Callback, Step, rollout
 from evofql.environment.settings import EnvSettings, make_env
 from evofql.sim.backend import Backend
+from evofql.training.files import CheckpointError
 from evofql.training.run_dir import RunDir
 from evofql.world.metrics import shortest_path_length, success_weighted_by_path_length
 
@@ -61,8 +62,9 @@ class AttemptRun(Callback):
     the summary.
 
     A subclass sets ``config``, ``run_dir``, ``agent`` and ``rows`` (the rows of the attempts
-    done, from its checkpoint when resumed) and calls :meth:`_start_attempts`; it writes each
-    attempt's files in ``on_attempt_end``.
+    done: none, or :meth:`_resumed_rows` of its checkpoint) and calls :meth:`_start_attempts`;
+    it writes each attempt's files in ``on_attempt_end`` (:meth:`_append_attempt`, then its
+    checkpoint with :meth:`appended_state`).
     """
 
     config: Any
@@ -74,10 +76,34 @@ class AttemptRun(Callback):
         self._backend = backend
         self._env: NavigationEnv | None = None
         self._trajectory = TrajectoryRecorder()
-        self.layout_rows = self.run_dir.read_layouts()[:len(self.rows)]
-        """Each attempt's layout (``layouts.csv``) in a run that draws its layouts; written
-        before the checkpoint, so that a resumed run has at least the checkpoint's attempts
-        here."""
+        self.layout_rows = self.run_dir.read_layouts()
+        """Each attempt's layout (``layouts.csv``) in a run that draws its layouts."""
+
+    def _resumed_rows(self, checkpoint: dict[str, Any]) -> list[dict[str, Any]]:
+        """The rows of the attempts a checkpoint counts, with the append-only files cut back
+        to it (what a kill left past it dropped). A checkpoint of an earlier version holds
+        the rows itself; the files are then rewritten from it."""
+        run_dir = self.run_dir
+        if "rows" in checkpoint:
+            rows = checkpoint["rows"]
+            layouts = run_dir.read_layouts()[:len(rows)]
+            run_dir.cut_appended({})
+            run_dir.write_attempts(rows)
+            if layouts:
+                run_dir.write_layouts(layouts)
+            return rows
+        run_dir.cut_appended(checkpoint["appended"])
+        rows = run_dir.read_attempt_rows()
+        if len(rows) != checkpoint["attempts_done"]:
+            raise CheckpointError(
+                f"{run_dir.file(RunDir.ATTEMPTS)}: {len(rows)} attempts, but the checkpoint "
+                f"counts {checkpoint['attempts_done']}; the run cannot be resumed")
+        return rows
+
+    def appended_state(self) -> dict[str, Any]:
+        """The checkpoint's record of the attempts done and of the append-only files'
+        lengths after them (:meth:`_resumed_rows` reads it back)."""
+        return {"attempts_done": len(self.rows), "appended": self.run_dir.appended_lengths()}
 
     def env_settings(self) -> EnvSettings:
         """The settings of the environment, scenario and reward (:func:`make_env`)."""
@@ -115,17 +141,18 @@ class AttemptRun(Callback):
             self.run_dir.finish(asdict(summary))
         return summary
 
-    def _append_row(self, result: AttemptResult, *, evolved: int = 0,
-                    num_safety_steps: int = 0) -> None:
-        """Add the attempt's row of ``attempts.csv`` (and of ``layouts.csv``, written now, in a
-        run that draws its layouts)."""
+    def _append_attempt(self, result: AttemptResult, *, evolved: int = 0,
+                        num_safety_steps: int = 0) -> None:
+        """Write the attempt's trajectory, then add its row to ``attempts.csv`` (and, in a run
+        that draws its layouts, to ``layouts.csv``)."""
+        self.run_dir.write_trajectory(result.attempt, self._trajectory.rows)
         layout = self.env.scenario.layout
         if self.env.layouts and layout is not None:
             self.layout_rows.append({
                 "attempt": result.attempt, "layout": self.env.scenario.name,
                 "family": layout.family, "seed": layout.seed,
                 "shortest_path_m": layout.shortest_path_m})
-            self.run_dir.write_layouts(self.layout_rows)
+            self.run_dir.append_rows(RunDir.LAYOUTS, self.layout_rows[-1:])
         self.rows.append({
             "attempt": result.attempt, "outcome": result.outcome,
             "num_steps": result.num_steps, "sim_time_s": result.sim_time_s,
@@ -135,6 +162,7 @@ class AttemptRun(Callback):
             "reward_sum": result.reward_sum, "evolved": evolved,
             "num_safety_steps": num_safety_steps,
         })
+        self.run_dir.append_rows(RunDir.ATTEMPTS, self.rows[-1:])
 
     def summary(self) -> RunSummary:
         """The run's summary; SPL with each attempt's own ℓ in a run that draws its layouts

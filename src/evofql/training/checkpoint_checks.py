@@ -4,7 +4,8 @@ a resumed run.
 :func:`evofql.training.files.load_checkpoint` checks the format, the version and that every
 part is there; :class:`CheckpointPart` checks what a part holds (mappings, lists, integers,
 finite numbers, tables, settings), naming the file and the key of the first bad value, and
-:func:`check_rows` the rows of ``attempts.csv`` that every learner's checkpoint holds. Each
+:func:`check_appended` the count of attempts and the lengths of the append-only files that
+every learner's checkpoint holds (:func:`check_rows`: the rows a version-2 one held). Each
 learner checks its own parts with them (:mod:`evofql.learners.fql.checkpoint`,
 :mod:`evofql.learners.ppo.checkpoint`).
 """
@@ -94,3 +95,15 @@ def check_rows(rows: Any, path: Path, num_attempts: int, *, row_integers: Sequen
             part.integer(row[name], f"{key}.{name}")
         for name in row_numbers:
             part.number(row[name], f"{key}.{name}")
+
+
+def check_appended(document: dict[str, Any], path: Path, num_attempts: int,
+                   names: Sequence[str]) -> None:
+    """Raise :class:`CheckpointError` naming ``path`` unless ``document`` counts at most
+    ``num_attempts`` attempts done (``attempts_done``) and records a length in bytes for each
+    of the append-only files ``names`` (``appended``)."""
+    part = CheckpointPart(path)
+    part.integer(document["attempts_done"], "attempts_done", 0, num_attempts)
+    lengths = part.mapping(document["appended"], "appended", names)
+    for name in names:
+        part.integer(lengths[name], f"appended.{name}")

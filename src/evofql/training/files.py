@@ -2,7 +2,11 @@
 
 Everything a run writes goes through :func:`write_atomic` (a temporary file in the same
 directory, flushed, fsynced and renamed over the target), so a kill at any moment leaves
-either the old or the new file, never half of one.
+either the old or the new file, never half of one; or, for the files that only grow by a
+row an attempt (``attempts.csv``, ``evolution.csv``, ``layouts.csv``), through
+:func:`append_csv`, which writes the new rows at the end: what a kill leaves past the
+length the last checkpoint recorded is cut off when the run resumes, so the cost of an
+attempt's files does not grow with the run.
 
 **Q-table files** (``qtable.json``) are JSON, readable and exact (Python writes float64 by
 ``repr``)::
@@ -13,10 +17,13 @@ either the old or the new file, never half of one.
      "q": [[q11, q12, q13, q14], ...]}              # one row per rule
 
 **Checkpoints** (``checkpoint.json``) hold the whole state of a run at the end of an
-attempt: the settings, the controller, the evolution (archive, trigger, events), the state
-of every random stream and the rows of ``attempts.csv`` so far. A file that is not valid
-JSON, is of another format or version, or lacks a part, is refused with
-:class:`CheckpointError`, and is never overwritten.
+attempt: the settings, the controller, the evolution (archive and trigger), the state of
+every random stream, the number of attempts done and the length in bytes of each of the
+run's append-only files then (:func:`append_csv`): a checkpoint of the same size at attempt
+10 and at attempt 10 000. A resumed run cuts those files back to these lengths and reads its
+rows from them. Version 2 (which held the rows of ``attempts.csv`` and every bred child
+instead) is still read. A file that is not valid JSON, is of another format or version, or
+lacks a part, is refused with :class:`CheckpointError`, and is never overwritten.
 
 **Reading** any of these files gives its content or a :class:`RunFileError` (a
 ``ValueError``) whose one-line message starts with the file's path and says why: missing, a
@@ -47,9 +54,13 @@ QTABLE_FORMAT = "evofql-qtable"
 CHECKPOINT_FORMAT = "evofql-checkpoint"
 FORMAT_VERSION = 1
 """Version of the Q-table format."""
-CHECKPOINT_VERSION = 2
-"""Version of the checkpoint format (2: attempts counted by their rows, ``num_*`` names)."""
-CHECKPOINT_PARTS = ("config", "controller", "evolution", "rng", "rows")
+CHECKPOINT_VERSION = 3
+"""Version of the checkpoint format (2: attempts counted by their rows, ``num_*`` names;
+3: the rows and the bred children left to the append-only files, their lengths recorded)."""
+CHECKPOINT_PARTS = {2: ("config", "controller", "evolution", "rng", "rows"),
+                    3: ("config", "controller", "evolution", "rng", "attempts_done",
+                        "appended")}
+"""The parts of a checkpoint, by the versions read."""
 
 
 class RunFileError(ValueError):
@@ -96,6 +107,40 @@ def write_atomic(path: Path, text: str | bytes) -> None:
         if isinstance(error, OSError):
             raise _write_error(path, error) from error
         raise
+
+
+def append_csv(path: Path, fieldnames: Sequence[str], rows: Sequence[dict[str, Any]]) -> None:
+    """Add ``rows`` at the end of the CSV file ``path``; a file not there yet (or empty) gets
+    the header first, so the file is always what :func:`csv_text` gives for all its rows.
+
+    The bytes are flushed and fsynced before it returns. A kill in the middle leaves a
+    partial row at the end, which the resumed run cuts off (its checkpoint records the
+    length). Raises ``OSError`` naming ``path`` when the rows cannot be written in full (a
+    full disk), after cutting the file back to what it was.
+    """
+    path = Path(path)
+    fresh = not path.exists() or path.stat().st_size == 0
+    text = csv_text(fieldnames, rows)
+    if not fresh:
+        text = text.split("\n", 1)[1]
+    if not text:
+        return
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
+    except OSError as error:
+        raise _write_error(path, error) from error
+    try:
+        length = os.fstat(handle).st_size
+        data = memoryview(text.encode("utf-8"))
+        while data:
+            data = data[os.write(handle, data):]
+        os.fsync(handle)
+    except OSError as error:
+        os.ftruncate(handle, length)
+        raise _write_error(path, error) from error
+    finally:
+        os.close(handle)
 
 
 def _write_error(path: Path, error: OSError) -> OSError:
@@ -256,23 +301,26 @@ def load_checkpoint(path: Path) -> dict[str, Any]:
     """Read and check a checkpoint; raise :class:`CheckpointError` if it cannot be used."""
     document = read_json(Path(path), "checkpoint")
     check_checkpoint_header(document, path, name="checkpoint", format=CHECKPOINT_FORMAT,
-                            version=CHECKPOINT_VERSION, parts=CHECKPOINT_PARTS)
+                            parts=CHECKPOINT_PARTS)
     return document
 
 
 def check_checkpoint_header(document: Any, path: Path, *, name: str, format: str,
-                            version: int, parts: tuple[str, ...]) -> None:
+                            parts: dict[int, tuple[str, ...]]) -> None:
     """Raise :class:`CheckpointError` naming ``path`` unless ``document`` (a checkpoint
-    read from JSON) is an object of this ``format`` and ``version`` with every one of
-    ``parts``; ``name`` is what the messages call it ("checkpoint", "PPO checkpoint")."""
+    read from JSON) is an object of this ``format``, of one of the versions of ``parts``
+    (version → the parts it has) with every one of that version's parts; ``name`` is what
+    the messages call it ("checkpoint", "PPO checkpoint")."""
     found = document.get("format") if isinstance(document, dict) else None
     if found != format:
         raise CheckpointError(f"{path}: not an evofql {name} (format is {found!r}, expected "
                               f"{format!r})")
-    if document.get("version") != version:
-        raise CheckpointError(f"{path}: {name} version {document.get('version')!r}, this "
-                              f"evofql reads version {version}")
-    missing = [part for part in parts if part not in document]
+    version = document.get("version")
+    if isinstance(version, bool) or version not in parts:
+        readable = " and ".join(str(v) for v in sorted(parts))
+        raise CheckpointError(f"{path}: {name} version {version!r}, this evofql reads "
+                              f"version{'s' if len(parts) > 1 else ''} {readable}")
+    missing = [part for part in parts[version] if part not in document]
     if missing:
         raise CheckpointError(f"{path}: damaged {name}, missing {', '.join(missing)}")
 

@@ -1,7 +1,8 @@
 """The run directory: the one place that knows where a training run's files are and how they
 are read and written.
 
-Layout (every file written atomically, :func:`evofql.training.files.write_atomic`)::
+Layout (every file written atomically, :func:`evofql.training.files.write_atomic`, but the
+three that grow by a row an attempt, which are appended to, :func:`RunDir.append_rows`)::
 
     config.json          every setting (TrainConfig.to_dict), plus "provenance"
     attempts.csv         one row per attempt (ATTEMPT_FIELDS)
@@ -39,10 +40,11 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -195,6 +197,7 @@ class RunDir:
                     "another --out")
             print(f"{self.path}: no checkpoint yet, starting the run afresh", file=sys.stderr)
         self.clear_finished()
+        self.cut_appended({})
         self.write_config(settings, provenance)
         return None
 
@@ -254,7 +257,39 @@ class RunDir:
             raise files.CheckpointError(f"{path}: damaged attempt start record")
         return document
 
+    APPENDED: ClassVar[dict[str, tuple[str, ...]]] = {
+        ATTEMPTS: ATTEMPT_FIELDS, LAYOUTS: LAYOUT_FIELDS, EVOLUTION: EVOLUTION_FIELDS}
+    """The files that only grow, a row an attempt (or a child), and their columns."""
+
+    def append_rows(self, name: str, rows: Sequence[dict[str, Any]]) -> None:
+        """Add ``rows`` at the end of the append-only file ``name`` (one of
+        :attr:`APPENDED`); no rows still make the file, with its header."""
+        files.append_csv(self.file(name), self.APPENDED[name], rows)
+
+    def appended_lengths(self) -> dict[str, int]:
+        """The length in bytes of each append-only file (0: not there): what a checkpoint
+        records, so that a resumed run can cut what a kill left past it."""
+        return {name: self.file(name).stat().st_size if self.file(name).exists() else 0
+                for name in self.APPENDED}
+
+    def cut_appended(self, lengths: dict[str, int]) -> None:
+        """Cut each append-only file back to the length ``lengths`` (a checkpoint's)
+        records: the rows of the attempts after it, or half of one, are dropped, to be
+        written again. A file shorter than that is damaged (:class:`RunFileError`)."""
+        for name in self.APPENDED:
+            path, length = self.file(name), lengths.get(name, 0)
+            size = path.stat().st_size if path.exists() else 0
+            if size < length:
+                raise files.RunFileError(
+                    f"{path}: damaged ({size} bytes, but the checkpoint counts {length}); "
+                    "the run cannot be resumed")
+            if length == 0:
+                path.unlink(missing_ok=True)
+            elif size > length:
+                os.truncate(path, length)
+
     def write_attempts(self, rows: Sequence[dict[str, Any]]) -> None:
+        """``attempts.csv`` rewritten whole (a run resumed from a version-2 checkpoint)."""
         files.write_atomic(self.file(self.ATTEMPTS), files.csv_text(ATTEMPT_FIELDS, rows))
 
     def read_attempts(self) -> list[dict[str, str]]:
@@ -269,7 +304,16 @@ class RunDir:
                                          f"attempt {row['attempt']})")
         return rows
 
+    def read_attempt_rows(self) -> list[dict[str, Any]]:
+        """Rows of ``attempts.csv`` with their values as the run made them (ints, floats and
+        the outcome; Python writes a float by its shortest exact repr, so they read back
+        equal)."""
+        return [{name: (row[name] if name == "outcome" else
+                        int(row[name]) if name in ATTEMPT_INTEGERS else float(row[name]))
+                 for name in ATTEMPT_FIELDS} for row in self.read_attempts()]
+
     def write_layouts(self, rows: Sequence[dict[str, Any]]) -> None:
+        """``layouts.csv`` rewritten whole (a run resumed from a version-2 checkpoint)."""
         files.write_atomic(self.file(self.LAYOUTS), files.csv_text(LAYOUT_FIELDS, rows))
 
     def read_layouts(self) -> list[dict[str, Any]]:
@@ -288,6 +332,7 @@ class RunDir:
                 for r in rows]
 
     def write_evolution(self, rows: Sequence[dict[str, Any]]) -> None:
+        """``evolution.csv`` rewritten whole (a run resumed from a version-2 checkpoint)."""
         files.write_atomic(self.file(self.EVOLUTION), files.csv_text(EVOLUTION_FIELDS, rows))
 
     def read_evolution(self) -> list[dict[str, str]]:

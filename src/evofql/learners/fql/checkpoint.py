@@ -1,7 +1,9 @@
 """A FQL run's checkpoint, checked part by part so that a damaged one is refused at load, not
 deep in a resumed run: the settings (:meth:`~evofql.learners.fql.config.TrainConfig.from_dict`),
-the controller's Q-table and pending step, the evolution's archive and events, the random
-streams' states and the rows of ``attempts.csv``, each of the types and shapes the run needs.
+the controller's Q-table and pending step, the evolution's archive and trigger, the random
+streams' states, and the attempts done with the lengths of the append-only files (a version-2
+checkpoint: the rows of ``attempts.csv`` and the bred children instead), each of the types and
+shapes the run needs.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from evofql.control.evolution import EvolutionSettings
 from evofql.control.fuzzy_q import FQLSettings
 from evofql.learners.fql.config import SETTING_RANGES, TrainConfig
 from evofql.training import files
-from evofql.training.checkpoint_checks import CheckpointPart, check_rows
+from evofql.training.checkpoint_checks import CheckpointPart, check_appended, check_rows
 from evofql.training.run_dir import ATTEMPT_INTEGERS, ATTEMPT_NUMBERS, RunDir
 from evofql.world import robot
 
@@ -46,8 +48,11 @@ def check_checkpoint(document: dict[str, Any], path: Path) -> None:
             np.random.PCG64().state = rng[name]
         except (TypeError, ValueError, KeyError, OverflowError) as error:
             raise part.fail(f"rng.{name}", f"not a PCG64 state ({error})") from None
-    check_rows(document["rows"], path, config.num_attempts, row_integers=ATTEMPT_INTEGERS,
-               row_numbers=ATTEMPT_NUMBERS)
+    if document["version"] == 2:
+        check_rows(document["rows"], path, config.num_attempts, row_integers=ATTEMPT_INTEGERS,
+                   row_numbers=ATTEMPT_NUMBERS)
+    else:
+        check_appended(document, path, config.num_attempts, RunDir.APPENDED)
 
 
 def _check_controller(part: CheckpointPart, value: Any, shape: tuple[int, int]) -> None:
@@ -67,7 +72,7 @@ def _check_controller(part: CheckpointPart, value: Any, shape: tuple[int, int]) 
 
 def _check_evolution(part: CheckpointPart, value: Any, shape: tuple[int, int]) -> None:
     evolution = part.mapping(value, "evolution", (
-        "settings", "archive", "best_score", "attempts_without_improvement", "events"))
+        "settings", "archive", "best_score", "attempts_without_improvement"))
     part.settings(EvolutionSettings, evolution["settings"], "evolution.settings",
                   SETTING_RANGES)
     archive = part.mapping(evolution["archive"], "evolution.archive",
@@ -84,6 +89,10 @@ def _check_evolution(part: CheckpointPart, value: Any, shape: tuple[int, int]) -
         part.number(evolution["best_score"], "evolution.best_score")
     part.integer(evolution["attempts_without_improvement"],
                  "evolution.attempts_without_improvement")
+    if "events" not in evolution:  # version 3: the children are in evolution.csv
+        part.integer(part.mapping(evolution, "evolution", ("num_events",))["num_events"],
+                     "evolution.num_events")
+        return
     for k, event in enumerate(part.items(evolution["events"], "evolution.events")):
         key = f"evolution.events[{k}]"
         event = part.mapping(event, key, ("attempt", "parent_attempts", "parent_scores"))

@@ -20,12 +20,13 @@ never stopped (for the same versions of the libraries, :mod:`evofql.training.pro
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from evofql.control.evolution import EvolutionaryCorrection
+from evofql.control.evolution import BreedEvent, EvolutionaryCorrection
 from evofql.control.fuzzy_q import FQLController
 from evofql.environment.rollout import AttemptResult
 from evofql.learners.fql.agent import FQLAgent
@@ -34,6 +35,7 @@ from evofql.learners.fql.config import TrainConfig
 from evofql.sim.backend import Backend
 from evofql.training import files
 from evofql.training.attempt_run import AttemptRun
+from evofql.training.files import CheckpointError
 from evofql.training.provenance import provenance
 from evofql.training.run_dir import RunDir
 from evofql.world import robot
@@ -82,9 +84,11 @@ class TrainingRun(AttemptRun):
             self._evolution_rng.bit_generator.state = checkpoint["rng"]["evolution"]
             self.agent.controller = FQLController.from_state(checkpoint["controller"],
                                                              rng=self._controller_rng)
-            self.evolution = EvolutionaryCorrection.from_state(checkpoint["evolution"],
-                                                               rng=self._evolution_rng)
-            self.rows = checkpoint["rows"]
+            self.rows = self._resumed_rows(checkpoint)
+            self.evolution = EvolutionaryCorrection.from_state(
+                self._evolution_state(checkpoint), rng=self._evolution_rng)
+            if "rows" in checkpoint:  # version 2: the children were in the checkpoint
+                self.run_dir.write_evolution(evolution_rows(self.evolution.events))
         self._start_attempts(backend)
 
     @property
@@ -96,6 +100,23 @@ class TrainingRun(AttemptRun):
         return self.run_dir.open(self.config.to_dict(), provenance(), resume=resume,
                                  checkpoint=RunDir.CHECKPOINT,
                                  load=lambda: load_checkpoint(self.run_dir))
+
+    def _evolution_state(self, checkpoint: dict[str, Any]) -> dict[str, Any]:
+        """The evolution's state: a version-2 checkpoint's own; from version 3 on, the
+        checkpoint's without the children, which are read from ``evolution.csv`` (cut back
+        to the checkpoint) and must be as many as it counts."""
+        state = checkpoint["evolution"]
+        if "events" in state:
+            return state
+        path = self.run_dir.file(RunDir.EVOLUTION)
+        events = [{"attempt": int(row["bred_after_attempt"]),
+                   "parent_attempts": [int(a) for a in row["parent_attempts"].split()],
+                   "parent_scores": [float(s) for s in row["parent_scores_m"].split()]}
+                  for row in self.run_dir.read_evolution()]
+        if len(events) != state["num_events"]:
+            raise CheckpointError(f"{path}: {len(events)} children, but the checkpoint counts "
+                                  f"{state['num_events']}; the run cannot be resumed")
+        return {**{k: v for k, v in state.items() if k != "num_events"}, "events": events}
 
     def agent_state(self) -> tuple[np.ndarray, dict[str, Any]]:
         """The live Q-table and the controller RNG's state: between attempts, all that the
@@ -112,31 +133,35 @@ class TrainingRun(AttemptRun):
         evolved = int(bool(self.evolution.events)
                       and self.evolution.events[-1].attempt == attempt - 1)
         q_end = self.agent.controller.end_attempt()
-        q_next, _ = self.evolution.end_attempt(attempt, q_end, result.min_target_distance_m,
+        q_next, event = self.evolution.end_attempt(attempt, q_end, result.min_target_distance_m,
                                                succeeded=result.success)
         self.agent.controller.set_q(q_next)
-        trajectory = self._trajectory.rows
-        self._append_row(result, evolved=evolved,
-                         num_safety_steps=sum(step["safety"] for step in trajectory))
-        self._write_attempt(attempt, trajectory)
+        self._append_attempt(result, evolved=evolved, num_safety_steps=sum(
+            step["safety"] for step in self._trajectory.rows))
+        self._write_attempt(attempt, event)
 
-    def _write_attempt(self, attempt: int, trajectory: list[dict[str, Any]]) -> None:
-        """Write the attempt's files, then the checkpoint that makes them count."""
+    def _write_attempt(self, attempt: int, event: BreedEvent | None) -> None:
+        """After the attempt's trajectory and row: the child bred after it, if any, the
+        Q-table, then the checkpoint that makes them count (of the same size however long
+        the run: the rows and the children are in the append-only files it measures)."""
         run_dir = self.run_dir
-        run_dir.write_trajectory(attempt, trajectory)
-        run_dir.write_attempts(self.rows)
-        run_dir.write_evolution([
-            {"bred_after_attempt": e.attempt,
-             "parent_attempts": " ".join(map(str, e.parent_attempts)),
-             "parent_scores_m": " ".join(f"{s:.4f}" for s in e.parent_scores)}
-            for e in self.evolution.events
-        ])
+        run_dir.append_rows(RunDir.EVOLUTION, evolution_rows([event] if event else []))
         run_dir.save_qtable(self.agent.controller.q)
+        evolution = self.evolution.state_dict()
+        evolution["num_events"] = len(evolution.pop("events"))
         run_dir.save_checkpoint({
             "config": json.loads(json.dumps(self.config.to_dict())),
             "controller": self.agent.controller.state_dict(),
-            "evolution": self.evolution.state_dict(),
+            "evolution": evolution,
             "rng": {"controller": self._controller_rng.bit_generator.state,
                     "evolution": self._evolution_rng.bit_generator.state},
-            "rows": self.rows,
+            **self.appended_state(),
         })
+
+
+def evolution_rows(events: Sequence[BreedEvent]) -> list[dict[str, str | int]]:
+    """The rows of ``evolution.csv`` of these children (scores to 0.1 mm)."""
+    return [{"bred_after_attempt": e.attempt,
+             "parent_attempts": " ".join(map(str, e.parent_attempts)),
+             "parent_scores_m": " ".join(f"{s:.4f}" for s in e.parent_scores)}
+            for e in events]

@@ -5,7 +5,8 @@ Written after each attempt's other files (atomically, :func:`evofql.training.fil
 it holds, as members of one uncompressed zip (no pickle anywhere):
 
 - ``checkpoint.json``: format and version, the run's settings (``config``, to refuse a resume
-  with other settings), the rows of ``attempts.csv`` so far, the step and update counts and
+  with other settings), the number of attempts done and the lengths of the append-only files
+  after them (``attempts.csv``: a resumed run cuts it back to this), the step and update counts and
   the state of NumPy's global stream (:meth:`evofql.learners.ppo.agent.PPOAgent.learning_state`);
 - ``model.zip``: the model as SB3's ``save`` writes it (parameters, optimizer state,
   settings) at the end of the attempt, whether or not PPO updated in it;
@@ -27,19 +28,24 @@ import numpy as np
 
 from evofql.learners.ppo.config import PPOConfig
 from evofql.training import files
-from evofql.training.checkpoint_checks import check_rows
+from evofql.training.checkpoint_checks import check_appended, check_rows
 from evofql.training.files import CheckpointError
-from evofql.training.run_dir import ATTEMPT_INTEGERS, ATTEMPT_NUMBERS
+from evofql.training.run_dir import ATTEMPT_INTEGERS, ATTEMPT_NUMBERS, RunDir
 
 BUFFER_FIELDS = ("observations", "actions", "rewards", "episode_starts", "values", "log_probs")
 """The fields of SB3's rollout buffer that :meth:`~evofql.learners.ppo.agent.PPOAgent.observe` fills
 (the returns and advantages are computed from them at each update)."""
 FORMAT = "evofql-ppo-checkpoint"
-VERSION = 1
+VERSION = 2
+"""1: the rows of ``attempts.csv`` in the checkpoint; 2: the attempts done and the lengths of
+the append-only files instead (:meth:`~evofql.training.attempt_run.AttemptRun.appended_state`),
+so the checkpoint does not grow with the run. Both are read."""
 STATE, MODEL, ARRAYS = "checkpoint.json", "model.zip", "arrays.npz"
 """The members of the checkpoint."""
-PARTS = ("config", "rows", "num_updates", "num_timesteps", "numpy_rng")
-"""The keys of its ``checkpoint.json`` beside the format and version."""
+PARTS = {1: ("config", "rows", "num_updates", "num_timesteps", "numpy_rng"),
+         2: ("config", "attempts_done", "appended", "num_updates", "num_timesteps",
+             "numpy_rng")}
+"""The keys of its ``checkpoint.json`` beside the format and version, by version."""
 _DATE = (1980, 1, 1, 0, 0, 0)
 """Every member's time stamp (the zip's earliest), so that equal states give equal files."""
 
@@ -51,11 +57,12 @@ def numpy_state(saved: dict[str, Any]) -> tuple:
             saved["has_gauss"], saved["cached_gaussian"])
 
 
-def save(path: Path, config: dict[str, Any], rows: list[dict[str, Any]], model: bytes,
+def save(path: Path, config: dict[str, Any], appended: dict[str, Any], model: bytes,
          learning_state: dict[str, Any]) -> None:
-    """Write the checkpoint of a run of ``config`` after ``rows``: its ``model`` (SB3's
+    """Write the checkpoint of a run of ``config`` after the attempts ``appended`` counts
+    (:meth:`~evofql.training.attempt_run.AttemptRun.appended_state`): its ``model`` (SB3's
     ``save``) and the agent's :meth:`~evofql.learners.ppo.agent.PPOAgent.learning_state`."""
-    state = {"format": FORMAT, "version": VERSION, "config": config, "rows": rows,
+    state = {"format": FORMAT, "version": VERSION, "config": config, **appended,
              **{k: learning_state[k] for k in ("num_updates", "num_timesteps", "numpy_rng")}}
     arrays = io.BytesIO()
     np.savez(arrays, torch_rng=learning_state["torch_rng"],
@@ -92,7 +99,7 @@ def load(path: Path) -> dict[str, Any]:
         raise CheckpointError(f"{path}: damaged PPO checkpoint ({error})") from None
     model = members[MODEL]
     files.check_checkpoint_header(state, path, name="PPO checkpoint", format=FORMAT,
-                                  version=VERSION, parts=PARTS)
+                                  parts=PARTS)
     _check(path, state, arrays)
     learning_state = {
         "buffer": {name: arrays[f"buffer.{name}"] for name in BUFFER_FIELDS},
@@ -111,8 +118,11 @@ def _check(path: Path, state: dict[str, Any], arrays: dict[str, np.ndarray]) -> 
         config = PPOConfig.from_dict(state["config"])
     except (ValueError, TypeError, AttributeError) as error:
         raise fail("config", str(error)) from None
-    check_rows(state["rows"], path, config.num_attempts,
-               row_integers=ATTEMPT_INTEGERS, row_numbers=ATTEMPT_NUMBERS)
+    if state["version"] == 1:
+        check_rows(state["rows"], path, config.num_attempts,
+                   row_integers=ATTEMPT_INTEGERS, row_numbers=ATTEMPT_NUMBERS)
+    else:
+        check_appended(state, path, config.num_attempts, RunDir.APPENDED)
     for key in ("num_updates", "num_timesteps"):
         value = state[key]
         if isinstance(value, bool) or not isinstance(value, int) or value < 0:

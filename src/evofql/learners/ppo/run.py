@@ -77,7 +77,7 @@ class PPOTrainingRun(AttemptRun):
             except ValueError as error:
                 raise CheckpointError(
                     f"{self.run_dir.file(RunDir.PPO_CHECKPOINT)}: {error}") from None
-            self.rows = checkpoint["rows"]
+            self.rows = self._resumed_rows(checkpoint)
         self._start_attempts(backend)
         self._saved_updates = self.agent.num_updates if checkpoint else -1
 
@@ -85,16 +85,14 @@ class PPOTrainingRun(AttemptRun):
     def on_attempt_end(self, result: AttemptResult) -> None:
         """Write the attempt's row and trajectory, the model if PPO updated, then the
         checkpoint."""
-        self._append_row(result)
-        self.run_dir.write_trajectory(result.attempt, self._trajectory.rows)
-        self.run_dir.write_attempts(self.rows)
+        self._append_attempt(result)
         model = self.agent.save_model()
         if self.agent.num_updates != self._saved_updates:
             self.run_dir.save_ppo_model(model)
             self._saved_updates = self.agent.num_updates
         ppo_checkpoint.save(self.run_dir.file(RunDir.PPO_CHECKPOINT),
-                            json.loads(json.dumps(self.config.to_dict())), self.rows, model,
-                            self.agent.learning_state())
+                            json.loads(json.dumps(self.config.to_dict())),
+                            self.appended_state(), model, self.agent.learning_state())
 
 
 def greedy_ppo_agent(run_dir: RunDir, config: PPOConfig) -> PPOAgent:
