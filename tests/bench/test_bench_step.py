@@ -59,3 +59,12 @@ def test_bare_renders_put_the_simulation_back_where_it_was():
     np.testing.assert_array_equal(backend.data.sensordata, sensors)
     np.testing.assert_array_equal(backend.camera_frame(), frame)
     env.close()
+
+
+def test_the_command_writes_its_figures_for_the_speed_page(tmp_path):
+    from evofql.cli import main
+    from evofql.report.speed_markdown import speed_markdown
+
+    assert main(["bench", "step", "--steps", "200", "--json", str(tmp_path / "step.json")]) == 0
+    page = speed_markdown(tmp_path)
+    assert "| perception |" in page and "| bare render |" in page and "4 blocks" in page

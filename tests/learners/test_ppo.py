@@ -212,7 +212,8 @@ def test_a_damaged_ppo_checkpoint_is_refused_with_its_name(finished_ppo_run, tmp
     with zipfile.ZipFile(checkpoint, "w") as archive:
         for name, content in members.items():
             archive.writestr(name, json.dumps(state) if name == "checkpoint.json" else content)
-    with pytest.raises(CheckpointError, match=r"attempts_done: expected an integer from 0 to \d+, got 99"):
+    with pytest.raises(CheckpointError,
+                       match=r"attempts_done: expected an integer from 0 to \d+, got 99"):
         PPOTrainingRun(tiny_config(), tmp_path, resume=True)
 
 

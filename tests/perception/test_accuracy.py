@@ -83,11 +83,15 @@ def test_spearman_ranks():
     assert np.isnan(spearman([1, 1, 1], [1, 2, 3]))
 
 
-def test_bench_perception_smoke(capsys):
+def test_bench_perception_smoke(capsys, tmp_path):
     pytest.importorskip("cv2")
     from evofql.cli import main
+    from evofql.report.speed_markdown import speed_markdown
 
-    assert main(["bench", "perception", "--scenarios", "curve", "--steps", "4"]) == 0
+    assert main(["bench", "perception", "--scenarios", "curve", "--steps", "4", "--json",
+                 str(tmp_path / "perception.json")]) == 0
+    page = speed_markdown(tmp_path)
+    assert "**curve**" in page and "| ego, measured |" in page
     out = capsys.readouterr().out
     for row in ("classic HS", "pyramid", "ego, commanded", "ego, measured", "DIS", "Farneback",
                 "truth"):

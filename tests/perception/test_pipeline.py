@@ -53,11 +53,14 @@ def test_plots_write_pngs(tmp_path):
     assert plot_memberships(tmp_path / "m.png").stat().st_size > 1000
 
 
-def test_bench_flow_smoke(capsys):
+def test_bench_flow_smoke(capsys, tmp_path):
     pytest.importorskip("pyoptflow")
     pytest.importorskip("cv2")
     from evofql.cli import main
+    from evofql.report.speed_markdown import speed_markdown
 
-    assert main(["bench", "flow", "--repeats", "1", "--size", "64"]) == 0
+    assert main(["bench", "flow", "--repeats", "1", "--size", "64", "--json",
+                 str(tmp_path / "flow.json")]) == 0
     out = capsys.readouterr().out
     assert "pyoptflow" in out and "DIS" in out
+    assert "The classic HS costs **" in speed_markdown(tmp_path)

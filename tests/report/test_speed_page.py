@@ -40,7 +40,7 @@ def test_the_page_shows_what_the_files_hold_and_names_the_commands(tmp_path):
 
 def test_a_missing_file_says_how_to_make_it(tmp_path):
     page = speed_markdown(tmp_path)
-    assert page.count("Not measured yet") == 2
+    assert page.count("Not measured yet") == 6
 
 
 def test_the_command_writes_the_page(tmp_path, capsys):
@@ -54,3 +54,36 @@ def test_the_committed_page_is_what_the_committed_files_generate():
     page = REPOSITORY / "docs" / "speed.md"
     assert page.read_text(encoding="utf-8") == speed_markdown(REPOSITORY / "results" / "speed"), (
         f"docs/speed.md is stale: run {PAGE_COMMAND}")
+
+
+def fake_run(directory: Path, outcomes: str) -> None:
+    """A finished run whose attempts ended as ``outcomes`` says (s: success, c: collision)."""
+    from evofql.training import files
+    from evofql.training.run_dir import ATTEMPT_FIELDS
+
+    rows = [{"attempt": k, "outcome": "success" if o == "s" else "collision", "num_steps": 10,
+             "sim_time_s": 1.0, "path_length_m": 1.0, "min_target_distance_m": 0.5,
+             "final_target_distance_m": 0.5, "reward_sum": 0.0, "evolved": 0,
+             "num_safety_steps": 0} for k, o in enumerate(outcomes, start=1)]
+    directory.mkdir(parents=True)
+    (directory / "attempts.csv").write_text(files.csv_text(ATTEMPT_FIELDS, rows))
+    (directory / "finished.json").write_text("{}")
+
+
+def test_the_learning_comparison_follows_its_rule(tmp_path):
+    from evofql.analysis.actors_comparison import compare_actors
+
+    for seed in range(10):
+        fake_run(tmp_path / "actors" / "one" / f"seed-{seed}", "ccsscs")
+        fake_run(tmp_path / "actors" / "two" / f"seed-{seed}", "cssscs" if seed % 2 else "ccsscs")
+    fake_run(tmp_path / "actors" / "one" / "seed-99", "ssssss")  # no pair: left out
+    comparison = compare_actors(tmp_path / "actors")
+    assert comparison.seeds == tuple(range(10)) and comparison.budget == 6
+    assert comparison.successes["two"].values == (3, 4) * 5
+    assert comparison.successes_test.rank_biserial == 1.0 and comparison.verdict == "not worse"
+    page = speed_markdown(tmp_path / "speed", tmp_path / "actors")
+    assert "Verdict by the rule: **not worse**" in page
+    for seed in range(10):  # now two actors succeed less, on every seed
+        (tmp_path / "actors" / "two" / f"seed-{seed}").rename(tmp_path / f"old-{seed}")
+        fake_run(tmp_path / "actors" / "two" / f"seed-{seed}", "cccccs")
+    assert compare_actors(tmp_path / "actors").verdict == "worse"

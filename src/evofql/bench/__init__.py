@@ -1,5 +1,7 @@
 """The project's benchmarks (``evofql bench WHAT``): speed, flow accuracy, long runs.
 
+- :mod:`~evofql.bench.actors`: ``evofql bench actors``: attempts per second with N actors
+  against one robot;
 - :mod:`~evofql.bench.env`: ``evofql bench env``: one control step of the embedded simulator,
   part by part;
 - :mod:`~evofql.bench.flow`: ``evofql bench flow``: our Horn–Schunck against pyoptflow and
@@ -16,6 +18,8 @@
   part, on the real loop;
 - :mod:`~evofql.bench.sweep`: ``evofql bench sweep``: runs per hour of an experiment sweep on 1
   and on 2 workers;
+- :mod:`~evofql.bench.training`: ``evofql bench training``: where the time of a real training
+  run goes, against ``bench step``'s loop in the same process;
 - :mod:`~evofql.bench.timing`: Timing helpers shared by the benchmarks: medians and spreads,
   printed as Rich tables.
 """

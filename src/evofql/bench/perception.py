@@ -18,9 +18,11 @@ pixels, for the nearness columns.
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -29,6 +31,7 @@ from evofql.perception.egomotion import RotationalFlow
 from evofql.perception.horn_schunck import to_gray
 from evofql.perception.pipeline import FlowPerception, PerceptionSettings
 from evofql.perception.scripted_drive import DriveStep, drive_with_truth
+from evofql.training.files import write_atomic
 from evofql.world import robot
 
 SCENARIOS = ("curve", "s-curve", "maze")
@@ -171,9 +174,15 @@ def run(args) -> int:
         raise ValueError(f"--steps must be at least 3, got {args.steps}")
     cv2.setNumThreads(1)
     console = Console(width=140)
+    document = {"steps": args.steps, "fov_deg": args.fov, "peer": PEER, "targets": TARGETS,
+                "scenarios": {}}
     for scenario in args.scenarios:
         results = run_scenario(scenario, args.steps, args.fov)
         peer_ms = next(r.ms for r in results if r.name == PEER)
+        document["scenarios"][scenario] = [
+            {"name": r.name, "ms": r.ms, "ratio": r.ms / peer_ms, "meets": meets_targets(r),
+             **{k: None if np.isnan(v) else v for k, v in asdict(r.summary).items()}}
+            for r in results]
         table = Table(title=f"perception vs depth-buffer truth: {scenario}, {args.steps} steps "
                             f"of the scripted drive, fov {args.fov:g}°, one core")
         for column in ("method", "rel EPE", "sign u", "|flow| r", "L/R order",
@@ -193,6 +202,8 @@ def run(args) -> int:
     console.print(f"targets: sign u ≥ {100 * TARGETS['sign_agreement']:.0f} %, "
                   f"|flow| r ≥ {TARGETS['magnitude_correlation']}, rel EPE ≤ "
                   f"{TARGETS['relative_epe']}, ≤ {TARGETS['ms']} ms/frame")
+    if args.json is not None:
+        write_atomic(args.json, json.dumps(document, indent=1) + "\n")
     return 0
 
 
@@ -213,4 +224,7 @@ def register(subparsers) -> None:
     parser.add_argument("--steps", type=int, default=240, help="frames of the drive (default 240)")
     parser.add_argument("--fov", type=float, default=robot.CAMERA_FOV_DEG,
                         help="camera field of view in degrees (default 60)")
+    parser.add_argument("--json", type=Path, default=None, metavar="PATH",
+                        help="also write the tables as JSON to PATH (e.g. results/speed/"
+                             "perception.json, which docs/speed.md is generated from)")
     parser.set_defaults(run=run)

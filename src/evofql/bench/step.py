@@ -11,19 +11,18 @@ own overhead included.
 Beside them, a bare 256² render is timed in the same run, of the same scenes: every
 ``--pair-every`` steps (default 50) the clock stops, the robot is put back into the states
 those steps reached, one after the other, and only the camera render is timed (what a frame
-costs depends on what the camera sees: 0.97 to 1.48 ms CPU time for single poses of the
-curve); then the simulation is restored to where it was (its integration state, and
+costs depends on what the camera sees, so the renders are of the steps' own states); then the simulation is restored to where it was (its integration state, and
 ``mj_forward``), so the rollout goes on exactly as without the pauses. The total is printed
 as a ratio of it: the cost of everything that is not drawing the frame, in units that do not
-depend on how fast the machine is (target: ≤ 1.6×). Each block of steps gives its own
-ratio (median total over median bare render of that block), measured within seconds of each
-other; the median of the blocks' ratios is the one to report. Rendering all the states after
-the rollout instead (``--pair-every`` at least ``--steps``) pairs the two over the whole
-run, and the load of a shared machine drifts in between: six runs of each, interleaved, on
-the 2-core machine beside two experiments at nice 15 (load 2.3–2.8), CPU time, 400 steps:
-paired by blocks of 50, 2.24–2.41×; all renders after the rollout, 1.73–2.52×.
-The absolute target (docs/design.md, "What the benchmarks must show"): ≤ 5 ms median on one
-core, i.e. ≥ 20× faster than real time at the 0.1 s period.
+depend on how fast the machine is (an earlier target, ≤ 1.6×, is out of reach without
+changing the method's numbers: it would leave the perception a tenth of a render; the ratio
+is tracked, not chased). Each block of steps gives its own ratio (median total over median
+bare render of that block), measured within seconds of each other; the median of the
+blocks' ratios is the one to report. Rendering all the states after the rollout instead
+(``--pair-every`` at least ``--steps``) pairs the two over the whole run, and the load of a
+shared machine drifts in between, which widens the spread of the ratio. The absolute target
+(docs/design.md, "What the benchmarks must show"): ≤ 5 ms median on one core, i.e. ≥ 20×
+faster than real time at the 0.1 s period.
 
 Every part is timed twice: wall time (what a run waits for) and CPU time of the process
 (``time.process_time``; what it costs, whoever else runs on the machine). On a loaded
@@ -31,43 +30,29 @@ machine the wall times of each part grow by the time slices other processes take
 medians of the parts no longer add up to that of the total; the CPU times stay close to
 those of an idle machine, so the CPU ratio is the one to compare between runs there.
 
-Measured on the shared 2-core machine under a load of 7–11, CPU ms per step,
-medians of three runs of each code interleaved in one session, two sessions (the bench
-itself the same for all; "before" is the code of the branch point with its
-``LP_NUM_THREADS=1``):
-
-    code                          | env step  | perception | total     | bare render | ×
-    before                        | 1.87 2.15 | 1.05 1.27  | 3.08 3.61 | 1.15 1.64   | 2.68 2.20
-    before, LP_NUM_THREADS=0      | 1.79 2.17 | 1.04 1.38  | 3.01 3.73 | 1.13 1.21   | 2.67 2.73
-    now                           | 1.76 1.88 | 0.78 0.81  | 2.70 2.88 | 1.20 1.36   | 2.26 2.29
-    now, --downsample 4           | 1.86 2.06 | 0.43 0.47  | 2.44 2.70 | 1.40 1.50   | 1.75 1.80
-
-(With one rasteriser thread the bare render's CPU time includes the hand-over, which flatters
-the "before" ratio of the noisier second session.) The env step alone is 1.4–1.55× a bare
-render: physics 0.22 ms, sonars, contacts and reward 0.1 ms, and the render in the loop
-costs 0.12–0.16 ms more than back to back, because the perception between two frames evicts
-the renderer's data from the caches (0.00–0.05 ms more without it). With the FQL update and
-the loop (0.13 ms) that leaves about 0.1 of a render, 0.12 ms, for the perception under
-1.6×: a quarter of what even the 1/4 flow grid costs. The physics step is not a way out: at
-0.01 s instead of 0.005 s it costs 0.15 ms instead of 0.28, but a fixed sequence of 200
-actions on the curve then drifts 5 mm and 0.7° from the current trajectory within 10 steps
-and 32 mm and 7° within 50.
+The figures, generated from ``--json``'s file, are in ``docs/speed.md``. The physics step is
+not a way to a cheaper step: at 0.01 s instead of 0.005 s it costs about half, but a fixed
+sequence of 200 actions on the curve then drifts millimetres and degrees from the current
+trajectory within 10 steps and centimetres within 50.
 """
 
 from __future__ import annotations
 
+import json
 import time
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
-from evofql.bench.timing import print_parts
+from evofql.bench.timing import print_parts, summary_ms
 from evofql.environment.navigation_env import NavigationEnv
 from evofql.environment.rewards import R1Reward, R1Settings
 from evofql.environment.rollout import Callback, Step, rollout
 from evofql.learners.fql.agent import FQLAgent
 from evofql.perception.pipeline import PerceptionSettings
 from evofql.sim.mujoco_backend import MujocoBackend, mujoco
+from evofql.training.files import write_atomic
 from evofql.world import robot
 
 
@@ -81,6 +66,9 @@ def register(subparsers) -> None:
     parser.add_argument("--pair-every", type=int, default=PAIR_EVERY, metavar="STEPS",
                         help=f"time the bare renders of every STEPS steps right after them "
                              f"(default {PAIR_EVERY}; >= --steps: all after the rollout)")
+    parser.add_argument("--json", type=Path, default=None, metavar="PATH",
+                        help="also write the figures as JSON to PATH (e.g. results/speed/"
+                             "step.json, which docs/speed.md is generated from)")
     parser.set_defaults(run=run)
 
 
@@ -230,6 +218,8 @@ def run(args) -> int:
     by_clock = measure(args.scenario, args.steps, args.seed, perception, args.pair_every)
     period = robot.DriveSettings().control_period_s
     console = Console()
+    document = {"scenario": args.scenario, "steps": args.steps, "downsample": args.downsample,
+                "pair_every": args.pair_every, "clocks": {}}
     for name, parts in by_clock.items():
         print_parts(f"training control step (evofql.environment.rollout), {args.scenario}, "
                     f"{args.steps} steps, flow grid 1/{args.downsample}, {name} time", parts,
@@ -238,6 +228,12 @@ def run(args) -> int:
         total = float(np.median(parts["total"]))
         render = float(np.median(parts["bare render"]))
         ratios = block_ratios(parts["total"], parts["bare render"], args.pair_every)
+        document["clocks"][name] = {
+            "parts_ms": {part: dict(zip(("median", "p10", "p90"), summary_ms(seconds),
+                                        strict=True)) for part, seconds in parts.items()},
+            "ratio_to_render": total / render, "block_ratio_median": float(np.median(ratios)),
+            "block_ratio_min": float(ratios.min()), "block_ratio_max": float(ratios.max()),
+            "blocks": len(ratios)}
         verdict = "meets" if total <= 5e-3 else "misses"
         console.print(f"{name}: median {total * 1e3:.2f} ms: {verdict} the 5 ms target; "
                       f"{period / total:.0f}x faster than real time at the {period} s period; "
@@ -245,4 +241,6 @@ def run(args) -> int:
                       f"paired by blocks of {args.pair_every} steps: median "
                       f"{np.median(ratios):.2f}x ({ratios.min():.2f}–{ratios.max():.2f}x, "
                       f"{len(ratios)} block{'s' * (len(ratios) != 1)})")
+    if args.json is not None:
+        write_atomic(args.json, json.dumps(document, indent=1) + "\n")
     return 0

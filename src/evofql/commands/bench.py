@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import importlib
 
-BENCH_MODULES = ("env", "flow", "layouts", "learners", "page", "perception", "soak", "step",
-                 "sweep")
+BENCH_MODULES = ("actors", "env", "flow", "layouts", "learners", "page", "perception", "soak",
+                 "step", "sweep", "training")
 """Modules of :mod:`evofql.bench`; each has ``register(subparsers)`` like a command."""
 
 

@@ -245,7 +245,17 @@ def run(args) -> int:
                       learned=lambda training, _: f"{training.agent.num_updates} PPO updates",
                       files="ppo-model.zip", final="model")
     from evofql.learners.fql.run import TrainingRun
-    return _train(args, config, TrainingRun,
+    run_class = TrainingRun
+    if config.actors > 1:
+        from evofql.learners.fql.actors import ActorsTrainingRun
+        if args.live is not None:
+            raise SettingsError("--live follows one robot's steps; it is not offered with "
+                                "--actors above 1")
+        if config.backend != "mujoco":
+            raise SettingsError(f"--actors above 1 needs the embedded simulator (each actor "
+                                f"builds its own), not backend {config.backend!r}")
+        run_class = ActorsTrainingRun
+    return _train(args, config, run_class,
                   kind="evo" if config.evolution.enabled else "non-evo",
                   learned=lambda _, summary: f"{summary.num_children_bred} children bred",
                   files="evolution.csv, qtable.json", final="table", live=True)

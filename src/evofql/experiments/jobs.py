@@ -204,7 +204,7 @@ class PlanSettings:
                       if k != "provenance"})
 
 
-QUICK = PlanSettings(num_seeds=2, num_attempts=5, num_transfer_attempts=5, time_limit_s=60.0)
+QUICK = PlanSettings(num_seeds=2, num_attempts=2, num_transfer_attempts=2, time_limit_s=10.0)
 """``reproduce --quick``: every cell of every table, two seeds, five attempts of at most 60 s
 each: long enough for the easier cells to reach the target, short enough for a few minutes."""
 

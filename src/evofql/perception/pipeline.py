@@ -13,44 +13,21 @@ only finds the residual. Densities (``densities``): "total", eq. (3) over the fl
 "translational", over the flow minus that rotational flow (dense = near: translational
 flow grows with speed / depth).
 
-Measured against the true image motion from MuJoCo's depth buffer and the camera poses
-(``evofql bench perception``: 240 steps of a scripted mix of a1–a4, a4 also before a wall
-ahead; one core of the shared 2-core machine with other work on it, so ms are rough and the
-ratio to the pyramid in the same run is the figure to compare). rel EPE = median over steps
-of mean endpoint error / mean true flow on textured wall pixels; sign = share of region-steps
-whose mean u has the true sign; r = correlation of region ‖flow‖ with the truth's; near ρ
-= Spearman of a region's density with 1 / its nearest wall depth, total / translational
-densities. Scenarios curve, s-curve, maze (the open maze); with the wheel torque limit of
-:data:`evofql.sim.mjcf.WHEEL_TORQUE_LIMIT_NM`:
-
-    method          | rel EPE        | sign u, %   | r              | near ρ, curve | ms   × pyr
-    classic 256²    | 1.17 1.12 1.12 |  84  93  78 | 0.92 0.95 0.81 | 0.28 / 0.16   | 8.86 8.69
-    pyramid         | 0.20 0.18 0.24 |  92  98  99 | 0.91 0.95 0.81 | 0.31 / −0.13  | 1.02  1
-    ego, commanded  | 0.08 0.06 0.14 | 100  99 100 | 0.95 0.97 0.93 | 0.03 / 0.14   | 0.92  0.91
-    ego, measured   | 0.04 0.04 0.07 | 100 100 100 | 1.00 1.00 1.00 | 0.01 / 0.18   | 0.97  0.95
-    cv2 DIS medium  | 0.02 0.02 0.01 |  99  99 100 | 0.99 1.00 1.00 | 0.15 / −0.02  | 6.48  6.35
-    cv2 Farnebäck   | 0.07 0.08 0.04 | 100 100 100 | 0.99 0.98 1.00 | 0.23 / −0.04  | 12.3  12.1
-    truth           |                |             |                | 0.27 / 0.21   |
-
-Classic single-scale HS sees the image motion of a turn as a fraction of it: its rel EPE is
-about 1 and it gets the sign of a region's mean u wrong in 7–22 % of the region-steps; the
-pyramid cuts the error to a fifth but still errs in the sign in 2–8 %. The warm start from
-the robot's own turn meets the bench's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2, ≤ 1.5
-ms) at the pyramid's cost, from the measured turn (the default, ``ego_motion= "measured"``:
-the yaw change the environment reports, as the wheel encoders see it) or from the commanded
-one (the kinematics of the action). With a4 in the drive, whose commanded turn is wrong by
-up to 3× (see ``PerceptionSettings.ego_motion``), the commanded turn's error doubles on the
-maze (rel EPE 0.14 against 0.08 without a4 in an earlier drive) while the measured one stays
-at 0.04–0.07: the reason "measured" is the default. Before the wheel torque limit, the body
-skidded at the start of a turn (0.145 rad of yaw where the wheels gave 0.036) and the
-commanded turn missed the targets (rel EPE 0.20–0.34). r is dominated by the robot's
-rotation (the rotation alone scores 0.98–0.99), so it cannot tell apart methods that know
-the turn; sign and rel EPE can. Nearness: with "ego", translational densities rank nearness
-better than total ones, near the truth's own ranking (the total flow of a turn is mostly the
-depth-independent rotation). Total densities of the methods that find no flow on the
-untextured floor rank nearness partly because a near wall covers more of its region (the
-truth row, zero off the walls, shows it too). Which kind the presets use is for the
-navigator to measure.
+Measured against the true image motion from MuJoCo's depth buffer and the camera poses by
+``evofql bench perception`` (a scripted drive of a1–a4 on curve, s-curve and the maze; the
+table, generated from its JSON, is in ``docs/speed.md``): classic single-scale HS sees the
+image motion of a turn as a fraction of it (relative EPE about 1, and the sign of a
+region's mean u wrong in a fifth of the region-steps at worst); the pyramid cuts the error
+several-fold but still errs in the sign now and then; the warm start from the robot's own
+turn meets the bench's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2, ≤ 1.5 ms) at the
+pyramid's cost. The measured turn (the default, ``ego_motion="measured"``: the yaw change the
+environment reports, as the wheel encoders see it) beats the commanded one (the kinematics
+of the action) on the maze, where a4's commanded turn is wrong by up to 3× (see
+``PerceptionSettings.ego_motion``): the reason "measured" is the default. r is dominated by
+the robot's rotation (the rotation alone scores about as high), so it cannot tell apart
+methods that know the turn; sign and rel EPE can. Nearness: with "ego", translational
+densities rank nearness better than total ones (the total flow of a turn is mostly the
+depth-independent rotation). Which kind the presets use is for the navigator to measure.
 
 Pyramid parameters and why: measured on 256 × 256 synthetic textured frames
 (``evofql.bench.flow.synthetic_pair``: exact moved copies of a sum of plane waves), one core

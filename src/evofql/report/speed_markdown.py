@@ -12,11 +12,21 @@ import json
 from pathlib import Path
 from typing import Any
 
+from evofql.analysis.actors_comparison import ActorsComparison, compare_actors
+
 FLOW_FILE = "flow.json"
 SOAK_FILE = "soak.json"
+TRAINING_FILE = "training.json"
+PERCEPTION_FILE = "perception.json"
+STEP_FILE = "step.json"
+ACTORS_FILE = "actors.json"
 PAGE_COMMAND = "evofql bench page results/speed --markdown docs/speed.md"
 FLOW_COMMAND = f"evofql bench flow --json results/speed/{FLOW_FILE}"
 SOAK_COMMAND = f"evofql bench soak --attempts 5000 --time-limit 2 --json results/speed/{SOAK_FILE}"
+PERCEPTION_COMMAND = f"evofql bench perception --json results/speed/{PERCEPTION_FILE}"
+STEP_COMMAND = f"evofql bench step --json results/speed/{STEP_FILE}"
+TRAINING_COMMAND = f"evofql bench training --json results/speed/{TRAINING_FILE}"
+ACTORS_COMMAND = f"evofql bench actors --json results/speed/{ACTORS_FILE}"
 CLASSIC_METHOD = "ours: horn_schunck defaults"
 """The row of ``bench flow`` that is the paper's classic HS (α = 1, 100 iterations, 256²)."""
 DEFAULT_METHOD = "ours: pipeline default"
@@ -27,8 +37,10 @@ def _read(folder: Path, name: str) -> dict[str, Any] | None:
     return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
 
 
-def speed_markdown(folder: Path) -> str:
-    """The page's text from the benchmarks' files in ``folder`` (``results/speed``)."""
+def speed_markdown(folder: Path, actors_runs: Path | None = None) -> str:
+    """The page's text from the benchmarks' files in ``folder`` (``results/speed``) and the
+    learning comparison of two actors in ``actors_runs`` (default: ``folder``'s sibling
+    ``actors``, i.e. ``results/actors``)."""
     lines = [
         "# Speed and scale", "",
         "Generated from `results/speed/` by `" + PAGE_COMMAND + "`; every figure below was "
@@ -37,12 +49,18 @@ def speed_markdown(folder: Path) -> str:
         "Absolute times vary with the machine and its load; the ratios are measured in the "
         "same run against a peer.", ""]
     lines += _flow_section(_read(folder, FLOW_FILE))
+    lines += _perception_section(_read(folder, PERCEPTION_FILE))
+    lines += _step_section(_read(folder, STEP_FILE))
+    lines += _training_section(_read(folder, TRAINING_FILE))
     lines += _soak_section(_read(folder, SOAK_FILE))
+    lines += _actors_section(_read(folder, ACTORS_FILE))
+    lines += _actors_learning_section(
+        compare_actors(actors_runs if actors_runs is not None else folder.parent / "actors"))
     return "\n".join(lines).rstrip("\n") + "\n"
 
 
 def _missing(command: str) -> list[str]:
-    return ["Not measured yet: run", "", "```", command, "```", ""]
+    return ["Not measured yet: run the command above.", ""]
 
 
 def _flow_section(flow: dict[str, Any] | None) -> list[str]:
@@ -96,4 +114,144 @@ def _soak_section(soak: dict[str, Any] | None) -> list[str]:
         "run; memory is "
         + ("within" if soak["rss_within_tolerance"] else "**beyond**")
         + " the soak's 10 % bound.", ""]
+    return lines
+
+
+def _training_section(timing: dict[str, Any] | None) -> list[str]:
+    lines = ["## Where a training run's time goes", "", "```", TRAINING_COMMAND, "```", ""]
+    if timing is None:
+        return lines + _missing(TRAINING_COMMAND)
+    verdict = "within" if timing["within_target"] else "**beyond**"
+    lines += [
+        f"A real training run (preset `{timing['preset']}`, {timing['scenario']}, "
+        f"{timing['num_attempts']} attempts, {timing['num_steps']} steps, its files written "
+        "after every attempt) clocked part by part, against the bare loop of `evofql bench "
+        "step` timed in the same process between its attempts. Wall ms per control step "
+        "(means: what a run pays).", "",
+        "| Part | ms / step |", "|---|---:|",
+        f"| Steps (env step, perception, FQL, the loop) | {timing['steps_ms']:.3f} |",
+        f"| Attempt ends (evolution, files) | {timing['ends_ms']:.3f} |",
+        f"| Attempt starts (resets) | {timing['starts_ms']:.3f} |",
+        f"| **The run** | **{timing['run_ms']:.3f}** |",
+        f"| `bench step`'s loop (the peer) | {timing['peer_ms']:.3f} |", "",
+        f"Gap: **{timing['gap']:+.1%}** ({verdict} the 15 % target). An attempt's end takes "
+        f"{timing['end_ms_per_attempt']:.1f} ms, a start {timing['start_ms_per_attempt']:.1f} "
+        f"ms; the run's set-up and end, once, {timing['setup_s']:.1f} s.", ""]
+    return lines
+
+
+def _actors_section(actors: dict[str, Any] | None) -> list[str]:
+    lines = ["## Many actors, one learner", "", "```", ACTORS_COMMAND, "```", ""]
+    if actors is None:
+        return lines + _missing(ACTORS_COMMAND)
+    n = actors["actors"]
+    lines += [
+        f"The same run (preset `{actors['preset']}`, {actors['scenario']}, "
+        f"{actors['attempts']} attempts of at most {actors['time_limit_s']:g} s) with one robot "
+        f"and with `--actors {n}`, each twice in the order 1, {n}, {n}, 1; wall time including "
+        "the actors' start.", "",
+        "| | Attempts / s | Steps / s |", "|---|---:|---:|",
+        f"| One robot | {actors['attempts_per_s_one']:.2f} | {actors['steps_per_s_one']:.0f} |",
+        f"| {n} actors | {actors['attempts_per_s_actors']:.2f} | "
+        f"{actors['steps_per_s_actors']:.0f} |",
+        f"| Ratio | **{actors['attempts_ratio']:.2f}×** | {actors['steps_ratio']:.2f}× |", ""]
+    return lines
+
+
+def _actors_learning_section(comparison: ActorsComparison | None) -> list[str]:
+    lines = ["## Learning per attempt with two actors", "",
+             "The rule, written before the runs, and the commands are in "
+             "`results/actors/README.md`: preset `evofql`, s-curve, 50 attempts, fresh seeds "
+             "100–109, one robot against `--actors 2`.", ""]
+    if comparison is None:
+        return [*lines, "Not run yet (no seed finished in both cells).", ""]
+    one, two = comparison.successes["one"], comparison.successes["two"]
+    first_one, first_two = comparison.first["one"], comparison.first["two"]
+    test, survival = comparison.successes_test, comparison.first_test
+    lines += [
+        f"Seeds finished in both: {len(comparison.seeds)}. Successes per run: median "
+        "[bootstrap 95 % interval] seeds with one / seeds; first success: Kaplan–Meier "
+        "median [95 % interval] of the attempts, censored at the budget.", "",
+        "| | Successes per run | First success |", "|---|---|---|",
+        f"| One robot | {one.text()} | {first_one.text()} |",
+        f"| Two actors | {two.text()} | {first_two.text()} |", "",
+        f"Two actors against one robot: successes, Wilcoxon signed-rank paired by seed, "
+        f"p = {test.p_value:.3g}, r = {test.rank_biserial:+.2f}; first success, log-rank "
+        f"p = {survival.p_value:.3g}"
+        + ("" if survival.hazard_ratio is None else f", hazard ratio {survival.hazard_ratio:.2f}")
+        + f". Verdict by the rule: **{comparison.verdict}**. With "
+        f"{len(comparison.seeds)} pairs the Wilcoxon test detects (α = 0.05, 80 % power) "
+        f"only |r| ≥ {comparison.detectable_r:.2f}"
+        + (" (no effect is detectable at this size)" if comparison.detectable_r > 1 else "")
+        + ".", ""]
+    return lines
+
+
+def _perception_section(perception: dict[str, Any] | None) -> list[str]:
+    lines = ["## The perception against the true image motion", "",
+             "```", PERCEPTION_COMMAND, "```", ""]
+    if perception is None:
+        return lines + _missing(PERCEPTION_COMMAND)
+    targets = perception["targets"]
+    lines += [
+        f"The scripted drive of a1–a4 ({perception['steps']} frames, a4 also before a wall "
+        "ahead), every method perceiving the same frames, scored against the image motion "
+        "that MuJoCo's depth buffer and the camera poses give. rel EPE: median over the steps "
+        "of the mean endpoint error over the mean true flow, on textured wall pixels; sign u: "
+        "share of region-steps whose mean u has the true sign; r: correlation of a region's "
+        "‖flow‖ with the truth's; near ρ: Spearman correlation of a region's density with "
+        "1 / its nearest wall's depth, total and translational densities; ms: the whole "
+        f"perception of a frame, one core, and its ratio to `{perception['peer']}` in the same "
+        f"run. Targets of the default: sign u ≥ {100 * targets['sign_agreement']:.0f} %, "
+        f"r ≥ {targets['magnitude_correlation']}, rel EPE ≤ {targets['relative_epe']}, "
+        f"≤ {targets['ms']} ms.", ""]
+    for scenario, rows in perception["scenarios"].items():
+        lines += [f"**{scenario}**", "",
+                  "| Method | rel EPE | sign u | r | near ρ total / transl. | ms | × "
+                  f"{perception['peer']} | targets |", "|---|---:|---:|---:|---:|---:|---:|---|"]
+        for row in rows:
+            truth = row["name"] == "truth"
+            near = f"{_fixed(row['nearness_total'])} / {_fixed(row['nearness_translational'])}"
+            if truth:
+                lines.append(f"| {row['name']} | | | | {near} | | | |")
+                continue
+            lines.append(
+                f"| {row['name']} | {_fixed(row['relative_epe'])} | "
+                f"{_percent(row['sign_agreement'])} | {_fixed(row['magnitude_correlation'])} | "
+                f"{near} | {row['ms']:.2f} | {row['ratio']:.2f} | "
+                f"{'meets' if row['meets'] else 'misses'} |")
+        lines.append("")
+    return lines
+
+
+def _fixed(value: float | None) -> str:
+    return "–" if value is None else f"{value:.2f}"
+
+
+def _percent(share: float | None) -> str:
+    return "–" if share is None else f"{100 * share:.0f} %"
+
+
+def _step_section(step: dict[str, Any] | None) -> list[str]:
+    lines = ["## One control step of training, part by part", "",
+             "```", STEP_COMMAND, "```", ""]
+    if step is None:
+        return lines + _missing(STEP_COMMAND)
+    lines += [
+        f"{step['steps']} learning steps of FQL on {step['scenario']} (flow grid "
+        f"1/{step['downsample']}), each part timed on the wall clock and on the process's CPU "
+        "clock (what it costs, whoever else runs on the machine); beside them a bare 256² "
+        f"render of the same states, timed every {step['pair_every']} steps. Milliseconds, "
+        "median [10th–90th percentile].", "",
+        "| Part | Wall ms | CPU ms |", "|---|---:|---:|"]
+    wall, cpu = step["clocks"]["wall"], step["clocks"]["cpu"]
+    for part in wall["parts_ms"]:
+        cells = [f"{c['parts_ms'][part]['median']:.3f} [{c['parts_ms'][part]['p10']:.3f}–"
+                 f"{c['parts_ms'][part]['p90']:.3f}]" for c in (wall, cpu)]
+        lines.append(f"| {part} | {cells[0]} | {cells[1]} |")
+    lines += ["", "The total in units of a bare render, by blocks of steps (the median of the "
+              "blocks' ratios, then their range): "
+              + "; ".join(f"{name} {c['block_ratio_median']:.2f}× ({c['block_ratio_min']:.2f}–"
+                          f"{c['block_ratio_max']:.2f}×, {c['blocks']} blocks)"
+                          for name, c in (("wall", wall), ("CPU", cpu))) + ".", ""]
     return lines

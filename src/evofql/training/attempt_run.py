@@ -43,6 +43,13 @@ class RunSummary:
     layouts, the mean over its attempts' layouts)."""
 
 
+def layout_row(attempt: int, env: NavigationEnv) -> dict[str, Any]:
+    """The row of ``layouts.csv`` of ``attempt``, the layout ``env`` drew for it."""
+    layout = env.scenario.layout
+    return {"attempt": attempt, "layout": env.scenario.name, "family": layout.family,
+            "seed": layout.seed, "shortest_path_m": layout.shortest_path_m}
+
+
 class TrajectoryRecorder(Callback):
     """Keeps the rows of the attempt in progress (:data:`~evofql.training.run_dir.STEP_FIELDS`)."""
 
@@ -142,16 +149,16 @@ class AttemptRun(Callback):
         return summary
 
     def _append_attempt(self, result: AttemptResult, *, evolved: int = 0,
-                        num_safety_steps: int = 0) -> None:
-        """Write the attempt's trajectory, then add its row to ``attempts.csv`` (and, in a run
-        that draws its layouts, to ``layouts.csv``)."""
-        self.run_dir.write_trajectory(result.attempt, self._trajectory.rows)
-        layout = self.env.scenario.layout
-        if self.env.layouts and layout is not None:
-            self.layout_rows.append({
-                "attempt": result.attempt, "layout": self.env.scenario.name,
-                "family": layout.family, "seed": layout.seed,
-                "shortest_path_m": layout.shortest_path_m})
+                        num_safety_steps: int = 0,
+                        trajectory: Sequence[dict[str, Any]] | None = None,
+                        layout: dict[str, Any] | None = None) -> None:
+        """Write the attempt's trajectory (default: the one just recorded), then add its row
+        to ``attempts.csv`` (and, in a run that draws its layouts, ``layout``'s, by default
+        the env's :func:`layout_row`, to ``layouts.csv``)."""
+        self.run_dir.write_trajectory(result.attempt, self._trajectory.rows
+                                      if trajectory is None else trajectory)
+        if self.env_settings().layouts is not None:
+            self.layout_rows.append(layout or layout_row(result.attempt, self.env))
             self.run_dir.append_rows(RunDir.LAYOUTS, self.layout_rows[-1:])
         self.rows.append({
             "attempt": result.attempt, "outcome": result.outcome,

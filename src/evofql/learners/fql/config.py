@@ -38,6 +38,7 @@ SETTING_RANGES: dict[str, tuple[float, float]] = {
     "perception.downsample": (1, 64),
     "evolution.parents": (1, 1000),
     "evolution.patience": (1, 1_000_000),
+    "actors": (1, 64),
     "drive.control_period_s": (1e-3, 10.0),
     "drive.a4_reverse_fraction": (0.0, 1.0),
 }
@@ -65,6 +66,11 @@ class TrainConfig(EnvSettings):
     fql: FQLSettings = field(default_factory=FQLSettings)
     evolution: EvolutionSettings = field(default_factory=EvolutionSettings)
     perception: PerceptionSettings = field(default_factory=PerceptionSettings)
+    actors: int = 1
+    """Robots driving attempts in parallel, each in a process of its own, for one shared
+    Q-table (:mod:`evofql.learners.fql.actors`: rounds of ``actors`` attempts from the same
+    table, their updates summed); 1: one robot, the paper's loop. Written into
+    ``config.json`` only when not 1."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -72,6 +78,14 @@ class TrainConfig(EnvSettings):
             raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {self.preset!r}")
         if self.num_attempts < 1:
             raise ValueError(f"num_attempts must be >= 1, got {self.num_attempts}")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The settings as plain data (a run's ``config.json``); ``actors`` only when not 1,
+        so that the config of a one-robot run is what it was before actors existed."""
+        document = super().to_dict()
+        if self.actors == 1:
+            del document["actors"]
+        return document
 
     def to_json(self) -> str:
         return json.dumps(self.to_dict(), indent=2, sort_keys=True)

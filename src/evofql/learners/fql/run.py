@@ -67,6 +67,8 @@ class TrainingRun(AttemptRun):
         init_q = None if config.init_qtable is None else files.load_qtable(
             Path(config.init_qtable), num_rules=num_rules, num_actions=robot.NUM_ACTIONS)
         checkpoint = self._open(resume)
+        self._resumed_rng = None if checkpoint is None else checkpoint["rng"]
+        """The random streams' states of the checkpoint resumed from (None: a fresh run)."""
         seeds = np.random.SeedSequence(config.seed).spawn(2)
         self._controller_rng = np.random.default_rng(seeds[0])
         self._evolution_rng = np.random.default_rng(seeds[1])
@@ -144,8 +146,12 @@ class TrainingRun(AttemptRun):
         """After the attempt's trajectory and row: the child bred after it, if any, the
         Q-table, then the checkpoint that makes them count (of the same size however long
         the run: the rows and the children are in the append-only files it measures)."""
+        self.run_dir.append_rows(RunDir.EVOLUTION, evolution_rows([event] if event else []))
+        self._save_state()
+
+    def _save_state(self, rng: dict[str, Any] | None = None) -> None:
+        """The Q-table, then the checkpoint (``rng``: more random streams' states for it)."""
         run_dir = self.run_dir
-        run_dir.append_rows(RunDir.EVOLUTION, evolution_rows([event] if event else []))
         run_dir.save_qtable(self.agent.controller.q)
         evolution = self.evolution.state_dict()
         evolution["num_events"] = len(evolution.pop("events"))
@@ -154,7 +160,7 @@ class TrainingRun(AttemptRun):
             "controller": self.agent.controller.state_dict(),
             "evolution": evolution,
             "rng": {"controller": self._controller_rng.bit_generator.state,
-                    "evolution": self._evolution_rng.bit_generator.state},
+                    "evolution": self._evolution_rng.bit_generator.state, **(rng or {})},
             **self.appended_state(),
         })
 

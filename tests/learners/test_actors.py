@@ -1,0 +1,101 @@
+"""Many actors, one learner (``evofql train --actors N``): one actor is the one-robot run bit
+for bit; N actors are deterministic given the seed and N; a run stopped in the middle of a
+round resumes to the files of a run never stopped."""
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from evofql.cli import main
+from evofql.learners.fql.actors import ActorsTrainingRun, actor_stream_states
+from evofql.learners.fql.presets import preset_config
+from evofql.learners.fql.run import TrainingRun
+from evofql.training.run_dir import RunDir
+
+
+def tiny_config(actors=1, num_attempts=5):
+    config = preset_config("tuned", scenario="curve", seed=7, num_attempts=num_attempts,
+                           time_limit_s=1.0, actors=actors)
+    return dataclasses.replace(config, evolution=dataclasses.replace(config.evolution,
+                                                                    patience=1))
+
+
+def run_files(directory: Path) -> dict[str, bytes]:
+    return {p.relative_to(directory).as_posix(): p.read_bytes()
+            for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+def without_checkpoint(found: dict[str, bytes]) -> dict[str, bytes]:
+    return {k: v for k, v in found.items() if k != "checkpoint.json"}
+
+
+class Killed(BaseException):
+    """Stands for a kill."""
+
+
+@pytest.fixture(scope="module")
+def two_actors(tmp_path_factory):
+    out = tmp_path_factory.mktemp("two") / "run"
+    ActorsTrainingRun(tiny_config(actors=2), out).run()
+    return out
+
+
+def test_actor_zero_draws_the_one_robot_stream_and_the_others_their_own():
+    states = actor_stream_states(7, 3)
+    one_robot = np.random.default_rng(np.random.SeedSequence(7).spawn(2)[0])
+    assert states[0] == one_robot.bit_generator.state
+    assert len({json.dumps(s, sort_keys=True) for s in states}) == 3
+
+
+def test_one_actor_is_the_one_robot_run_bit_for_bit(tmp_path):
+    TrainingRun(tiny_config(), tmp_path / "one-robot").run()
+    ActorsTrainingRun(tiny_config(), tmp_path / "one-actor").run()
+    expected = without_checkpoint(run_files(tmp_path / "one-robot"))
+    assert without_checkpoint(run_files(tmp_path / "one-actor")) == expected
+
+
+def test_two_actors_are_deterministic_and_share_one_table(two_actors, tmp_path):
+    again = tmp_path / "again"
+    ActorsTrainingRun(tiny_config(actors=2), again).run()
+    assert run_files(again) == run_files(two_actors)
+    run = RunDir(two_actors)
+    assert [int(r["attempt"]) for r in run.read_attempts()] == [1, 2, 3, 4, 5]
+    config = json.loads((two_actors / "config.json").read_text())
+    assert config["actors"] == 2
+    # Attempts 1 and 2 started from the same table (one round); 3 from their sum, or a child.
+    starts = [run.read_start(a) for a in (1, 2, 3)]
+    assert starts[0]["q"] == starts[1]["q"] and starts[0]["rng"] != starts[1]["rng"]
+
+
+def test_a_run_stopped_in_a_round_resumes_to_the_files_of_one_never_stopped(two_actors,
+                                                                            tmp_path,
+                                                                            monkeypatch):
+    out = tmp_path / "stopped"
+    append_rows = RunDir.append_rows
+
+    def killed_in_round_two(self, name, rows):
+        if name == RunDir.ATTEMPTS and rows and rows[0]["attempt"] == 4:
+            raise Killed  # attempt 3's row written, 4's not, the round's checkpoint not
+        append_rows(self, name, rows)
+
+    monkeypatch.setattr(RunDir, "append_rows", killed_in_round_two)
+    with pytest.raises(Killed):
+        ActorsTrainingRun(tiny_config(actors=2), out).run()
+    monkeypatch.setattr(RunDir, "append_rows", append_rows)
+    assert len(RunDir(out).read_attempts()) == 3
+    assert RunDir(out).load_checkpoint()["attempts_done"] == 2
+    ActorsTrainingRun(tiny_config(actors=2), out, resume=True).run()
+    assert run_files(out) == run_files(two_actors)
+
+
+def test_the_command_trains_with_two_actors_and_refuses_the_live_view(tmp_path, capsys):
+    out = tmp_path / "run"
+    flags = ["train", "--scenario", "curve", "--seed", "7", "--attempts", "2", "--time-limit",
+             "1", "--quiet", "--actors", "2", "--out", str(out)]
+    assert main(flags) == 0
+    assert len(RunDir(out).read_attempts()) == 2 and RunDir(out).is_finished()
+    assert main([*flags[:-1], str(tmp_path / "live"), "--live", str(tmp_path / "live.png")]) == 2
+    assert "--live follows one robot's steps" in capsys.readouterr().err
