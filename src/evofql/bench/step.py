@@ -11,8 +11,9 @@ own overhead included.
 Beside them, a bare 256² render is timed in the same run, of the same scenes: every
 ``--pair-every`` steps (default 50) the clock stops, the robot is put back into the states
 those steps reached, one after the other, and only the camera render is timed (what a frame
-costs depends on what the camera sees, so the renders are of the steps' own states); then the simulation is restored to where it was (its integration state, and
-``mj_forward``), so the rollout goes on exactly as without the pauses. The total is printed
+costs depends on what the camera sees, so the renders are of the steps' own states); then
+the simulation is restored to where it was (its integration state, and ``mj_forward``), so
+the rollout goes on exactly as without the pauses. The total is printed
 as a ratio of it: the cost of everything that is not drawing the frame, in units that do not
 depend on how fast the machine is (an earlier target, ≤ 1.6×, is out of reach without
 changing the method's numbers: it would leave the perception a tenth of a render; the ratio
