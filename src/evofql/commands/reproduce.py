@@ -58,20 +58,14 @@ Size of the default, the full experiment of ``results/tables``: 42 sets of runs
 (3 presets × (3 scenarios × 2 R1 models + 2 transfers × 2 models), plus 3 scenarios × 2 R0
 models for ``evofql`` and as many that ``paper`` and ``tuned`` share) × 10 seeds × 50
 attempts = 420 runs, 21000 attempts, plus the fidelity rows: 6 sets (3 scenarios × 2 R1
-models of ``paper``) × 10 seeds = 60 runs of classic HS on the full 256² frame. Measured on
-the shared 2-core development machine (MuJoCo, software GL, 2 workers, other work beside
-them) by the runs' file times (:mod:`~evofql.experiments.wall_time`, the "Wall time" table
-of docs/results.md): the 420 runs took 17.0 run-hours, median 1.9 min a run of Tables
-III–IV and 2.7 min of Table V (for as many steps: medians 24352 and 24710 a run; 5.4 and
-6.6 ms a control step), about 8.5 h on 2 workers; ``--seeds 5`` halves that, ``--budget
-100`` about doubles it. The 60 fidelity runs took 11.9
-run-hours, a median 11.7 min for 1.4× the steps of a default run (34660 against 24352):
-18.6 ms a step, 3.4×.
-``--quick`` (2 seeds, 5 attempts of at most 60 s: 84 runs and 12 of the fidelity rows) took
-16 min 52 s on 2 workers with three other CPU-bound jobs on the same 2 cores (its 52 runs
-of ``paper`` and ``tuned`` alone, without the fidelity rows, took 3 min 17 s on the idle
-machine); the R1 cells of ``curve`` reach the target in one or both seeds, the others mostly
-in none.
+models of ``paper``) × 10 seeds = 60 runs of classic HS on the full 256² frame. What they
+took on the project's shared 2-core machine is the "Wall time" table of docs/results.md,
+generated from the runs' file times (:mod:`~evofql.experiments.wall_time`); the classic flow
+costs several times the default's a step (docs/speed.md), so the fidelity rows take a large
+share of it. ``--seeds 5`` halves the rest, ``--budget 100`` about doubles it.
+``--quick`` (2 seeds, 2 attempts of at most 10 s: 84 runs and 12 of the fidelity rows) checks
+in minutes that every cell, table and the report are made; its cells are too short to reach
+the target, so it is a test of the pipeline, not a result.
 """
 
 from __future__ import annotations

@@ -205,8 +205,10 @@ class PlanSettings:
 
 
 QUICK = PlanSettings(num_seeds=2, num_attempts=2, num_transfer_attempts=2, time_limit_s=10.0)
-"""``reproduce --quick``: every cell of every table, two seeds, five attempts of at most 60 s
-each: long enough for the easier cells to reach the target, short enough for a few minutes."""
+"""``reproduce --quick``: every cell of every table and the fidelity rows, two seeds, two
+attempts of at most 10 s each: the whole pipeline (plan, runs, transfers from the tables'
+Q-tables, the tables, the claims, the report) in a few minutes on 2 cores; too short for a
+cell to reach the target, so a check, not a result."""
 
 
 def fidelity_by_default(presets: Sequence[str]) -> bool:

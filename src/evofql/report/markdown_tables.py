@@ -14,6 +14,7 @@ from evofql.analysis.claims import (
     Comparison,
 )
 from evofql.analysis.fidelity import fidelity_comparisons
+from evofql.analysis.paper_agreement import NO_SUCCESS, paper_agreements
 from evofql.analysis.tables import CELL_LEGEND, Table
 from evofql.experiments.jobs import PAPER_FLOW_METHOD
 
@@ -137,3 +138,45 @@ def fidelity_markdown(tables: Sequence[Table], *, heading: str = "###") -> list[
             "(`evofql.analysis.fidelity`); a fidelity row's seeds are the first of the "
             "preset's row (all of them once the row is complete). HR > 1 or r > 0: the "
             "paper's perception does better.", "", *parts]
+
+
+REASONS = {
+    "agrees": "",
+    "flow": "the flow: with the paper's classic HS it agrees",
+    "not the flow alone": "not the flow alone: with the paper's classic HS it does not agree "
+                          "either; the simulator (MuJoCo here, CoppeliaSim in the paper), the "
+                          "robot's model or settings the paper does not give may",
+    "no classic row": "untested: no runs of this cell with the paper's classic HS here (the "
+                      "fidelity rows are R1's of Tables III–IV); the flow, the simulator or "
+                      "settings the paper does not give may",
+}
+"""What a row of :func:`paper_numbers_markdown` says of a reason of
+:mod:`evofql.analysis.paper_agreement`."""
+
+
+def paper_numbers_markdown(tables: Sequence[Table], *, heading: str = "###") -> list[str]:
+    """Every value the paper gives for Tables III and V beside ours (preset ``paper``) and
+    the paper's own perception's, reproduced or not, and why it may differ; empty where the
+    tables hold none of those cells."""
+    cells = paper_agreements(tables)
+    if not cells:
+        return []
+    reproduced = sum(cell.reproduced for cell in cells)
+    lines = [f"{heading} The paper's numbers: reproduced or not", "",
+             "Each value the paper's text gives for Tables III and V, against our cell of "
+             "preset `paper` and, for R1 in Table III, the fidelity row with the paper's own "
+             "classic HS (`evofql.analysis.paper_agreement`). Reproduced: the paper's number "
+             "of attempts lies within our 95 % interval of the Kaplan–Meier median (open "
+             f"above where '> B'); the paper's '{NO_SUCCESS}' (no run succeeded) is "
+             "reproduced when none of ours succeeded. The paper gives one number a cell and "
+             "does not say over how many runs.", "",
+             f"**{reproduced} of {len(cells)}** reproduced.", "",
+             "| Table | Cell | Paper | Ours | Classic HS | Reproduced | Why it may differ |",
+             "|---|---|---|---|---|---|---|"]
+    for cell in cells:
+        classic = "–" if cell.classic is None else (
+            f"{cell.classic.text()} ({'agrees' if cell.classic_reproduced else 'differs'})")
+        lines.append(f"| {cell.table} | {cell.row.label}, {cell.column.label} | {cell.paper} "
+                     f"| {cell.ours.text()} | {classic} | "
+                     f"{'yes' if cell.reproduced else '**no**'} | {REASONS[cell.reason]} |")
+    return [*lines, ""]

@@ -57,7 +57,12 @@ from evofql.experiments.reproduction import PLAN_FILE
 from evofql.experiments.scenario_files import is_scenario_file, scenario_group
 from evofql.experiments.wall_time import METHOD, job_groups, read_timing, wall_time_markdown
 from evofql.report.learners_markdown import learners_markdown
-from evofql.report.markdown_tables import claims_markdown, fidelity_markdown, table_markdown
+from evofql.report.markdown_tables import (
+    claims_markdown,
+    fidelity_markdown,
+    paper_numbers_markdown,
+    table_markdown,
+)
 from evofql.report.provenance_section import check_provenance, provenance_markdown
 from evofql.training.run_dir import RunDir
 
@@ -252,6 +257,7 @@ def _reproduction_section(experiment: Experiment) -> list[str]:
     parts += ["### The paper's claims", "", claims_markdown(check_claims(tables),
                                                             heading="####")]
     parts += fidelity_markdown(tables)
+    parts += paper_numbers_markdown(tables)
     parts += _targets_section(experiment)
     parts += _evaluation_section(experiment, finished)
     return parts
