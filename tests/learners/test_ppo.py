@@ -161,6 +161,30 @@ def test_a_resumed_ppo_run_ends_as_one_that_never_stopped(finished_ppo_run, tmp_
     assert RunDir(tmp_path).is_finished()
 
 
+def test_a_version_1_ppo_checkpoint_resumes_bit_for_bit(finished_ppo_run, tmp_path):
+    """A run stopped under version 1 (the rows of attempts.csv in the checkpoint) resumes to
+    the files of a run never stopped."""
+    directory, summary = finished_ppo_run
+    with pytest.raises(KeyboardInterrupt):
+        PPOTrainingRun(tiny_config(), tmp_path).run([StopAfter(2)])
+    checkpoint = tmp_path / "ppo-checkpoint.zip"
+    with zipfile.ZipFile(checkpoint) as archive:
+        members = {name: archive.read(name) for name in archive.namelist()}
+    state = json.loads(members["checkpoint.json"])
+    rows = RunDir(tmp_path).read_attempt_rows()
+    del state["attempts_done"], state["appended"]
+    members["checkpoint.json"] = json.dumps({**state, "version": 1, "rows": rows}).encode()
+    with zipfile.ZipFile(checkpoint, "w") as archive:
+        for name, content in members.items():
+            archive.writestr(name, content)
+    (tmp_path / "attempts.csv").write_text("damaged past the checkpoint's rows")
+    assert PPOTrainingRun(tiny_config(), tmp_path, resume=True).run() == summary
+    names = ["attempts.csv", *(f"trajectories/attempt-{k:04d}.csv" for k in (1, 2, 3))]
+    for name in names:
+        assert (tmp_path / name).read_bytes() == (directory / name).read_bytes(), name
+    assert torch.equal(model_parameters(tmp_path), model_parameters(directory))
+
+
 def test_a_resumed_image_run_goes_on_from_the_frames_it_saved_as_bytes(tmp_path):
     config = tiny_config("image", num_attempts=2)
     PPOTrainingRun(config, tmp_path / "straight").run()
