@@ -1,5 +1,7 @@
 """Analyses of finished runs: statistics, Tables III–V, the claims, comparisons (no formatting).
 
+- :mod:`~evofql.analysis.actors_comparison`: Two actors against one robot: the comparison of
+  ``results/actors`` by the rule its ``README.md`` states;
 - :mod:`~evofql.analysis.ablation_table`: The table of the ablation (``DIR/ablation.md`` of
   ``evofql ablate``), from its finished runs;
 - :mod:`~evofql.analysis.cells`: The typed rows and columns of Tables III–V (Section IV): what a
@@ -22,6 +24,8 @@
 - :mod:`~evofql.analysis.navigator_targets`: The targets for our navigator (preset ``evofql``)
   against the paper's method (preset ``paper``), judged from a reproduction's runs of R1 with
   evolution from scratch (Section III's proposed model) on the same seeds, 50 attempts a run;
+- :mod:`~evofql.analysis.paper_agreement`: The paper's numbers against ours, cell by cell:
+  which of the values its text gives for Tables III and V the reproduction reproduces;
 - :mod:`~evofql.analysis.paper_values`: The paper's Tables III–V (Section IV) as its text gives
   them, keyed by typed cells;
 - :mod:`~evofql.analysis.policy_comparison`: ``docs/results.md``'s comparison of every policy

@@ -28,5 +28,7 @@
 - :mod:`~evofql.report.results_doc`: ``docs/results.md``, generated from the exported
   experiments in ``results/`` (:mod:`~evofql.experiments.export`) by ``evofql results results
   --markdown docs/results.md``;
+- :mod:`~evofql.report.speed_markdown`: ``docs/speed.md``: the speed and scale figures,
+  generated from the JSON files the benchmarks write into ``results/speed/``;
 - :mod:`~evofql.report.videos`: The report's videos: the best run of each table cell, replayed.
 """
