@@ -5,6 +5,12 @@ action of the last control period and the yaw change the env reports over it (th
 "encoders" of ``ego_motion="measured"``), so that the ego-motion-compensated flow
 (``flow_method="ego"``) knows the robot's own turn. Every policy that looks at the flow
 (the FQL agent, the scripted drives, the flow-based baselines) perceives through it.
+
+With ``bearing_sets`` (:class:`~evofql.perception.pipeline.PerceptionSettings`), the
+controller's state also holds where the target is: its bearing from the robot's odometry
+(the env's ``target_bearing``, the knowledge R1's progress term uses) in fuzzy sets, and
+:attr:`AgentPerception.strengths` are the flow rules' strengths times the bearing's
+memberships, rule by set (the order of ``PerceptionSettings.rule_labels``).
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from evofql.environment.rollout import Transition
+from evofql.perception.fuzzy import bearing_memberships
 from evofql.perception.pipeline import FlowPerception, PerceptionOutput, PerceptionSettings
 from evofql.world import robot
 from evofql.world.robot import DriveSettings, wrapped_angle
@@ -36,6 +43,9 @@ class AgentPerception:
                  camera_fov_deg: float = robot.CAMERA_FOV_DEG):
         self.flow = FlowPerception(settings, drive=drive, camera_fov_deg=camera_fov_deg)
         self.seen: PerceptionOutput | None = None
+        self.strengths: np.ndarray | None = None
+        """The controller's rule strengths φ of the latest observation (they sum to 1): the
+        flow's (``seen.strengths``), split by the bearing sets when there are any."""
         self._yaw = 0.0
 
     @property
@@ -44,13 +54,15 @@ class AgentPerception:
 
     @property
     def num_rules(self) -> int:
-        return self.flow.num_rules
+        """The controller's rules (:attr:`PerceptionSettings.num_rules`)."""
+        return self.settings.num_rules
 
     def start(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> PerceptionOutput:
         """Perceive the first frame of an attempt."""
         self.flow.reset()
         self._yaw = info["yaw"]
         self.seen = self.flow(observation["image"])
+        self.strengths = self._strengths(info)
         return self.seen
 
     def update(self, transition: Transition) -> PerceptionOutput:
@@ -59,4 +71,13 @@ class AgentPerception:
         self.seen = self.flow(transition.observation["image"], action=transition.action,
                               measured_yaw_change_rad=wrapped_angle(yaw - self._yaw))
         self._yaw = yaw
+        self.strengths = self._strengths(transition.info)
         return self.seen
+
+    def _strengths(self, info: dict[str, Any]) -> np.ndarray:
+        settings = self.settings
+        if not settings.bearing_sets:
+            return self.seen.strengths
+        bearing = bearing_memberships(info["target_bearing"], settings.bearing_sets,
+                                      np.radians(settings.bearing_span_deg))
+        return np.outer(self.seen.strengths, bearing).ravel()

@@ -8,8 +8,10 @@ build their :class:`~evofql.environment.navigation_env.NavigationEnv` from
 (:func:`make_env`); each learner's settings are an :class:`EnvSettings` with fields of its
 own (a run's ``config.json`` keeps them all at its top level). The
 layout settings (``layouts``, ``split``) are written into ``config.json`` only when
-``layouts`` is set (:func:`without_unset_layouts`), so that the config of a run from before
-layouts is the config of the same run now, and it resumes.
+``layouts`` is set, and the perception's bearing sets (``perception.bearing_sets``,
+``perception.bearing_span_deg``) only when there are some (:func:`without_unset_extensions`),
+so that the config of a run from before them is the config of the same run now, and it
+resumes (and a committed result still counts as the run of its plan).
 """
 
 from __future__ import annotations
@@ -73,8 +75,9 @@ class EnvSettings:
 
     def to_dict(self) -> dict[str, Any]:
         """The settings as plain data (a run's ``config.json``), without the layout settings
-        when there are no layouts (:func:`without_unset_layouts`)."""
-        return without_unset_layouts(dataclasses.asdict(self))
+        when there are no layouts, nor the bearing sets' without them
+        (:func:`without_unset_extensions`)."""
+        return without_unset_extensions(dataclasses.asdict(self))
 
     def reward_settings(self) -> R0Settings | R1Settings:
         """The settings of the reward learnt from."""
@@ -126,9 +129,17 @@ LAYOUT_FIELDS = ("layouts", "split")
 """The settings of layout runs, left out of a settings dict without layouts."""
 
 
-def without_unset_layouts(settings: dict[str, Any]) -> dict[str, Any]:
+BEARING_FIELDS = ("bearing_sets", "bearing_span_deg")
+"""The perception's settings of the bearing sets, left out of a settings dict without them."""
+
+
+def without_unset_extensions(settings: dict[str, Any]) -> dict[str, Any]:
     """``settings`` (a learner's ``to_dict()``) less :data:`LAYOUT_FIELDS` where ``layouts``
-    is None."""
-    if settings.get("layouts") is not None:
-        return settings
-    return {k: v for k, v in settings.items() if k not in LAYOUT_FIELDS}
+    is None, and less the perception's :data:`BEARING_FIELDS` where ``bearing_sets`` is 0."""
+    if settings.get("layouts") is None:
+        settings = {k: v for k, v in settings.items() if k not in LAYOUT_FIELDS}
+    perception = settings.get("perception")
+    if isinstance(perception, dict) and not perception.get("bearing_sets"):
+        settings = {**settings, "perception": {k: v for k, v in perception.items()
+                                               if k not in BEARING_FIELDS}}
+    return settings

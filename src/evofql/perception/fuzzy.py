@@ -99,9 +99,39 @@ def _dense_digits(num_regions: int) -> np.ndarray:
     return dense
 
 
-def rule_labels(num_regions: int) -> list[str]:
-    """Names of the rules in Table I order, e.g. ``["TTT", "TTD", …, "DDD"]``."""
-    return ["".join("TD"[d] for d in row) for row in rule_digits(num_regions)]
+def rule_labels(num_regions: int, bearing_sets: int = 0) -> list[str]:
+    """Names of the rules in Table I order, e.g. ``["TTT", "TTD", …, "DDD"]``; with
+    ``bearing_sets`` fuzzy sets over the target's bearing (:func:`bearing_memberships`), each
+    Table I rule once per set, the set last: ``["TTT/L", "TTT/A", "TTT/R", "TTD/L", …]``."""
+    flow = ["".join("TD"[d] for d in row) for row in rule_digits(num_regions)]
+    if not bearing_sets:
+        return flow
+    return [f"{rule}/{bearing}" for rule in flow for bearing in BEARING_LABELS[bearing_sets]]
+
+
+BEARING_LABELS = {3: ("L", "A", "R"), 5: ("LL", "L", "A", "R", "RR")}
+"""The fuzzy sets over the target's bearing, from the leftmost: for 3, left / ahead / right."""
+
+
+def bearing_memberships(bearing_rad: float, sets: int, span_rad: float) -> np.ndarray:
+    """Memberships of the target's bearing in ``sets`` fuzzy sets (:data:`BEARING_LABELS`).
+
+    Triangles centred evenly from ``+span_rad`` (the leftmost set; > 0 is to the left, as
+    the environment's ``target_bearing``) to ``−span_rad``, each falling to 0 at its
+    neighbours' centres, the outer ones held at 1 beyond ±``span_rad``: a partition of unity,
+    so the memberships sum to 1 and the rule strengths they multiply still do.
+
+    Returns
+    -------
+    ndarray, shape (sets,)
+    """
+    if sets not in BEARING_LABELS:
+        raise ValueError(f"bearing sets must be one of {', '.join(map(str, BEARING_LABELS))}, "
+                         f"got {sets}")
+    centres = np.linspace(span_rad, -span_rad, sets)
+    width = centres[0] - centres[1]
+    bearing = float(np.clip(bearing_rad, -span_rad, span_rad))
+    return np.clip(1.0 - np.abs(bearing - centres) / width, 0.0, 1.0)
 
 
 def firing_strengths(

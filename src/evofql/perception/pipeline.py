@@ -73,7 +73,15 @@ from typing import Literal, get_args
 import numpy as np
 
 from evofql.perception.egomotion import RotationalFlow, commanded_yaw_change
-from evofql.perception.fuzzy import THIN_FULL, THIN_ZERO, MembershipShape, TNorm, firing_strengths
+from evofql.perception.fuzzy import (
+    BEARING_LABELS,
+    THIN_FULL,
+    THIN_ZERO,
+    MembershipShape,
+    TNorm,
+    firing_strengths,
+    rule_labels,
+)
 from evofql.perception.horn_schunck import downsample, gray_downsampled, horn_schunck
 from evofql.perception.regions import region_densities
 from evofql.world import robot
@@ -132,6 +140,13 @@ class PerceptionSettings:
     """Ramp of the thin membership between the breakpoints: "linear" or "smooth"."""
     t_norm: TNorm = "product"
     """t-norm combining a rule's memberships into its firing strength α_i: "product", "min"."""
+    bearing_sets: int = 0
+    """Fuzzy sets over the target's bearing from the robot's odometry that each Table I rule
+    is split by (3: left / ahead / right, 24 rules; 5); 0, the paper's state: none. The
+    rule strengths are the flow rules' times the bearing's memberships
+    (:func:`evofql.perception.fuzzy.bearing_memberships`)."""
+    bearing_span_deg: float = 90.0
+    """The bearing (degrees, either side) at which the outermost bearing set is fully true."""
 
     def __post_init__(self) -> None:
         for name, kind in (("flow_method", FlowMethod), ("ego_motion", EgoMotionSource),
@@ -144,11 +159,27 @@ class PerceptionSettings:
                              "choose where HS starts; use one")
         if self.downsample < 1:
             raise ValueError(f"perception setting downsample must be >= 1, got {self.downsample}")
+        if self.bearing_sets and self.bearing_sets not in BEARING_LABELS:
+            raise ValueError(f"perception setting bearing_sets must be 0 or one of "
+                             f"{', '.join(map(str, BEARING_LABELS))}, got {self.bearing_sets}")
+        if not 0 < self.bearing_span_deg <= 180:
+            raise ValueError("perception setting bearing_span_deg must be in (0, 180], got "
+                             f"{self.bearing_span_deg}")
+
+    @property
+    def num_flow_rules(self) -> int:
+        """2**n, the rules of Table I over the flow regions (8)."""
+        return 2**self.num_regions
 
     @property
     def num_rules(self) -> int:
-        """2**n, the number of fuzzy rules (Table I has 8)."""
-        return 2**self.num_regions
+        """The controller's rules: Table I's 2**n, times the bearing sets if any (8; 24)."""
+        return self.num_flow_rules * max(1, self.bearing_sets)
+
+    @property
+    def rule_labels(self) -> list[str]:
+        """The rules' names in the Q-table's order (:func:`.fuzzy.rule_labels`)."""
+        return rule_labels(self.num_regions, self.bearing_sets)
 
     @property
     def flow_grid_factor(self) -> int:
@@ -157,7 +188,8 @@ class PerceptionSettings:
 
 
 def num_rules(settings: PerceptionSettings) -> int:
-    """2**n, the number of fuzzy rules for ``settings`` (Table I: 8)."""
+    """The number of the controller's fuzzy rules for ``settings`` (Table I: 8; times the
+    bearing sets, if any)."""
     return settings.num_rules
 
 
@@ -253,8 +285,8 @@ class FlowPerception:
 
     @property
     def num_rules(self) -> int:
-        """2**n, the length of ``strengths``."""
-        return self.settings.num_rules
+        """2**n, the length of ``strengths`` (the flow's rules, Table I)."""
+        return self.settings.num_flow_rules
 
     def reset(self) -> None:
         """Forget the previous frame and flow (call at the start of every attempt)."""

@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import csv
 import io
-import itertools
 import json
 import math
 import os
@@ -48,6 +47,7 @@ from typing import Any
 
 import numpy as np
 
+from evofql.perception.fuzzy import rule_labels
 from evofql.world.robot import ACTION_NAMES
 
 QTABLE_FORMAT = "evofql-qtable"
@@ -242,18 +242,17 @@ def _clip(text: str, size: int = 40) -> str:
     return text if len(text) <= size else text[:size - 3] + "..."
 
 
-def rule_labels(num_regions: int) -> list[str]:
-    """Table I's rule labels, "TTT", "TTD", …, "DDD" for three regions."""
-    return ["".join(labels) for labels in itertools.product("TD", repeat=num_regions)]
-
-
-def save_qtable(path: Path, q: np.ndarray) -> None:
-    """Write ``q`` (num_rules, num_actions) as a Q-table file."""
+def save_qtable(path: Path, q: np.ndarray, rules: Sequence[str] | None = None) -> None:
+    """Write ``q`` (num_rules, num_actions) as a Q-table file; ``rules`` names its rows
+    (``PerceptionSettings.rule_labels``; default: Table I's for 2**n rows)."""
     num_rules, num_actions = q.shape
-    num_regions = int(np.log2(num_rules))
+    if rules is None:
+        rules = rule_labels(int(np.log2(num_rules)))
+    if len(rules) != num_rules:
+        raise ValueError(f"{len(rules)} rule names for a Q-table of {num_rules} rules")
     document = {
         "format": QTABLE_FORMAT, "version": FORMAT_VERSION,
-        "rules": rule_labels(num_regions), "actions": list(ACTION_NAMES[:num_actions]),
+        "rules": list(rules), "actions": list(ACTION_NAMES[:num_actions]),
         "q": [[float(v) for v in row] for row in q],
     }
     write_atomic(path, json.dumps(document, indent=1) + "\n")

@@ -339,8 +339,8 @@ class RunDir:
         path = self.file(self.EVOLUTION)
         return files.read_table(path, "evolution file", EVOLUTION_COLUMNS) if path.exists() else []
 
-    def save_qtable(self, q: np.ndarray) -> None:
-        files.save_qtable(self.file(self.QTABLE), q)
+    def save_qtable(self, q: np.ndarray, rules: Sequence[str] | None = None) -> None:
+        files.save_qtable(self.file(self.QTABLE), q, rules)
 
     def load_qtable(self, *, num_rules: int, num_actions: int) -> np.ndarray:
         return files.load_qtable(self.file(self.QTABLE), num_rules=num_rules,

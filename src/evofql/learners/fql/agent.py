@@ -87,7 +87,7 @@ class FQLAgent:
                     < self.safety_distance_m)
 
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
-        phi = self.seen.strengths
+        phi = self.perception.strengths
         too_close = self._too_close(observation)
         self._details = {"top_rule": int(np.argmax(phi)) + 1, "safety": int(too_close)}
         if too_close:
@@ -101,7 +101,7 @@ class FQLAgent:
     def observe(self, transition: Transition) -> None:
         self.perception.update(transition)
         if self.controller.awaiting_reward:
-            self.controller.learn(transition.reward, self.seen.strengths,
+            self.controller.learn(transition.reward, self.perception.strengths,
                                   terminal=transition.terminated)
 
     def step_details(self) -> dict[str, Any]:

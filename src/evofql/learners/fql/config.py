@@ -33,6 +33,7 @@ SETTING_RANGES: dict[str, tuple[float, float]] = {
     "collision_distance_m": (0.0, 10.0),
     "safety_distance_m": (0.0, 10.0),
     "perception.num_regions": (1, 8),
+    "perception.bearing_sets": (0, 5),
     "perception.num_iter": (1, 10_000),
     "perception.pyramid_levels": (1, 8),
     "perception.downsample": (1, 64),

@@ -152,7 +152,7 @@ class TrainingRun(AttemptRun):
     def _save_state(self, rng: dict[str, Any] | None = None) -> None:
         """The Q-table, then the checkpoint (``rng``: more random streams' states for it)."""
         run_dir = self.run_dir
-        run_dir.save_qtable(self.agent.controller.q)
+        run_dir.save_qtable(self.agent.controller.q, self.config.perception.rule_labels)
         evolution = self.evolution.state_dict()
         evolution["num_events"] = len(evolution.pop("events"))
         run_dir.save_checkpoint({
