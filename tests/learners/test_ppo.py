@@ -259,6 +259,24 @@ def test_the_image_observation_trains_a_cnn_on_the_downsampled_frame():
     assert agent.buffer.observations.shape[1:] == (1, 1, 64, 64)
 
 
+def test_the_goal_observation_adds_the_target_s_bearing_and_distance(tmp_path):
+    from evofql.environment.features import goal_feature_vector
+
+    assert np.allclose(goal_feature_vector(0.0, 5.0), [0.5, 1.0, 0.5])  # ahead, 5 m
+    assert np.allclose(goal_feature_vector(np.pi / 2, 20.0), [1.0, 0.5, 1.0])  # left, far
+    config = tiny_config("features-goal", num_attempts=2)
+    agent = PPOAgent(config)
+    env = make_env(EnvSettings.of(config))
+    observation, info = env.reset(seed=1)
+    encoded = agent.encoder.start(observation, info)
+    assert encoded.shape == (10,) and agent.encoder.space.contains(encoded)
+    assert np.allclose(encoded[7:], goal_feature_vector(info["target_bearing"],
+                                                        info["target_distance"]))
+    env.close()
+    summary = PPOTrainingRun(config, tmp_path / "run").run()
+    assert summary.num_attempts == 2
+
+
 def test_a_saved_model_is_refused_for_another_observation():
     features = PPOAgent(tiny_config())
     config = dataclasses.replace(tiny_config("image"))

@@ -51,6 +51,25 @@ def flow_feature_vector(densities: np.ndarray, sonar: np.ndarray) -> np.ndarray:
     return np.concatenate((np.asarray(densities), near)).astype(np.float32)
 
 
+GOAL_DISTANCE_SCALE_M = 10.0
+"""The target distance at and beyond which the goal feature's distance reads 1."""
+
+
+def goal_feature_vector(bearing_rad: float, distance_m: float) -> np.ndarray:
+    """The goal vector as features in [0, 1]: ``(1 + sin b)/2``, ``(1 + cos b)/2`` of the
+    target's bearing b (> 0 to the left) and ``min(d, GOAL_DISTANCE_SCALE_M) /
+    GOAL_DISTANCE_SCALE_M`` of its distance d, from the robot's odometry (the env's
+    ``target_bearing`` and ``target_distance``).
+
+    Returns
+    -------
+    ndarray, float32, shape (3,)
+    """
+    return np.array([(1 + np.sin(bearing_rad)) / 2, (1 + np.cos(bearing_rad)) / 2,
+                     min(distance_m, GOAL_DISTANCE_SCALE_M) / GOAL_DISTANCE_SCALE_M],
+                    dtype=np.float32)
+
+
 def downsampled_gray(image: np.ndarray, size: int) -> np.ndarray:
     """The camera frame as a small gray image, channel first, for a CNN policy.
 

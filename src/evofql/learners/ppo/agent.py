@@ -47,7 +47,11 @@ except ImportError as error:  # the optional extra
     raise ImportError(f"PPO needs Stable-Baselines3 and torch ({error}); install the "
                       "optional extra: pip install 'evofql[rl]'") from error
 
-from evofql.environment.features import downsampled_gray, flow_feature_vector
+from evofql.environment.features import (
+    downsampled_gray,
+    flow_feature_vector,
+    goal_feature_vector,
+)
 from evofql.environment.perceiving import AgentPerception
 from evofql.environment.rollout import Transition
 from evofql.learners.ppo.checkpoint import BUFFER_FIELDS, numpy_state
@@ -57,24 +61,34 @@ from evofql.world import robot
 
 class FeatureObservation:
     """The flow features (densities + central sonars) of each observation, perceived as the
-    FQL agent perceives (:class:`~evofql.environment.perceiving.AgentPerception`)."""
+    FQL agent perceives (:class:`~evofql.environment.perceiving.AgentPerception`); with
+    ``goal``, followed by the goal vector
+    (:func:`~evofql.environment.features.goal_feature_vector`)."""
 
     policy = "MlpPolicy"
 
-    def __init__(self, config: PPOConfig):
+    def __init__(self, config: PPOConfig, *, goal: bool = False):
         self.perception = AgentPerception(config.perception, drive=config.drive,
                                           camera_fov_deg=config.camera_fov_deg)
-        size = self.perception.settings.num_regions + len(robot.CENTRAL_SONARS)
+        self.goal = goal
+        size = (self.perception.settings.num_regions + len(robot.CENTRAL_SONARS)
+                + (3 if goal else 0))
         self.space = spaces.Box(0.0, 1.0, (size,), np.float32)
+
+    def _features(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> np.ndarray:
+        features = flow_feature_vector(self.perception.seen.densities, observation["sonar"])
+        if not self.goal:
+            return features
+        return np.concatenate((features, goal_feature_vector(info["target_bearing"],
+                                                             info["target_distance"])))
 
     def start(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> np.ndarray:
         self.perception.start(observation, info)
-        return flow_feature_vector(self.perception.seen.densities, observation["sonar"])
+        return self._features(observation, info)
 
     def update(self, transition: Transition) -> np.ndarray:
         self.perception.update(transition)
-        return flow_feature_vector(self.perception.seen.densities,
-                                   transition.observation["sonar"])
+        return self._features(transition.observation, transition.info)
 
     def details(self) -> dict[str, Any]:
         return {"densities": self.perception.seen.densities}
@@ -101,8 +115,9 @@ class ImageObservation:
 
 def make_observation(config: PPOConfig) -> FeatureObservation | ImageObservation:
     """The observation encoder of ``config.observation``."""
-    return FeatureObservation(config) if config.observation == "features" \
-        else ImageObservation(config)
+    if config.observation == "image":
+        return ImageObservation(config)
+    return FeatureObservation(config, goal=config.observation == "features-goal")
 
 
 class _SpacesOnly(gym.Env):

@@ -9,6 +9,9 @@ observations,
 
 - ``"features"``: the region densities of eq. (3) and the four central sonars
   (:func:`evofql.environment.features.flow_feature_vector`), for an MLP policy;
+- ``"features-goal"``: the same, then the goal vector from the robot's odometry, the
+  target's bearing and distance (:func:`evofql.environment.features.goal_feature_vector`;
+  what a PointNav agent's "GPS+compass" gives), for an MLP policy;
 - ``"image"``: the camera frame, gray, downsampled to ``image_size``² pixels
   (:func:`evofql.environment.features.downsampled_gray`), for SB3's CNN policy (NatureCNN).
 
@@ -29,7 +32,7 @@ from evofql.training.settings_loader import settings_from_dict
 
 LEARNER = "ppo"
 """The ``"learner"`` of a PPO run's ``config.json``."""
-OBSERVATIONS = ("features", "image")
+OBSERVATIONS = ("features", "features-goal", "image")
 ENV_FIELDS = (*(f.name for f in dataclasses.fields(EnvSettings)), "preset", "seed",
               "num_attempts", "perception")
 """The fields shared with :class:`~evofql.learners.fql.config.TrainConfig` (their meaning is
