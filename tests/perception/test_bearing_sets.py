@@ -76,3 +76,4 @@ def test_a_run_with_the_bearing_sets_learns_a_table_of_24_named_rules(tmp_path):
     # The frozen table, evaluated greedily, perceives with the same 24 rules.
     assert main(["evaluate", str(out), "--episodes", "1", "--out", str(tmp_path / "eval")]) == 0
     assert json.loads((tmp_path / "eval" / "evaluation.json").read_text())["num_episodes"] == 1
+

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
-from typing import Any
+from typing import Any, Literal, get_args
 
 import numpy as np
 
@@ -64,6 +64,19 @@ def breed(
     return mean * rng.uniform(low, high, size=mean.shape)
 
 
+Score = Literal["closest", "relative"]
+SCORES: tuple[str, ...] = get_args(Score)
+"""The scores an attempt can be archived with (:attr:`EvolutionSettings.score`)."""
+
+
+def attempt_score(kind: str, closest_m: float, start_m: float) -> float:
+    """An attempt's score of :attr:`EvolutionSettings.score` ``kind``: its closest approach to
+    the target (m), or that over its start's distance to the target (``start_m`` > 0)."""
+    if kind == "relative":
+        return closest_m / start_m
+    return closest_m
+
+
 @dataclass(frozen=True)
 class EvolutionSettings:
     """Settings of the evolutionary correction (Section III.B)."""
@@ -81,8 +94,16 @@ class EvolutionSettings:
     """Smallest mutation factor of eq. (7)."""
     high: float = 1.05
     """Largest mutation factor of eq. (7)."""
+    score: Score = "closest"
+    """What an attempt scores, smaller being better: "closest", the paper's, its closest
+    approach to the target (m); "relative", that over its start's distance to the target,
+    a share comparable between layouts of other sizes (a run that draws a new layout every
+    attempt), 0 at the target, 1 for no progress (:func:`attempt_score`)."""
 
     def __post_init__(self) -> None:
+        if self.score not in SCORES:
+            raise ValueError(f"evolution score must be one of {', '.join(SCORES)}, got "
+                             f"{self.score!r}")
         if self.parents < 1:
             raise ValueError(f"parents must be >= 1, got {self.parents}")
         if self.patience < 1:

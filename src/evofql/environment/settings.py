@@ -131,15 +131,23 @@ LAYOUT_FIELDS = ("layouts", "split")
 
 BEARING_FIELDS = ("bearing_sets", "bearing_span_deg")
 """The perception's settings of the bearing sets, left out of a settings dict without them."""
+LATER_DEFAULTS = {("evolution", "score"): "closest"}
+"""Settings added after runs were committed, by (section, name): left out of a settings dict
+where they hold this, their default, so those runs' configs stay what they were."""
 
 
 def without_unset_extensions(settings: dict[str, Any]) -> dict[str, Any]:
     """``settings`` (a learner's ``to_dict()``) less :data:`LAYOUT_FIELDS` where ``layouts``
-    is None, and less the perception's :data:`BEARING_FIELDS` where ``bearing_sets`` is 0."""
+    is None, less the perception's :data:`BEARING_FIELDS` where ``bearing_sets`` is 0, and
+    less each of :data:`LATER_DEFAULTS` at its default."""
     if settings.get("layouts") is None:
         settings = {k: v for k, v in settings.items() if k not in LAYOUT_FIELDS}
     perception = settings.get("perception")
     if isinstance(perception, dict) and not perception.get("bearing_sets"):
         settings = {**settings, "perception": {k: v for k, v in perception.items()
                                                if k not in BEARING_FIELDS}}
+    for (section, name), default in LATER_DEFAULTS.items():
+        nested = settings.get(section)
+        if isinstance(nested, dict) and nested.get(name, default) == default:
+            settings = {**settings, section: {k: v for k, v in nested.items() if k != name}}
     return settings

@@ -7,7 +7,8 @@ three that grow by a row an attempt, which are appended to, :func:`RunDir.append
     config.json          every setting (TrainConfig.to_dict), plus "provenance"
     attempts.csv         one row per attempt (ATTEMPT_FIELDS)
     layouts.csv          a run that draws its layouts: each attempt's layout (LAYOUT_FIELDS)
-    evolution.csv        one row per child bred (EVOLUTION_FIELDS)
+    evolution.csv        one row per child bred (EVOLUTION_FIELDS; the parents' scores in m,
+                         or shares of the start distance with evolution.score "relative")
     trajectories/attempt-NNNN.csv   every step of attempt NNNN (STEP_FIELDS)
     starts/attempt-NNNN.json        the agent's state when attempt NNNN began (its Q-table
                                     and exploration RNG): what ``evofql replay`` needs

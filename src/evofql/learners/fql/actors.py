@@ -177,7 +177,7 @@ class ActorsTrainingRun(TrainingRun):
             result = report.result
             self.run_dir.write_start(result.attempt, q, start)
             q_next, event = self.evolution.end_attempt(
-                result.attempt, report.q_end, result.min_target_distance_m,
+                result.attempt, report.q_end, self.attempt_score(result),
                 succeeded=result.success)
             if event is not None:
                 child = q_next

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from evofql.control.evolution import BreedEvent, EvolutionaryCorrection
+from evofql.control.evolution import BreedEvent, EvolutionaryCorrection, attempt_score
 from evofql.control.fuzzy_q import FQLController
 from evofql.environment.rollout import AttemptResult
 from evofql.learners.fql.agent import FQLAgent
@@ -120,6 +120,11 @@ class TrainingRun(AttemptRun):
                                   f"{state['num_events']}; the run cannot be resumed")
         return {**{k: v for k, v in state.items() if k != "num_events"}, "events": events}
 
+    def attempt_score(self, result: AttemptResult) -> float:
+        """What the evolution archives the attempt with (``evolution.score``)."""
+        return attempt_score(self.config.evolution.score, result.min_target_distance_m,
+                             result.initial_target_distance_m)
+
     def agent_state(self) -> tuple[np.ndarray, dict[str, Any]]:
         """The live Q-table and the controller RNG's state: between attempts, all that the
         next attempt depends on (the evolution acts only between attempts)."""
@@ -135,8 +140,8 @@ class TrainingRun(AttemptRun):
         evolved = int(bool(self.evolution.events)
                       and self.evolution.events[-1].attempt == attempt - 1)
         q_end = self.agent.controller.end_attempt()
-        q_next, event = self.evolution.end_attempt(attempt, q_end, result.min_target_distance_m,
-                                               succeeded=result.success)
+        q_next, event = self.evolution.end_attempt(
+            attempt, q_end, self.attempt_score(result), succeeded=result.success)
         self.agent.controller.set_q(q_next)
         self._append_attempt(result, evolved=evolved, num_safety_steps=sum(
             step["safety"] for step in self._trajectory.rows))
