@@ -17,7 +17,7 @@ def test_a_ppo_config_keeps_the_environment_of_the_train_config_it_came_from():
 
 
 @pytest.mark.parametrize(("settings", "message"), [
-    ({"observation": "depth"}, "observation must be one of features, image"),
+    ({"observation": "depth"}, "observation must be one of features, features-goal, image"),
     ({"image_size": 16}, "image_size must be >= 36"),
     ({"ppo": {"n_steps": 100, "batch_size": 64}}, "must be a multiple of its batch_size"),
     ({"learner": "fql"}, "learner must be 'ppo'"),
