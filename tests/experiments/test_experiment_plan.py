@@ -144,3 +144,25 @@ def test_the_default_plan_is_the_committed_full_experiment(tmp_path):
     committed = read_plan(COMMITTED_EXPERIMENT / PLAN_FILE)
     assert _reproduce_settings("--out", str(tmp_path)) == committed
     assert committed.num_seeds >= 10 and set(committed.presets) == {"paper", "tuned", "evofql"}
+
+
+def test_reproduce_takes_its_plan_settings_from_a_file_and_by_key_under_its_flags(tmp_path,
+                                                                                 capsys):
+    from evofql.cli import main
+
+    out = ["--out", str(tmp_path / "out")]
+    config = tmp_path / "plan.yaml"
+    config.write_text("num_seeds: 3\npresets: [paper]\ntables: [3]\nfidelity: false\n")
+    settings = _reproduce_settings(*out, "--config", str(config))
+    assert (settings.num_seeds, settings.presets, settings.tables) == (3, ("paper",), (3,))
+    assert not settings.fidelity
+    settings = _reproduce_settings(*out, "--config", str(config), "--set", "num_seeds=4",
+                                   "--set", "num_attempts=7", "--seeds", "2", "--table", "all")
+    assert (settings.num_seeds, settings.num_attempts, settings.tables) == (2, 7, (3, 4, 5))
+    plan = PlanSettings(num_seeds=2, num_attempts=9, presets=("tuned",), scenarios=("curve",))
+    (tmp_path / "plan.json").write_text(json.dumps({**plan.to_dict(), "provenance": {}}))
+    assert _reproduce_settings(*out, "--config", str(tmp_path / "plan.json")) == plan
+    assert main(["reproduce", *out, "--set", "num_seed=3"]) == 2
+    assert "unknown plan setting num_seed (valid: fidelity, first_seed" in capsys.readouterr().err
+    assert main(["reproduce", *out, "--set", "num_seeds=0"]) == 2
+    assert "plan settings: the numbers of seeds" in capsys.readouterr().err

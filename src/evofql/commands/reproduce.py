@@ -71,6 +71,7 @@ the target, so it is a test of the pipeline, not a result.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 from pathlib import Path
@@ -89,7 +90,7 @@ DEFAULTS = PlanSettings()
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("reproduce", help="run the paper's Tables III-V over seeds")
-    parser.add_argument("--table", choices=("3", "4", "5", "all"), default="all",
+    parser.add_argument("--table", choices=("3", "4", "5", "all"), default=None,
                         help="which table (default: all; 3 and 4 share their runs)")
     parser.add_argument("--out", type=Path, required=True, help="output directory")
     parser.add_argument("--seeds", type=int, default=None,
@@ -130,6 +131,14 @@ def register(subparsers) -> None:
                         help="run on this Dask scheduler instead of a local pool")
     add_from_results_argument(parser, "reproduction", "results/tables")
     parser.add_argument("--quiet", action="store_true", help="no progress display")
+    parser.add_argument("--config", type=Path, default=None, metavar="FILE",
+                        help="the plan's settings from a YAML or JSON mapping of PlanSettings' "
+                             "fields (a reproduction's plan.json can be given): "
+                             "{num_seeds: 5, presets: [paper]}; the flags above override it")
+    parser.add_argument("--set", dest="set_values", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="one of the plan's settings, the value as YAML, e.g. --set "
+                             "num_seeds=5 (repeatable; over --config, under the flags)")
     parser.set_defaults(run=run)
 
 
@@ -154,8 +163,11 @@ def seed_from_args(args, console) -> None:
 
 
 def settings_from_args(args) -> PlanSettings:
-    base = QUICK if args.quick else DEFAULTS
-    tables = (3, 4, 5) if args.table == "all" else (int(args.table),)
+    """The plan's settings: ``--quick``'s or the defaults, then ``--config``'s file, then
+    ``--set``'s, then the flags, each over the one before."""
+    base, given = plan_settings_given(QUICK if args.quick else DEFAULTS, args)
+    tables = (base.tables if args.table is None else
+              (3, 4, 5) if args.table == "all" else (int(args.table),))
     pick = {"num_seeds": args.seeds, "first_seed": args.first_seed,
             "num_attempts": args.budget,
             "num_transfer_attempts": args.transfer_budget,
@@ -164,8 +176,37 @@ def settings_from_args(args) -> PlanSettings:
             "scenarios": tuple(args.scenarios) if args.scenarios else None,
             "models": tuple(args.models) if args.models else None}
     values = {k: v if v is not None else getattr(base, k) for k, v in pick.items()}
-    return PlanSettings(tables=tables, fidelity=fidelity_from_args(args, values["presets"]),
-                        **values)
+    fidelity = (base.fidelity if args.fidelity is None and "fidelity" in given
+                else fidelity_from_args(args, values["presets"]))
+    return PlanSettings(tables=tables, fidelity=fidelity, **values)
+
+
+def plan_settings_given(base: PlanSettings, args) -> tuple[PlanSettings, set[str]]:
+    """``base`` with what ``--config`` and ``--set`` give, and the keys they give
+    (:class:`~evofql.training.settings_loader.SettingsError` in one line for an unknown key
+    or a bad value)."""
+    from evofql.commands.settings_flags import parse_set_value, read_settings_file
+    from evofql.training.settings_loader import SettingsError
+
+    given: dict[str, object] = {}
+    if args.config is not None:
+        given.update(read_settings_file(args.config))
+    for item in args.set_values:
+        key, equals, text = item.partition("=")
+        if not equals or not key.strip():
+            raise SettingsError(f"--set {item!r}: expected KEY=VALUE, e.g. --set num_seeds=5")
+        given[key.strip()] = parse_set_value(text)
+    if not given:
+        return base, set()
+    fields = {f.name for f in dataclasses.fields(PlanSettings)}
+    unknown = sorted(set(given) - fields)
+    if unknown:
+        raise SettingsError(f"unknown plan setting {', '.join(unknown)} (valid: "
+                            f"{', '.join(sorted(fields))})")
+    try:
+        return PlanSettings.from_dict({**dataclasses.asdict(base), **given}), set(given)
+    except (TypeError, ValueError) as error:
+        raise SettingsError(f"plan settings: {error}") from None
 
 
 def fidelity_from_args(args, presets) -> bool:
