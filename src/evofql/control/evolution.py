@@ -292,15 +292,19 @@ class EvolutionaryCorrection:
         self.attempts_without_improvement = 0
         return child, event
 
-    def state_dict(self) -> dict[str, Any]:
-        """The state as plain lists and numbers (JSON-safe, exact for float64)."""
-        return {
+    def state_dict(self, *, events: bool = True) -> dict[str, Any]:
+        """The state as plain lists and numbers (JSON-safe, exact for float64); without
+        ``events``, their number (``num_events``) instead of the list, which grows with the
+        run (a run's checkpoint: the children are in its ``evolution.csv``)."""
+        state = {
             "settings": asdict(self.settings),
             "archive": self.archive.state_dict(),
             "best_score": self.best_score,
             "attempts_without_improvement": self.attempts_without_improvement,
-            "events": [event.to_dict() for event in self.events],
         }
+        if events:
+            return {**state, "events": [event.to_dict() for event in self.events]}
+        return {**state, "num_events": len(self.events)}
 
     @classmethod
     def from_state(

@@ -19,9 +19,10 @@ table, generated from its JSON, is in ``docs/speed.md``): classic single-scale H
 image motion of a turn as a fraction of it (relative EPE about 1, and the sign of a
 region's mean u wrong in a fifth of the region-steps at worst); the pyramid cuts the error
 several-fold but still errs in the sign now and then; the warm start from the robot's own
-turn meets the bench's targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2, ≤ 1.5 ms) at the
-pyramid's cost. The measured turn (the default, ``ego_motion="measured"``: the yaw change the
-environment reports, as the wheel encoders see it) beats the commanded one (the kinematics
+turn meets the bench's accuracy targets (sign ≥ 97 %, r ≥ 0.9, rel EPE ≤ 0.2) at the
+pyramid's cost (whether also ≤ 1.5 ms a frame depends on the machine and its load). The
+measured turn (the default, ``ego_motion="measured"``: the yaw change the environment
+reports, as the wheel encoders see it) beats the commanded one (the kinematics
 of the action) on the maze, where a4's commanded turn is wrong by up to 3× (see
 ``PerceptionSettings.ego_motion``): the reason "measured" is the default. r is dominated by
 the robot's rotation (the rotation alone scores about as high), so it cannot tell apart

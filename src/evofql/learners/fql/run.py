@@ -158,8 +158,7 @@ class TrainingRun(AttemptRun):
         """The Q-table, then the checkpoint (``rng``: more random streams' states for it)."""
         run_dir = self.run_dir
         run_dir.save_qtable(self.agent.controller.q, self.config.perception.rule_labels)
-        evolution = self.evolution.state_dict()
-        evolution["num_events"] = len(evolution.pop("events"))
+        evolution = self.evolution.state_dict(events=False)
         run_dir.save_checkpoint({
             "config": json.loads(json.dumps(self.config.to_dict())),
             "controller": self.agent.controller.state_dict(),
