@@ -110,8 +110,11 @@ def _soak_section(soak: dict[str, Any] | None) -> list[str]:
         f"{soak['checkpoint_kib_per_1000']:+.3f} KiB |", "",
         "The rows of `attempts.csv`, `evolution.csv` and `layouts.csv` are appended, and the "
         "checkpoint holds the archive of the tables eq. (7) breeds from and the lengths of "
-        "those files, so neither the time between attempts nor the checkpoint grows with the "
-        "run; memory is "
+        "those files, not the rows: over these attempts the time between attempts changed by "
+        f"{soak['bookkeeping_ms_per_1000']:+.2f} ms and the checkpoint by "
+        f"{soak['checkpoint_kib_per_1000']:+.3f} KiB per 1000 attempts (least squares), "
+        f"against {soak['bookkeeping_ms_early']:.1f} ms and {soak['checkpoint_kib_end']:.1f} "
+        "KiB in all; memory is "
         + ("within" if soak["rss_within_tolerance"] else "**beyond**")
         + " the soak's 10 % bound.", ""]
     return lines
