@@ -2,6 +2,7 @@
 JSON is what ``docs/speed.md`` is generated from."""
 
 import json
+import time
 
 from evofql.bench.training import RunClock
 from evofql.cli import main
@@ -11,7 +12,7 @@ from evofql.report.speed_markdown import speed_markdown
 
 def test_the_run_clock_keeps_the_peer_off_the_run_and_splits_steps_ends_and_starts():
     calls = []
-    clock = RunClock(2, peer=lambda: calls.append(1))
+    clock = RunClock(2, peer=lambda: (calls.append(1), time.sleep(0.05)))
     result = AttemptResult(attempt=2, outcome="timeout", num_steps=3, sim_time_s=0.3,
                            path_length_m=0.1, min_target_distance_m=1.0,
                            final_target_distance_m=1.0, reward_sum=0.0,
@@ -23,7 +24,9 @@ def test_the_run_clock_keeps_the_peer_off_the_run_and_splits_steps_ends_and_star
     clock.on_attempt_start(3, None, {})
     clock.on_step(None)
     assert calls == [1] and len(clock.steps) == 4 and len(clock.ends) == 1
-    assert len(clock.starts) == 1 and clock.paused >= 0
+    # The peer's 50 ms are paused time, in neither the attempt's end nor the next start.
+    assert len(clock.starts) == 1 and clock.paused >= 0.05
+    assert clock.ends[0] < 0.05 and clock.starts[0] < 0.05
 
 
 def test_bench_training_and_actors_write_the_speed_page_figures(tmp_path, capsys):

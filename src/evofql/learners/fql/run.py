@@ -145,9 +145,9 @@ class TrainingRun(AttemptRun):
         self.agent.controller.set_q(q_next)
         self._append_attempt(result, evolved=evolved, num_safety_steps=sum(
             step["safety"] for step in self._trajectory.rows))
-        self._write_attempt(attempt, event)
+        self._write_attempt(event)
 
-    def _write_attempt(self, attempt: int, event: BreedEvent | None) -> None:
+    def _write_attempt(self, event: BreedEvent | None) -> None:
         """After the attempt's trajectory and row: the child bred after it, if any, the
         Q-table, then the checkpoint that makes them count (of the same size however long
         the run: the rows and the children are in the append-only files it measures)."""
