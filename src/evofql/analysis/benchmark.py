@@ -52,7 +52,7 @@ from evofql.world.metrics import success_weighted_by_path_length
 MIN_SUCCESSES_FOR_INTERVAL = 5
 """The fewest successes whose times get a bootstrap interval of their median: with fewer, a
 resample's median is one of a handful of times and the percentiles say little."""
-_EPISODE_COLUMNS = {"outcome": files.one_of(OUTCOMES), "sim_time_s": files.number,
+EPISODE_COLUMNS = {"outcome": files.one_of(OUTCOMES), "sim_time_s": files.number,
                     "path_length_m": files.number, "shortest_path_m": float}
 """The columns of ``episodes.csv`` the figures read (ℓ may be ``inf``: no path)."""
 
@@ -198,7 +198,7 @@ def read_benchmark(root: Path) -> BenchmarkResults:
                          f"delete {CELLS}/*/{changed[0]} and rerun the benchmark")
     episodes = {(cell.subject.name, cell.layout.name): layout_episodes(
         cell.layout, files.read_table(cell.out / EPISODES_FILE, "episodes file",
-                                      _EPISODE_COLUMNS)) for cell in cells}
+                                      EPISODE_COLUMNS)) for cell in cells}
     layouts = tuple(dict.fromkeys(cell.layout for cell in cells))
     groups = benchmark_groups(layouts)
     figures = []

@@ -92,7 +92,8 @@ def _agent(learner: str, config, env):
         agent = FQLAgent(perception=config.perception, fql=config.fql,
                          rng=np.random.default_rng(config.seed), drive=config.drive,
                          camera_fov_deg=config.camera_fov_deg,
-                         safety_distance_m=config.safety_distance_m)
+                         safety_distance_m=config.safety_distance_m,
+                         safety_ring_m=config.safety_ring_m)
     else:
         from evofql.learners.ppo.agent import PPOAgent
         agent = PPOAgent(PPOConfig.from_train_config(

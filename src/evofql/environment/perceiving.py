@@ -10,7 +10,9 @@ With ``bearing_sets`` (:class:`~evofql.perception.pipeline.PerceptionSettings`),
 controller's state also holds where the target is: its bearing from the robot's odometry
 (the env's ``target_bearing``, the knowledge R1's progress term uses) in fuzzy sets, and
 :attr:`AgentPerception.strengths` are the flow rules' strengths times the bearing's
-memberships, rule by set (the order of ``PerceptionSettings.rule_labels``).
+memberships, rule by set (the order of ``PerceptionSettings.rule_labels``). With
+``stall_window_s``, each of those is split again by the seek / follow mode of a
+:class:`~evofql.perception.stall.StallMemory` over the env's ``target_distance``.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import numpy as np
 from evofql.environment.rollout import Transition
 from evofql.perception.fuzzy import bearing_memberships
 from evofql.perception.pipeline import FlowPerception, PerceptionOutput, PerceptionSettings
+from evofql.perception.stall import StallMemory
 from evofql.world import robot
 from evofql.world.robot import DriveSettings, wrapped_angle
 
@@ -42,6 +45,11 @@ class AgentPerception:
                  drive: DriveSettings | None = None,
                  camera_fov_deg: float = robot.CAMERA_FOV_DEG):
         self.flow = FlowPerception(settings, drive=drive, camera_fov_deg=camera_fov_deg)
+        window_s = self.flow.settings.stall_window_s
+        period_s = (drive or DriveSettings()).control_period_s
+        self.stall = (StallMemory(max(1, round(window_s / period_s)),
+                                  self.flow.settings.stall_margin_m) if window_s else None)
+        """The seek / follow mode, with ``stall_window_s``; else None."""
         self.seen: PerceptionOutput | None = None
         self.strengths: np.ndarray | None = None
         """The controller's rule strengths φ of the latest observation (they sum to 1): the
@@ -62,7 +70,8 @@ class AgentPerception:
         self.flow.reset()
         self._yaw = info["yaw"]
         self.seen = self.flow(observation["image"])
-        self.strengths = self._strengths(info)
+        mode = self.stall.start(info["target_distance"]) if self.stall else None
+        self.strengths = self._strengths(info, mode)
         return self.seen
 
     def update(self, transition: Transition) -> PerceptionOutput:
@@ -71,13 +80,18 @@ class AgentPerception:
         self.seen = self.flow(transition.observation["image"], action=transition.action,
                               measured_yaw_change_rad=wrapped_angle(yaw - self._yaw))
         self._yaw = yaw
-        self.strengths = self._strengths(transition.info)
+        info = transition.info
+        mode = self.stall.update(info["target_distance"]) if self.stall else None
+        self.strengths = self._strengths(info, mode)
         return self.seen
 
-    def _strengths(self, info: dict[str, Any]) -> np.ndarray:
+    def _strengths(self, info: dict[str, Any], mode: np.ndarray | None) -> np.ndarray:
         settings = self.settings
-        if not settings.bearing_sets:
-            return self.seen.strengths
-        bearing = bearing_memberships(info["target_bearing"], settings.bearing_sets,
-                                      np.radians(settings.bearing_span_deg))
-        return np.outer(self.seen.strengths, bearing).ravel()
+        strengths = self.seen.strengths
+        if settings.bearing_sets:
+            bearing = bearing_memberships(info["target_bearing"], settings.bearing_sets,
+                                          np.radians(settings.bearing_span_deg))
+            strengths = np.outer(strengths, bearing).ravel()
+        if mode is not None:
+            strengths = np.outer(strengths, mode).ravel()
+        return strengths

@@ -9,7 +9,8 @@ build their :class:`~evofql.environment.navigation_env.NavigationEnv` from
 own (a run's ``config.json`` keeps them all at its top level). The
 layout settings (``layouts``, ``split``) are written into ``config.json`` only when
 ``layouts`` is set, and the perception's bearing sets (``perception.bearing_sets``,
-``perception.bearing_span_deg``) only when there are some (:func:`without_unset_extensions`),
+``perception.bearing_span_deg``) and stall mode (``perception.stall_window_s``,
+``perception.stall_margin_m``) only when they are on (:func:`without_unset_extensions`),
 so that the config of a run from before them is the config of the same run now, and it
 resumes (and a committed result still counts as the run of its plan).
 """
@@ -129,8 +130,10 @@ LAYOUT_FIELDS = ("layouts", "split")
 """The settings of layout runs, left out of a settings dict without layouts."""
 
 
-BEARING_FIELDS = ("bearing_sets", "bearing_span_deg")
-"""The perception's settings of the bearing sets, left out of a settings dict without them."""
+PERCEPTION_EXTENSIONS = {"bearing_sets": ("bearing_sets", "bearing_span_deg"),
+                         "stall_window_s": ("stall_window_s", "stall_margin_m")}
+"""The perception's settings of the goal in the state, by the one that switches them on:
+left out of a settings dict where that one is off (0)."""
 LATER_DEFAULTS = {("evolution", "score"): "closest"}
 """Settings added after runs were committed, by (section, name): left out of a settings dict
 where they hold this, their default, so those runs' configs stay what they were."""
@@ -138,14 +141,16 @@ where they hold this, their default, so those runs' configs stay what they were.
 
 def without_unset_extensions(settings: dict[str, Any]) -> dict[str, Any]:
     """``settings`` (a learner's ``to_dict()``) less :data:`LAYOUT_FIELDS` where ``layouts``
-    is None, less the perception's :data:`BEARING_FIELDS` where ``bearing_sets`` is 0, and
-    less each of :data:`LATER_DEFAULTS` at its default."""
+    is None, less each group of the perception's :data:`PERCEPTION_EXTENSIONS` that is off,
+    and less each of :data:`LATER_DEFAULTS` at its default."""
     if settings.get("layouts") is None:
         settings = {k: v for k, v in settings.items() if k not in LAYOUT_FIELDS}
     perception = settings.get("perception")
-    if isinstance(perception, dict) and not perception.get("bearing_sets"):
+    if isinstance(perception, dict):
+        off = {name for switch, names in PERCEPTION_EXTENSIONS.items()
+               if not perception.get(switch) for name in names}
         settings = {**settings, "perception": {k: v for k, v in perception.items()
-                                               if k not in BEARING_FIELDS}}
+                                               if k not in off}}
     for (section, name), default in LATER_DEFAULTS.items():
         nested = settings.get(section)
         if isinstance(nested, dict) and nested.get(name, default) == default:

@@ -156,6 +156,7 @@ class AttemptReplay:
         rng.bit_generator.state = start.rng_state
         self.agent = FQLAgent(perception=self.config.perception, fql=self.config.fql, rng=rng,
                               q=start.q, safety_distance_m=self.config.safety_distance_m,
+                              safety_ring_m=self.config.safety_ring_m,
                               drive=self.config.drive, camera_fov_deg=self.config.camera_fov_deg)
 
     @property

@@ -286,7 +286,8 @@ def trained_agent(run: RunDir, *, seed: int, learning: str = "frozen") -> tuple[
                         num_actions=robot.NUM_ACTIONS)
     common = dict(perception=config.perception, fql=config.fql,
                   rng=np.random.default_rng(seed), q=q,
-                  safety_distance_m=config.safety_distance_m, drive=config.drive,
+                  safety_distance_m=config.safety_distance_m,
+                  safety_ring_m=config.safety_ring_m, drive=config.drive,
                   camera_fov_deg=config.camera_fov_deg)
     if learning == "online":
         return OnlineGreedyAgent(**common), "fql-greedy-online"

@@ -20,6 +20,8 @@ from typing import Literal
 
 import numpy as np
 
+from evofql.perception.stall import STALL_LABELS
+
 MembershipShape = Literal["linear", "smooth"]
 TNorm = Literal["product", "min"]
 THIN_FULL = 0.55
@@ -99,14 +101,18 @@ def _dense_digits(num_regions: int) -> np.ndarray:
     return dense
 
 
-def rule_labels(num_regions: int, bearing_sets: int = 0) -> list[str]:
+def rule_labels(num_regions: int, bearing_sets: int = 0, stall: bool = False) -> list[str]:
     """Names of the rules in Table I order, e.g. ``["TTT", "TTD", …, "DDD"]``; with
     ``bearing_sets`` fuzzy sets over the target's bearing (:func:`bearing_memberships`), each
-    Table I rule once per set, the set last: ``["TTT/L", "TTT/A", "TTT/R", "TTD/L", …]``."""
-    flow = ["".join("TD"[d] for d in row) for row in rule_digits(num_regions)]
-    if not bearing_sets:
-        return flow
-    return [f"{rule}/{bearing}" for rule in flow for bearing in BEARING_LABELS[bearing_sets]]
+    Table I rule once per set, the set last: ``["TTT/L", "TTT/A", "TTT/R", "TTD/L", …]``;
+    with ``stall``, each of those once per mode of :mod:`evofql.perception.stall`, seek
+    then follow: ``["TTT/L/S", "TTT/L/F", …]``."""
+    labels = ["".join("TD"[d] for d in row) for row in rule_digits(num_regions)]
+    if bearing_sets:
+        labels = [f"{rule}/{b}" for rule in labels for b in BEARING_LABELS[bearing_sets]]
+    if stall:
+        labels = [f"{rule}/{mode}" for rule in labels for mode in STALL_LABELS]
+    return labels
 
 
 BEARING_LABELS = {3: ("L", "A", "R"), 5: ("LL", "L", "A", "R", "RR")}

@@ -148,6 +148,14 @@ class PerceptionSettings:
     (:func:`evofql.perception.fuzzy.bearing_memberships`)."""
     bearing_span_deg: float = 90.0
     """The bearing (degrees, either side) at which the outermost bearing set is fully true."""
+    stall_window_s: float = 0.0
+    """Simulated seconds without a new closest distance to the target (by
+    ``stall_margin_m``, from the robot's odometry) after which the state's mode is "follow"
+    instead of "seek" (:mod:`evofql.perception.stall`), each rule split by the two modes
+    (48 rules with 3 bearing sets); 0, the paper's state: no mode."""
+    stall_margin_m: float = 0.05
+    """How much closer than its closest distance so far the robot must come for the mode
+    to count progress (m)."""
 
     def __post_init__(self) -> None:
         for name, kind in (("flow_method", FlowMethod), ("ego_motion", EgoMotionSource),
@@ -166,6 +174,9 @@ class PerceptionSettings:
         if not 0 < self.bearing_span_deg <= 180:
             raise ValueError("perception setting bearing_span_deg must be in (0, 180], got "
                              f"{self.bearing_span_deg}")
+        if self.stall_window_s < 0 or self.stall_margin_m < 0:
+            raise ValueError("perception settings stall_window_s and stall_margin_m must be "
+                             f">= 0, got {self.stall_window_s} and {self.stall_margin_m}")
 
     @property
     def num_flow_rules(self) -> int:
@@ -174,13 +185,14 @@ class PerceptionSettings:
 
     @property
     def num_rules(self) -> int:
-        """The controller's rules: Table I's 2**n, times the bearing sets if any (8; 24)."""
-        return self.num_flow_rules * max(1, self.bearing_sets)
+        """The controller's rules: Table I's 2**n, times the bearing sets if any, times the
+        two modes with a stall window (8; 24; 48)."""
+        return self.num_flow_rules * max(1, self.bearing_sets) * (2 if self.stall_window_s else 1)
 
     @property
     def rule_labels(self) -> list[str]:
         """The rules' names in the Q-table's order (:func:`.fuzzy.rule_labels`)."""
-        return rule_labels(self.num_regions, self.bearing_sets)
+        return rule_labels(self.num_regions, self.bearing_sets, stall=bool(self.stall_window_s))
 
     @property
     def flow_grid_factor(self) -> int:

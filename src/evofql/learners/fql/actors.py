@@ -89,6 +89,7 @@ class Actor:
         self.rng = np.random.default_rng()
         self.agent = FQLAgent(perception=config.perception, fql=config.fql, rng=self.rng,
                               safety_distance_m=config.safety_distance_m,
+                              safety_ring_m=config.safety_ring_m,
                               drive=config.drive, camera_fov_deg=config.camera_fov_deg)
 
     def drive(self, attempt: int, q: np.ndarray, stream_state: dict[str, Any]) -> AttemptReport:

@@ -5,7 +5,8 @@ strengths φ (Table I) → each rule's ε-greedy action and their φ-weighted vo
 after the environment step, the new frame is perceived and the TD update of eqs. (4)–(6)
 uses the reward and the new φ. With Section V's sonar safety routine, a central sonar below
 ``safety_distance_m`` makes the agent run the escape action a4 instead, and that step is
-neither chosen nor learned by the controller.
+neither chosen nor learned by the controller; with ``safety_ring_m`` the routine watches the
+side and rear sonars too (:mod:`evofql.learners.fql.safety`).
 
 In ``greedy`` mode (evaluation) every rule takes its best action (ε = 0, ties broken at
 random) and nothing is learned. :class:`OnlineGreedyAgent` evaluates a table as the method
@@ -23,12 +24,10 @@ import numpy as np
 from evofql.control.fuzzy_q import FQLController, FQLSettings, select_action
 from evofql.environment.perceiving import AgentPerception
 from evofql.environment.rollout import Transition
+from evofql.learners.fql.safety import safety_action
 from evofql.perception.pipeline import PerceptionOutput, PerceptionSettings
 from evofql.world import robot
 from evofql.world.robot import DriveSettings
-
-SAFETY_ACTION = 3
-"""a4, back then turn right: the escape routine of the sonar safety extension."""
 
 
 class FQLAgent:
@@ -45,6 +44,9 @@ class FQLAgent:
         Starting table; default all ``fql.initial_q``.
     safety_distance_m : float or None
         Section V's hybrid extension (None: off, as in the paper).
+    safety_ring_m : float or None
+        The routine's side and rear sonars' distance (:mod:`evofql.learners.fql.safety`);
+        None: the central sonars only.
     greedy : bool
         ε = 0 and no learning (evaluation of a frozen table).
     drive : DriveSettings, optional
@@ -57,12 +59,14 @@ class FQLAgent:
                  fql: FQLSettings | None = None, rng: np.random.Generator,
                  q: np.ndarray | None = None, safety_distance_m: float | None = None,
                  greedy: bool = False, drive: DriveSettings | None = None,
-                 camera_fov_deg: float = robot.CAMERA_FOV_DEG):
+                 camera_fov_deg: float = robot.CAMERA_FOV_DEG,
+                 safety_ring_m: float | None = None):
         self.perception = AgentPerception(perception, drive=drive,
                                           camera_fov_deg=camera_fov_deg)
         self.controller = FQLController(self.perception.num_rules, robot.NUM_ACTIONS,
                                         settings=fql or FQLSettings(), rng=rng, q=q)
         self.safety_distance_m = safety_distance_m
+        self.safety_ring_m = safety_ring_m
         self.greedy = greedy
         self._details: dict[str, Any] = {}
 
@@ -80,18 +84,13 @@ class FQLAgent:
         self.controller.end_attempt()
         self.perception.start(observation, info)
 
-    def _too_close(self, observation: dict[str, np.ndarray]) -> bool:
-        if self.safety_distance_m is None:
-            return False
-        return bool(observation["sonar"][list(robot.CENTRAL_SONARS)].min()
-                    < self.safety_distance_m)
-
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
         phi = self.perception.strengths
-        too_close = self._too_close(observation)
-        self._details = {"top_rule": int(np.argmax(phi)) + 1, "safety": int(too_close)}
-        if too_close:
-            return SAFETY_ACTION
+        reflex = safety_action(observation["sonar"], self.safety_distance_m,
+                               self.safety_ring_m)
+        self._details = {"top_rule": int(np.argmax(phi)) + 1, "safety": int(reflex is not None)}
+        if reflex is not None:
+            return reflex
         if self.greedy:
             action, _ = select_action(self.controller.q, phi, exploration=0.0,
                                       rng=self.controller.rng)

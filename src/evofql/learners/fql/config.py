@@ -32,6 +32,7 @@ SETTING_RANGES: dict[str, tuple[float, float]] = {
     "camera_fov_deg": (1.0, 179.0),
     "collision_distance_m": (0.0, 10.0),
     "safety_distance_m": (0.0, 10.0),
+    "safety_ring_m": (0.0, 1.0),
     "perception.num_regions": (1, 8),
     "perception.bearing_sets": (0, 5),
     "perception.num_iter": (1, 10_000),
@@ -64,6 +65,10 @@ class TrainConfig(EnvSettings):
     """Section V's hybrid extension: when a central sonar reads below this distance, the
     robot runs the escape routine (a4) instead of the controller's action, and the
     controller neither acts nor learns on that step; None (the paper): off."""
+    safety_ring_m: float | None = None
+    """With the safety routine on, also watch the side and rear sonars: one below this
+    distance turns the robot away from it (:mod:`evofql.learners.fql.safety`); None: the
+    central sonars only (Section V). Written into ``config.json`` only when set."""
     fql: FQLSettings = field(default_factory=FQLSettings)
     evolution: EvolutionSettings = field(default_factory=EvolutionSettings)
     perception: PerceptionSettings = field(default_factory=PerceptionSettings)
@@ -79,13 +84,19 @@ class TrainConfig(EnvSettings):
             raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {self.preset!r}")
         if self.num_attempts < 1:
             raise ValueError(f"num_attempts must be >= 1, got {self.num_attempts}")
+        if self.safety_ring_m is not None and self.safety_distance_m is None:
+            raise ValueError("safety_ring_m extends the safety routine: set "
+                             "safety_distance_m too")
 
     def to_dict(self) -> dict[str, Any]:
-        """The settings as plain data (a run's ``config.json``); ``actors`` only when not 1,
-        so that the config of a one-robot run is what it was before actors existed."""
+        """The settings as plain data (a run's ``config.json``); ``actors`` only when not 1
+        and ``safety_ring_m`` only when set, so that the config of a run without them is
+        what it was before they existed."""
         document = super().to_dict()
         if self.actors == 1:
             del document["actors"]
+        if self.safety_ring_m is None:
+            del document["safety_ring_m"]
         return document
 
     def to_json(self) -> str:

@@ -24,6 +24,24 @@ are built from the same definitions:
 Which of them make up the preset (:data:`EVOFQL_INGREDIENTS`) was chosen by the ablation
 (``results/ablation``, 5 seeds × 50 attempts on ``curve`` and ``s-curve``; the rule and the
 figures in docs/navigator.md): every one but ``regions-5``.
+
+The navigator for unseen layouts (``evofql ablate --study navigator``) is measured with
+:data:`NAVIGATOR_INGREDIENTS`, applied to the ``evofql`` preset learning across the
+generated layouts:
+
+- ``bearing-3``: the target's bearing from the robot's odometry in 3 fuzzy sets, left /
+  ahead / right, each Table I rule split by them (24 rules; ``perception.bearing_sets``);
+- ``stall-mode``: the seek / follow mode of :mod:`evofql.perception.stall`, each rule split
+  again (``perception.stall_window_s`` = :data:`STALL_WINDOW_S`): a memory of recent
+  progress, so that what to do in a dead end has rules of its own, as Bug2 has a
+  boundary-following mode;
+- ``safety-ring``: the sonar safety routine watches the side and rear sonars too
+  (``safety_ring_m`` = :data:`SAFETY_RING_M`, :mod:`evofql.learners.fql.safety`): learning
+  across layouts, nearly every attempt ended with the body touching a wall that no central
+  sonar saw;
+- ``relative-score``: the evolution scores an attempt by its closest approach over its
+  start's distance (``evolution.score = "relative"``), comparable between layouts of other
+  sizes, where the paper's closest approach in metres is not.
 """
 
 from __future__ import annotations
@@ -41,6 +59,15 @@ SAFETY_DISTANCE_M = 0.3
 """The central-sonar distance below which ``safety`` runs the escape routine (d_l = 0.14 m)."""
 NUM_REGIONS = 5
 """n with ``regions-5`` (the paper's is 3)."""
+BEARING_SETS = 3
+"""The bearing sets of ``bearing-3``: left / ahead / right."""
+STALL_WINDOW_S = 5.0
+"""The seconds without a new closest distance after which ``stall-mode`` follows: 50 control
+steps, about 1 m of driving at a1's speed, or a half turn on the spot; chosen before any run,
+as a wall's length in the generated layouts, not measured."""
+SAFETY_RING_M = 0.15
+"""The side and rear sonars' distance of ``safety-ring``: about 0.1 m of room beyond the body's
+side (the side sonars sit 0.055 m inside it), chosen from the geometry, not tuned."""
 
 
 @dataclass(frozen=True)
@@ -82,7 +109,19 @@ INGREDIENTS: tuple[Ingredient, ...] = (
     Ingredient("success-patience", "evolution counts a success as no decrease",
                _replace_in("evolution", success_resets_patience=True)),
 )
-"""Every ingredient the ablation measures, in the order of its table."""
+"""Every ingredient the ablation of the ``evofql`` preset measures, in the order of its table."""
+
+NAVIGATOR_INGREDIENTS: tuple[Ingredient, ...] = (
+    Ingredient("bearing-3", f"the target's bearing in {BEARING_SETS} fuzzy sets, "
+               f"{8 * BEARING_SETS} rules", _replace_in("perception", bearing_sets=BEARING_SETS)),
+    Ingredient("stall-mode", f"seek / follow after {STALL_WINDOW_S:g} s without progress, "
+               "rules x2", _replace_in("perception", stall_window_s=STALL_WINDOW_S)),
+    Ingredient("safety-ring", f"safety routine also on the side and rear sonars below "
+               f"{SAFETY_RING_M:g} m", _replace(safety_ring_m=SAFETY_RING_M)),
+    Ingredient("relative-score", "evolution scores closest approach / start distance",
+               _replace_in("evolution", score="relative")),
+)
+"""Every ingredient the navigator's ablation measures, in the order of its table."""
 
 EVOFQL_INGREDIENTS: tuple[str, ...] = ("tuned-reward", "translational", "fov-90", "safety",
                                         "success-patience")
@@ -94,22 +133,26 @@ effects in the combination pointed different ways on the two scenarios, and with
 combination was as good on every figure, with the paper's 3 regions and 8 rules."""
 
 
+ALL_INGREDIENTS = INGREDIENTS + NAVIGATOR_INGREDIENTS
+"""Every ingredient of either ablation, in the order they are applied."""
+
+
 def ingredient(name: str) -> Ingredient:
     """The ingredient called ``name``."""
-    for candidate in INGREDIENTS:
+    for candidate in ALL_INGREDIENTS:
         if candidate.name == name:
             return candidate
     raise ValueError(f"unknown ingredient {name!r}; the ingredients are "
-                     f"{', '.join(i.name for i in INGREDIENTS)}")
+                     f"{', '.join(i.name for i in ALL_INGREDIENTS)}")
 
 
 def with_ingredients(config: TrainConfig, names: tuple[str, ...] | list[str]) -> TrainConfig:
-    """``config`` with the ingredients ``names`` applied, in :data:`INGREDIENTS` order."""
-    unknown = set(names) - {i.name for i in INGREDIENTS}
+    """``config`` with the ingredients ``names`` applied, in :data:`ALL_INGREDIENTS` order."""
+    unknown = set(names) - {i.name for i in ALL_INGREDIENTS}
     if unknown:
         raise ValueError(f"unknown ingredients {sorted(unknown)}; the ingredients are "
-                         f"{', '.join(i.name for i in INGREDIENTS)}")
-    for candidate in INGREDIENTS:
+                         f"{', '.join(i.name for i in ALL_INGREDIENTS)}")
+    for candidate in ALL_INGREDIENTS:
         if candidate.name in names:
             config = candidate.apply(config)
     return config

@@ -75,6 +75,7 @@ class TrainingRun(AttemptRun):
         self.agent = FQLAgent(perception=config.perception, fql=config.fql,
                               rng=self._controller_rng,
                               safety_distance_m=config.safety_distance_m,
+                              safety_ring_m=config.safety_ring_m,
                               drive=config.drive, camera_fov_deg=config.camera_fov_deg)
         if checkpoint is None:
             if init_q is not None:

@@ -1,0 +1,236 @@
+"""The ablation that chooses the navigator for unseen layouts: which runs it trains, where,
+and the validation that judges them (``evofql ablate --study navigator``).
+
+Design (docs/navigator.md, "The navigator's ablation"): the base is the ``evofql`` preset
+learning across the generated layouts, every attempt in a new layout of the train split
+(:mod:`evofql.world.layouts`, every family); the full combination is the base with every
+ingredient of :data:`~evofql.learners.fql.ingredients.NAVIGATOR_INGREDIENTS`. Variants, in
+the order of the table: ``base``, ``full``, ``drop-<ingredient>`` for each. One run per
+variant × seed, of ``num_attempts`` attempts, in ``runs/layouts/<variant>/seed-NN``; the
+runs of one seed draw the same layouts and starts (the env's stream does not depend on the
+controller), so the variants are compared paired by seed.
+
+Each finished run is then judged frozen (ε = 0, no learning) on the validation suite: the
+first ``validation_per_family`` layouts of every family of the validation split, each driven
+``validation_episodes`` times from the starts of the benchmark's seed 0, the same for every
+run (:func:`~evofql.experiments.benchmark_plan.layout_seed`). Its cells are benchmark cells
+(:func:`~evofql.experiments.benchmark_run.run_cell`), in
+``validation/<variant>/seed-NN/<layout>/``. The test split takes no part: it judges the
+chosen navigator once, on fresh seeds.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from evofql.experiments.benchmark_plan import (
+    BenchmarkLayout,
+    BenchmarkPlan,
+    Subject,
+    directory_name,
+    run_subject,
+)
+from evofql.experiments.benchmark_run import Cell
+from evofql.experiments.jobs import Job
+from evofql.learners.fql.ingredients import NAVIGATOR_INGREDIENTS, with_ingredients
+from evofql.learners.fql.presets import preset_config
+from evofql.training.provenance import provenance
+from evofql.world.layouts import FAMILIES, layout_name, suite_layouts
+
+BASE_PRESET = "evofql"
+"""The preset every variant starts from."""
+PLAN_FILE = "navigator-ablation.json"
+"""The :class:`NavigatorAblationSettings` of a navigator ablation, beside its runs."""
+LAYOUTS = "layouts"
+"""The group of the runs' directories: they learn across the layouts, not in a scenario."""
+VALIDATION = "validation"
+"""The directory of the runs' validation cells, and the split they drive."""
+
+
+def ingredient_names() -> tuple[str, ...]:
+    """The names of the navigator's ingredients, in the order of their table."""
+    return tuple(i.name for i in NAVIGATOR_INGREDIENTS)
+
+
+@dataclass(frozen=True)
+class NavigatorAblationSettings:
+    """What ``evofql ablate --study navigator`` runs; saved as :data:`PLAN_FILE`."""
+
+    num_seeds: int = 5
+    first_seed: int = 1
+    """1: seed 0's runs on the train split were the pilots the ingredients were found with
+    (docs/navigator.md), so the screen starts at seed 1."""
+    num_attempts: int = 300
+    """Attempts per run (the budget), each in a new layout of the train split."""
+    ingredients: tuple[str, ...] | None = None
+    """The ingredients ablated; None: every one."""
+    validation_per_family: int = 10
+    """Layouts of each family in the validation suite."""
+    validation_episodes: int = 2
+    """Episodes per run and validation layout."""
+    time_limit_s: float | None = None
+    """Simulated seconds per training attempt and validation episode; None: each layout's own
+    (120 s for a generated one). For smoke tests: a shorter limit changes what is measured."""
+
+    def __post_init__(self) -> None:
+        if min(self.num_seeds, self.num_attempts, self.validation_per_family,
+               self.validation_episodes) < 1 or self.first_seed < 0:
+            raise ValueError("the navigator ablation's seeds, attempts, validation layouts and "
+                             "episodes must be >= 1 and its first seed >= 0, got "
+                             f"{self.num_seeds}, {self.num_attempts}, "
+                             f"{self.validation_per_family}, {self.validation_episodes} and "
+                             f"{self.first_seed}")
+        if self.ingredients is not None:
+            unknown = set(self.ingredients) - set(ingredient_names())
+            if unknown or not self.ingredients:
+                raise ValueError(f"unknown ingredients {sorted(unknown)}; the navigator's "
+                                 f"ingredients are {', '.join(ingredient_names())}")
+        suite_layouts(VALIDATION, self.validation_per_family)  # a one-line error: too many
+        if self.time_limit_s is not None and not self.time_limit_s > 0:
+            raise ValueError(f"the time limit must be > 0 s, got {self.time_limit_s}")
+
+    @property
+    def ablated(self) -> tuple[str, ...]:
+        """The ingredients ablated, in table order."""
+        chosen = ingredient_names() if self.ingredients is None else self.ingredients
+        return tuple(name for name in ingredient_names() if name in chosen)
+
+    @property
+    def seeds(self) -> range:
+        return range(self.first_seed, self.first_seed + self.num_seeds)
+
+    @property
+    def scenarios(self) -> tuple[str, ...]:
+        """No scenario files (the runs learn in generated layouts): what an export copies."""
+        return ()
+
+    def to_dict(self) -> dict[str, Any]:
+        return {**dataclasses.asdict(self), "ingredients": list(self.ablated)}
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> NavigatorAblationSettings:
+        """The settings of a :data:`PLAN_FILE` document (``provenance`` is ignored)."""
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()
+                      if k != "provenance"})
+
+
+@dataclass(frozen=True)
+class NavigatorVariant:
+    """One configuration of the navigator's ablation: the ingredients it has."""
+
+    name: str
+    """``base``, ``full`` or ``drop-<ingredient>``."""
+    ingredients: tuple[str, ...]
+    dropped: str | None = None
+    """The ingredient ``drop-<ingredient>`` drops; None for ``base`` and ``full``."""
+
+
+def variants(settings: NavigatorAblationSettings) -> list[NavigatorVariant]:
+    """Every variant of ``settings``, in the order of the table."""
+    ablated = settings.ablated
+    dropped = [NavigatorVariant(f"drop-{name}", tuple(n for n in ablated if n != name), name)
+               for name in ablated]
+    return [NavigatorVariant("base", ()), NavigatorVariant("full", ablated), *dropped]
+
+
+@dataclass(frozen=True)
+class NavigatorRun:
+    """One run of the plan, with its typed place: variant and seed."""
+
+    variant: NavigatorVariant
+    seed: int
+    job: Job
+
+    @property
+    def validation_key(self) -> str:
+        """``validation/<variant>/seed-NN``: its validation cells in the experiment."""
+        return f"{VALIDATION}/{self.variant.name}/seed-{self.seed:02d}"
+
+
+def run_key(variant: str, seed: int) -> str:
+    """``runs/layouts/<variant>/seed-NN``."""
+    return f"runs/{LAYOUTS}/{variant}/seed-{seed:02d}"
+
+
+def variant_config(variant: NavigatorVariant, seed: int,
+                   settings: NavigatorAblationSettings) -> dict[str, Any]:
+    """The :meth:`~evofql.learners.fql.config.TrainConfig.to_dict` of one run of ``variant``."""
+    base = preset_config(BASE_PRESET, layouts=",".join(FAMILIES), split="train", seed=seed,
+                         num_attempts=settings.num_attempts, time_limit_s=settings.time_limit_s)
+    return with_ingredients(base, variant.ingredients).to_dict()
+
+
+def plan_runs(settings: NavigatorAblationSettings, out_dir: Path) -> list[NavigatorRun]:
+    """Every run of the ablation, seed-major (a stopped ablation has whole seeds), then by
+    variant."""
+    out_dir = Path(out_dir).resolve()
+    runs = []
+    for seed in settings.seeds:
+        for variant in variants(settings):
+            key = run_key(variant.name, seed)
+            runs.append(NavigatorRun(variant, seed, Job(
+                key, variant_config(variant, seed, settings), str(out_dir / key))))
+    return runs
+
+
+def plan_navigator_ablation(settings: NavigatorAblationSettings, out_dir: Path) -> list[Job]:
+    """The training jobs of :func:`plan_runs`, in its order."""
+    return [run.job for run in plan_runs(settings, out_dir)]
+
+
+def validation_layouts(settings: NavigatorAblationSettings) -> list[BenchmarkLayout]:
+    """The validation suite: the first layouts of every family of the validation split."""
+    return [BenchmarkLayout(layout_name(family, seed), family, family, seed)
+            for family, seed in suite_layouts(VALIDATION, settings.validation_per_family)]
+
+
+def validation_subject(run: NavigatorRun) -> Subject:
+    """The finished ``run`` as a benchmark subject, labelled by its variant and seed."""
+    subject = run_subject(Path(run.job.run_dir))
+    label = f"{run.variant.name}, seed {run.seed}"
+    return replace(subject, label=label, name=directory_name(label))
+
+
+def validation_plan(settings: NavigatorAblationSettings,
+                    subjects: tuple[Subject, ...]) -> BenchmarkPlan:
+    """The benchmark settings every validation cell is driven with (the starts of seed 0)."""
+    return BenchmarkPlan(subjects=subjects, suite=VALIDATION,
+                         per_family=settings.validation_per_family,
+                         num_episodes=settings.validation_episodes,
+                         time_limit_s=settings.time_limit_s)
+
+
+def validation_cells(settings: NavigatorAblationSettings, run: NavigatorRun,
+                     out_dir: Path) -> list[Cell]:
+    """The validation cells of the finished ``run`` in the experiment ``out_dir``."""
+    subject = validation_subject(run)
+    root = Path(out_dir) / run.validation_key
+    return [Cell(subject, layout, root / layout.name) for layout in validation_layouts(settings)]
+
+
+def save_navigator_plan(settings: NavigatorAblationSettings, out_dir: Path) -> None:
+    """Write :data:`PLAN_FILE`; refuse a directory that holds one of other settings."""
+    path = Path(out_dir) / PLAN_FILE
+    if path.exists():
+        saved = load_navigator_plan(out_dir)
+        if replace(saved, ingredients=saved.ablated) != replace(settings,
+                                                                 ingredients=settings.ablated):
+            raise ValueError(f"{path}: the directory holds a navigator ablation with other "
+                             f"settings ({saved.to_dict()}); use the same flags or another "
+                             "--out")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({**settings.to_dict(), "provenance": provenance()},
+                               indent=2) + "\n")
+
+
+def load_navigator_plan(out_dir: Path) -> NavigatorAblationSettings:
+    """The settings of the navigator ablation in ``out_dir``."""
+    path = Path(out_dir) / PLAN_FILE
+    if not path.exists():
+        raise FileNotFoundError(f"{path}: no navigator ablation here (start one with evofql "
+                                f"ablate --study navigator --out {out_dir})")
+    return NavigatorAblationSettings.from_dict(json.loads(path.read_text()))

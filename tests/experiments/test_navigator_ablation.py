@@ -1,0 +1,133 @@
+"""The navigator's ablation: its plan, its decision rule worked by hand, and the command."""
+
+import itertools
+
+import pytest
+
+from evofql.analysis.benchmark import BenchmarkCell, rate
+from evofql.analysis.navigator_ablation import (
+    AblationValidation,
+    RunValidation,
+    chosen_variant,
+    comparisons,
+    sign_flip_p,
+)
+from evofql.cli import main
+from evofql.experiments.benchmark_plan import OVERALL, Subject
+from evofql.experiments.navigator_ablation import (
+    NavigatorAblationSettings,
+    load_navigator_plan,
+    plan_runs,
+    save_navigator_plan,
+    validation_layouts,
+    variants,
+)
+from evofql.learners.fql.presets import preset_config
+
+
+def test_the_variants_drop_each_ingredient_from_the_full_combination(tmp_path):
+    settings = NavigatorAblationSettings(num_seeds=2, first_seed=3)
+    assert [v.name for v in variants(settings)] == [
+        "base", "full", "drop-bearing-3", "drop-stall-mode", "drop-safety-ring",
+        "drop-relative-score"]
+    assert NavigatorAblationSettings().seeds == range(1, 6)
+    runs = {run.job.key: run for run in plan_runs(settings, tmp_path)}
+    assert len(runs) == 12 and list(runs)[:2] == ["runs/layouts/base/seed-03",
+                                                  "runs/layouts/full/seed-03"]
+    base = runs["runs/layouts/base/seed-04"].job.config
+    assert base == preset_config("evofql", layouts="corridor,rooms,pillars,maze",
+                                 split="train", seed=4, num_attempts=300).to_dict()
+    full = runs["runs/layouts/full/seed-04"].job.config
+    assert full["perception"]["bearing_sets"] == 3
+    assert full["perception"]["stall_window_s"] == 5.0
+    assert full["evolution"]["score"] == "relative"
+    assert full["safety_ring_m"] == 0.15 and "safety_ring_m" not in base
+    dropped = runs["runs/layouts/drop-stall-mode/seed-04"].job.config
+    assert "stall_window_s" not in dropped["perception"]
+    assert dropped["perception"]["bearing_sets"] == 3
+    assert runs["runs/layouts/full/seed-03"].validation_key == "validation/full/seed-03"
+    layouts = validation_layouts(settings)
+    assert len(layouts) == 40 and layouts[0].name == "corridor-1000000"
+
+
+def test_bad_settings_are_refused_and_a_plan_is_kept(tmp_path):
+    with pytest.raises(ValueError, match=r"unknown ingredients \['fov-90'\]"):
+        NavigatorAblationSettings(ingredients=("fov-90",))
+    with pytest.raises(ValueError, match="must be >= 1"):
+        NavigatorAblationSettings(validation_episodes=0)
+    save_navigator_plan(NavigatorAblationSettings(num_seeds=2), tmp_path)
+    save_navigator_plan(NavigatorAblationSettings(num_seeds=2), tmp_path)
+    assert load_navigator_plan(tmp_path).num_seeds == 2
+    with pytest.raises(ValueError, match="holds a navigator ablation with other settings"):
+        save_navigator_plan(NavigatorAblationSettings(num_seeds=3), tmp_path)
+
+
+def test_the_sign_flip_p_is_the_share_of_sign_assignments_as_far_from_zero():
+    # 3 pairs, all positive: of the 8 assignments, only all-plus and all-minus reach |mean|.
+    assert sign_flip_p([0.1, 0.2, 0.3]) == pytest.approx(2 / 8)
+    # 0.1, 0.2, -0.05: the sum is 0.25; the assignments' |sums| are 0.25, 0.35, 0.15 and
+    # 0.05, each twice: 4 of 8 reach 0.25.
+    assert sign_flip_p([0.1, 0.2, -0.05]) == pytest.approx(4 / 8)
+    assert sign_flip_p([0.0, 0.0]) == 1.0
+    assert sign_flip_p([0.1] * 5) == pytest.approx(2 / 32)
+
+
+def _validation(successes: dict[str, list[float]], spl: float = 0.5) -> AblationValidation:
+    settings = NavigatorAblationSettings(num_seeds=len(next(iter(successes.values()))),
+                                         first_seed=0)
+    subject = Subject(label="x", name="x")
+    runs = []
+    for variant, seed in itertools.product(variants(settings), settings.seeds):
+        share = successes[variant.name][seed]
+        count = round(80 * share)
+        cell = BenchmarkCell(subject, OVERALL, 40, 80, rate(count, 80), rate(80 - count, 80),
+                             rate(0, 80), spl * share, (0.0, 1.0), None, None)
+        runs.append(RunValidation(variant, seed, {OVERALL: cell}))
+    return AblationValidation(settings, tuple(runs), len(runs))
+
+
+def test_the_rule_takes_the_best_unless_a_simpler_variant_is_within_its_margin():
+    rows = {"base": [0.10] * 5, "full": [0.50] * 5, "drop-bearing-3": [0.20] * 5,
+            "drop-stall-mode": [0.4875] * 5, "drop-safety-ring": [0.3] * 5,
+            "drop-relative-score": [0.45] * 5}
+    # drop-stall-mode is 1.25 points below full, within 2.5, with fewer ingredients.
+    assert chosen_variant(_validation(rows)).name == "drop-stall-mode"
+    rows["drop-stall-mode"] = [0.45] * 5
+    assert chosen_variant(_validation(rows)).name == "full"  # 5 points below: full
+    rows["base"] = [0.50] * 5  # the base ties: no ingredient at all
+    assert chosen_variant(_validation(rows)).name == "base"
+    table = comparisons(_validation(rows))
+    assert [(c.with_, c.without) for c in table] == [
+        ("full", "drop-bearing-3"), ("full", "drop-stall-mode"),
+        ("full", "drop-safety-ring"), ("full", "drop-relative-score"), ("full", "base")]
+    assert table[0].mean_difference == pytest.approx(0.30)
+    # Four comparisons at 2/32, one at 1: Holm multiplies the smallest by 5.
+    assert table[0].p == pytest.approx(2 / 32) and table[0].p_holm == pytest.approx(10 / 32)
+    assert table[4].p == 1.0
+
+
+def test_no_choice_until_every_run_is_validated():
+    validation = _validation({"base": [0.1], "full": [0.2], "drop-bearing-3": [0.1],
+                              "drop-stall-mode": [0.1], "drop-safety-ring": [0.1],
+                              "drop-relative-score": [0.1]})
+    partial = AblationValidation(validation.settings, validation.runs[:-1],
+                                 validation.num_planned)
+    assert chosen_variant(partial) is None and chosen_variant(validation).name == "full"
+
+
+def test_the_command_trains_validates_and_decides(tmp_path, capsys):
+    out = tmp_path / "navigator"
+    args = ["ablate", "--study", "navigator", "--out", str(out), "--seeds", "1",
+            "--budget", "2", "--time-limit", "4", "--ingredients", "bearing-3",
+            "--validation-per-family", "1", "--validation-episodes", "1", "--workers", "1",
+            "--quiet"]
+    assert main(args) == 0
+    page = (out / "ablation.md").read_text()
+    assert "Runs trained and validated: 3 of 3." in page
+    assert "Chosen: **`" in page
+    cells = sorted(p.parent.name for p in (out / "validation/full/seed-01").glob("*/cell.json"))
+    assert cells == ["corridor-1000000", "maze-1000000", "pillars-1000000", "rooms-1000000"]
+    assert main([*args[:5], "--table-only"]) == 0  # the table alone, from the plan
+    assert main(["ablate", "--out", str(out), "--study", "navigator", "--scenarios",
+                 "curve"]) == 2
+    assert "--scenarios goes with --study preset" in capsys.readouterr().err
