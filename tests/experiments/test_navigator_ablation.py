@@ -23,6 +23,7 @@ from evofql.experiments.navigator_ablation import (
     variants,
 )
 from evofql.learners.fql.presets import preset_config
+from evofql.report.results_doc import results_markdown
 
 
 def test_the_variants_drop_each_ingredient_from_the_full_combination(tmp_path):
@@ -128,6 +129,20 @@ def test_the_command_trains_validates_and_decides(tmp_path, capsys):
     cells = sorted(p.parent.name for p in (out / "validation/full/seed-01").glob("*/cell.json"))
     assert cells == ["corridor-1000000", "maze-1000000", "pillars-1000000", "rooms-1000000"]
     assert main([*args[:5], "--table-only"]) == 0  # the table alone, from the plan
+    # Exported as data, then copied back: nothing left to run, the same page.
+    exported = tmp_path / "results" / "navigator"
+    assert main(["export", str(out), str(exported)]) == 0
+    assert (exported / "navigator-ablation.json").is_file()
+    assert len(list(exported.glob("validation/*/seed-01/*/cell.json"))) == 12
+    assert not list(exported.glob("runs/**/trajectories"))
+    again = tmp_path / "again"
+    assert main([*args[:4], str(again), *args[5:], "--from-results", str(exported)]) == 0
+    assert (again / "ablation.md").read_text() == page
+    # The results page shows it, generated from the export.
+    document = results_markdown(tmp_path / "results")
+    assert "## Navigator ablation `navigator`" in document
+    assert "evofql ablate --study navigator --seeds 1 --first-seed 1 --budget 2" in document
+    assert page.splitlines()[-1] in document  # the decision
     assert main(["ablate", "--out", str(out), "--study", "navigator", "--scenarios",
                  "curve"]) == 2
     assert "--scenarios goes with --study preset" in capsys.readouterr().err

@@ -3,8 +3,9 @@
 Copies the plan, a reproduction's copies of its scenario files (``scenarios/``) and, per
 finished run, ``config.json``, ``attempts.csv``, ``summary.json``, ``evolution.csv``,
 ``qtable.json`` and ``finished.json`` (no trajectories, attempt starts or checkpoints: a
-few kilobytes a run) from the ``--out`` directory of ``evofql reproduce`` or ``evofql
-ablate`` into ``results/NAME`` (:mod:`evofql.experiments.export`); rerun it as
+few kilobytes a run), and a navigator ablation's validation cells, from the ``--out``
+directory of ``evofql reproduce`` or ``evofql ablate`` into ``results/NAME``
+(:mod:`evofql.experiments.export`); rerun it as
 runs finish, the runs already exported are kept. ``evofql results`` then generates
 ``docs/results.md`` from ``results/``, and ``evofql reproduce --from-results results/NAME``
 resumes the experiment from the exported runs.
@@ -30,12 +31,10 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
-    from evofql.experiments.export import export_experiment
+    from evofql.experiments.export import PLAN_FILES, export_experiment
     from evofql.experiments.learner_runs import export_learner_runs
-    from evofql.experiments.reproduction import PLAN_FILE
 
-    if not any((args.dir / name).exists() for name in (PLAN_FILE, ABLATION_PLAN)):
+    if not any((args.dir / name).exists() for name in PLAN_FILES.values()):
         copied = export_learner_runs(args.dir, args.target)
         print(f"exported {copied} finished learner runs to {args.target}, "
               f"{_size(args.target) / 1024:.0f} KB")

@@ -1,6 +1,10 @@
 """Results as data: a reproduction's or an ablation's compact files, copied into the
 repository's ``results/<name>/``, and copied back to resume the experiment.
 
+A navigator ablation (``evofql ablate --study navigator``) also has its runs' validation
+cells (``validation/<variant>/seed-NN/<layout>/``: ``cell.json``, ``episodes.csv`` and
+``paths.csv``, :func:`copy_validation_cells`), copied both ways like its runs.
+
 An exported experiment holds its plan (``plan.json`` of ``evofql reproduce`` or
 ``ablation.json`` of ``evofql ablate``, each with the provenance it was started with),
 ``export.json`` (the provenance of the export and how many of the planned runs it holds),
@@ -53,9 +57,17 @@ from evofql.evaluation.episodes import (
     read_summary,
     write_summary,
 )
+from evofql.evaluation.paths import PATHS_FILE
 from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
 from evofql.experiments.ablation import load_ablation_plan, plan_ablation
+from evofql.experiments.benchmark_run import CELL_FILE
 from evofql.experiments.jobs import Job, plan_jobs
+from evofql.experiments.navigator_ablation import PLAN_FILE as NAVIGATOR_PLAN
+from evofql.experiments.navigator_ablation import (
+    VALIDATION,
+    load_navigator_plan,
+    plan_navigator_ablation,
+)
 from evofql.experiments.reproduction import PLAN_FILE, read_plan
 from evofql.experiments.scenario_files import (
     copy_scenario_files,
@@ -72,7 +84,10 @@ EXPORTED_FILES = (RunDir.ATTEMPTS, RunDir.SUMMARY, RunDir.EVOLUTION, RunDir.QTAB
 (rewritten, see the module) and, last, ``finished.json``."""
 EXPORT_FILE = "export.json"
 """The provenance of the export and its counts of runs."""
-REPRODUCTION, ABLATION = "reproduction", "ablation"
+REPRODUCTION, ABLATION, NAVIGATOR_ABLATION = "reproduction", "ablation", "navigator-ablation"
+PLAN_FILES = {REPRODUCTION: PLAN_FILE, ABLATION: ABLATION_PLAN,
+              NAVIGATOR_ABLATION: NAVIGATOR_PLAN}
+"""Each kind of experiment's plan file."""
 INIT_QTABLE, SCENARIO = "init_qtable", "scenario"
 PATH_SETTINGS = (INIT_QTABLE, SCENARIO)
 """The settings of a run that :func:`~evofql.experiments.jobs.plan_jobs` may make absolute
@@ -85,17 +100,17 @@ class Experiment:
     """A reproduction or an ablation directory, with its planned jobs."""
 
     kind: str
-    """:data:`REPRODUCTION` or :data:`ABLATION`."""
+    """:data:`REPRODUCTION`, :data:`ABLATION` or :data:`NAVIGATOR_ABLATION`."""
     root: Path
     settings: Any
-    """:class:`~evofql.experiments.jobs.PlanSettings` or
-    :class:`~evofql.experiments.ablation.AblationSettings`."""
+    """:class:`~evofql.experiments.jobs.PlanSettings`,
+    :class:`~evofql.experiments.ablation.AblationSettings` or
+    :class:`~evofql.experiments.navigator_ablation.NavigatorAblationSettings`."""
     jobs: tuple[Job, ...]
 
     @property
     def plan_file(self) -> Path:
-
-        return self.root / (PLAN_FILE if self.kind == REPRODUCTION else ABLATION_PLAN)
+        return self.root / PLAN_FILES[self.kind]
 
 
 def portable_settings(settings: Any) -> Any:
@@ -114,29 +129,35 @@ def portable_settings(settings: Any) -> Any:
 def _write_portable_plan(experiment: Experiment, target: Path) -> None:
     """Copy ``experiment``'s plan into ``target`` with :func:`portable_settings`."""
     document = json.loads(experiment.plan_file.read_text(encoding="utf-8"))
-    document["scenarios"] = list(portable_settings(experiment.settings).scenarios)
+    if "scenarios" in document:
+        document["scenarios"] = list(portable_settings(experiment.settings).scenarios)
     write_atomic(target / experiment.plan_file.name, json.dumps(document, indent=2) + "\n")
 
 
 def open_experiment(root: Path) -> Experiment:
-    """The experiment in ``root``: a reproduction (``plan.json``) or an ablation
-    (``ablation.json``), with its jobs planned in ``root``.
+    """The experiment in ``root``: a reproduction (``plan.json``), an ablation
+    (``ablation.json``) or a navigator ablation (``navigator-ablation.json``), with its jobs
+    planned in ``root``.
 
     Raises
     ------
     ValueError
-        One line naming ``root``: neither plan file is there, or both are.
+        One line naming ``root``: no plan file is there, or more than one.
     """
 
     root = Path(root)
-    found = [name for name in (PLAN_FILE, ABLATION_PLAN) if (root / name).is_file()]
+    found = [kind for kind, name in PLAN_FILES.items() if (root / name).is_file()]
     if len(found) != 1:
         raise ValueError(f"{root}: not an experiment directory: expected one of {PLAN_FILE} "
-                         f"(evofql reproduce) or {ABLATION_PLAN} (evofql ablate), found "
-                         f"{' and '.join(found) or 'neither'}")
-    if found[0] == PLAN_FILE:
+                         f"(evofql reproduce), {ABLATION_PLAN} or {NAVIGATOR_PLAN} (evofql "
+                         f"ablate), found {' and '.join(PLAN_FILES[k] for k in found) or 'none'}")
+    if found[0] == REPRODUCTION:
         settings = read_plan(root / PLAN_FILE)
         return Experiment(REPRODUCTION, root, settings, tuple(plan_jobs(settings, root)))
+    if found[0] == NAVIGATOR_ABLATION:
+        settings = load_navigator_plan(root)
+        return Experiment(NAVIGATOR_ABLATION, root, settings,
+                          tuple(plan_navigator_ablation(settings, root)))
     settings = load_ablation_plan(root)
     return Experiment(ABLATION, root, settings, tuple(plan_ablation(settings, root)))
 
@@ -216,6 +237,25 @@ def copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
     shutil.copyfile(source.file(RunDir.FINISHED), target.file(RunDir.FINISHED))
 
 
+def copy_validation_cells(source: Path, target: Path, *, keep_done: bool) -> int:
+    """Copy every done validation cell of a navigator ablation (``validation/<variant>/
+    seed-NN/<layout>/``: its paths, its episodes, then its ``cell.json``) from the
+    experiment ``source`` into ``target``; with ``keep_done``, not those ``target`` already
+    holds done. How many were copied."""
+    copied = 0
+    for done in sorted(Path(source).glob(f"{VALIDATION}/*/*/*/{CELL_FILE}")):
+        cell = done.parent.relative_to(source)
+        into = Path(target) / cell
+        if keep_done and (into / CELL_FILE).is_file():
+            continue
+        into.mkdir(parents=True, exist_ok=True)
+        (into / CELL_FILE).unlink(missing_ok=True)
+        for name in (PATHS_FILE, EPISODES_FILE, CELL_FILE):
+            shutil.copyfile(done.parent / name, into / name)
+        copied += 1
+    return copied
+
+
 @dataclass(frozen=True)
 class ExportCounts:
     """What :func:`export_experiment` or :func:`seed_from_results` did."""
@@ -269,6 +309,8 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
             copy_run(run, RunDir(target / job.key), portable_config(job.config, source),
                       job.key, source)
             copied += 1
+    if experiment.kind == NAVIGATOR_ABLATION:
+        copy_validation_cells(source, target, keep_done=False)
     exported = open_experiment(target)
     counts = ExportCounts(copied, _count_finished(
         exported.jobs, lambda job: is_exported_finished(job, target)), len(exported.jobs))
@@ -296,6 +338,8 @@ def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
         shutil.copyfile(exported.plan_file, out_dir / exported.plan_file.name)
     copy_scenario_files(exported.settings.scenarios, results, out_dir)
     seeded = open_experiment(out_dir)
+    if seeded.kind == NAVIGATOR_ABLATION:
+        copy_validation_cells(results, out_dir, keep_done=True)
     by_key = {job.key: job for job in seeded.jobs}
     copied = 0
     for job in exported.jobs:

@@ -32,14 +32,16 @@ from evofql.analysis.ablation_table import ablation_markdown, ablation_results
 from evofql.analysis.cells import ModelRow
 from evofql.analysis.claims import check_claims
 from evofql.analysis.learners_table import first_success_cells
+from evofql.analysis.navigator_ablation import ablation_validation
 from evofql.analysis.policy_comparison import collect, comparison_section
 from evofql.analysis.tables import CELL_LEGEND, build_tables
 from evofql.evaluation.episodes import ONLINE_TEXT, read_summary, settings_text
-from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
 from evofql.experiments.evaluations import SUCCESS_CRITERION, pool_evaluations
 from evofql.experiments.export import (
     ABLATION,
     EXPORT_FILE,
+    NAVIGATOR_ABLATION,
+    PLAN_FILES,
     Experiment,
     is_exported_finished,
     open_experiment,
@@ -53,7 +55,6 @@ from evofql.experiments.jobs import (
     variant_name,
 )
 from evofql.experiments.learner_runs import has_learner_runs
-from evofql.experiments.reproduction import PLAN_FILE
 from evofql.experiments.scenario_files import is_scenario_file, scenario_group
 from evofql.experiments.wall_time import METHOD, job_groups, read_timing, wall_time_markdown
 from evofql.report.learners_markdown import learners_markdown
@@ -63,6 +64,7 @@ from evofql.report.markdown_tables import (
     paper_numbers_markdown,
     table_markdown,
 )
+from evofql.report.navigator_ablation_markdown import navigator_ablation_markdown
 from evofql.report.provenance_section import check_provenance, provenance_markdown
 from evofql.training.run_dir import RunDir
 
@@ -104,8 +106,8 @@ def _is_other_data(path: Path) -> bool:
     """A directory of runs that no plan made (e.g. ``results/ppo``): it has a README.md
     saying what it holds, and neither plan file."""
 
-    return ((path / "README.md").is_file() and not (path / PLAN_FILE).exists()
-            and not (path / ABLATION_PLAN).exists())
+    return ((path / "README.md").is_file()
+            and not any((path / name).exists() for name in PLAN_FILES.values()))
 
 
 def _other_data_section(results: Path) -> list[str]:
@@ -390,6 +392,32 @@ def _ablation_section(experiment: Experiment) -> list[str]:
             _provenance(experiment, finished).rstrip("\n"), *body, ""]
 
 
+def _navigator_flags(settings) -> str:
+    defaults = type(settings)()
+    flags = [f"--seeds {settings.num_seeds}", f"--first-seed {settings.first_seed}",
+             f"--budget {settings.num_attempts}", "--ingredients " + " ".join(settings.ablated)]
+    if settings.validation_per_family != defaults.validation_per_family:
+        flags.append(f"--validation-per-family {settings.validation_per_family}")
+    if settings.validation_episodes != defaults.validation_episodes:
+        flags.append(f"--validation-episodes {settings.validation_episodes}")
+    if settings.time_limit_s is not None:
+        flags.append(f"--time-limit {settings.time_limit_s:g}")
+    return " ".join(flags)
+
+
+def _navigator_ablation_section(experiment: Experiment) -> list[str]:
+    name, settings = experiment.root.name, experiment.settings
+    finished = _finished(experiment)
+    page = navigator_ablation_markdown(ablation_validation(settings, experiment.root))
+    body = [("### " + line[3:]) if line.startswith("## ") else line
+            for line in page.splitlines()[1:]]
+    return [f"## Navigator ablation `{name}`", "", *_notes(experiment),
+            _totals(experiment, finished), "", "Produced and exported by:", "", "```",
+            f"evofql ablate --study navigator {_navigator_flags(settings)} --out DIR",
+            f"evofql export DIR results/{name}", COMMAND, "```", "",
+            _provenance(experiment, finished).rstrip("\n"), *body, ""]
+
+
 def write_figures(results: Path, markdown: Path) -> list[Path]:
     """Write the figures that the document ``markdown`` shows beside it: Table III of each
     reproduction and the first successes of each directory of learner runs (both
@@ -404,7 +432,7 @@ def write_figures(results: Path, markdown: Path) -> list[Path]:
     written, reproductions = [], []
     for path in experiment_dirs(results):
         experiment = open_experiment(path)
-        if experiment.kind == ABLATION:
+        if experiment.kind in (ABLATION, NAVIGATOR_ABLATION):
             continue
         reproductions.append(path)
         tables = build_tables(experiment.settings, list(experiment.jobs), distinct=False,
@@ -438,10 +466,13 @@ def results_markdown(results: Path) -> str:
     reproductions = []
     for path in found:
         experiment = open_experiment(path)
-        if experiment.kind != ABLATION:
+        if experiment.kind == ABLATION:
+            parts += _ablation_section(experiment)
+        elif experiment.kind == NAVIGATOR_ABLATION:
+            parts += _navigator_ablation_section(experiment)
+        else:
             reproductions.append(path)
-        parts += (_ablation_section(experiment) if experiment.kind == ABLATION
-                  else _reproduction_section(experiment))
+            parts += _reproduction_section(experiment)
     others = _other_dirs(Path(results))
     parts += comparison_section(collect(reproductions, others))
     for path in others:
