@@ -6,10 +6,11 @@ below a distance, the robot runs an escape routine instead of the learned contro
 nor learned by the controller.
 
 The central sonars do not see a wall beside or behind the body, and learning across
-generated layouts showed where attempts end: in a run of the ``evofql`` preset with the
-target's bearing on the train split, 87 % of 203 attempts ended in a collision, nearly all of
-them the body touching a wall while every central sonar read beyond the routine's distance
-(driving along a wall, or a4 backing into one). The ring (``safety_ring_m``) watches the
+generated layouts showed where attempts end: in a pilot run of the ``evofql`` preset with the
+target's bearing on the train split (``results/navigator-pilots``), 84 % of 206 attempts
+ended in a collision, 169 of them with every central sonar reading beyond the routine's
+0.3 m at the last step: the body touching a wall beside or behind it (driving along a wall,
+or a4 backing into one). The ring (``safety_ring_m``) watches the
 other sonars of the P3-DX's two rings too, each step in this order:
 
 1. a central sonar below ``safety_distance_m``: a4, unless a rear sonar (8–15) reads below
