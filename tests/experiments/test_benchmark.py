@@ -195,3 +195,20 @@ def test_cells_of_two_versions_of_a_layout_are_refused(benchmark, tmp_path, caps
     cell.write_text(json.dumps({**document, "layout_digest": "another"}))
     assert main(["benchmark", "--report", str(out), "--markdown", str(tmp_path / "p.md")]) == 2
     assert f"layout {rooms} is not the same in all its cells" in capsys.readouterr().err
+
+
+def test_the_benchmark_s_settings_come_from_a_file_and_by_key_under_the_flags(tmp_path):
+    from evofql.cli import build_parser
+    from evofql.commands.benchmark import _plan
+
+    config = tmp_path / "benchmark.yaml"
+    config.write_text("suite: validation\nper_family: 3\nnum_episodes: 4\n")
+    args = build_parser().parse_args(["benchmark", "--policy", "bug2", "--config",
+                                      str(config), "--set", "per_family=5", "--episodes", "1"])
+    plan = _plan(args)
+    assert (plan.suite, plan.per_family, plan.num_episodes, plan.seed) == (
+        "validation", 5, 1, 0)
+    args = build_parser().parse_args(["benchmark", "--policy", "bug2", "--set",
+                                      "subjects=[]"])
+    with pytest.raises(ValueError, match="unknown benchmark setting subjects"):
+        _plan(args)

@@ -146,3 +146,20 @@ def test_the_command_trains_validates_and_decides(tmp_path, capsys):
     assert main(["ablate", "--out", str(out), "--study", "navigator", "--scenarios",
                  "curve"]) == 2
     assert "--scenarios goes with --study preset" in capsys.readouterr().err
+
+
+def test_the_settings_come_from_a_file_and_by_key_under_the_flags(tmp_path, capsys):
+    from evofql.cli import build_parser
+    from evofql.commands.ablate import _navigator_settings, _preset_settings
+
+    config = tmp_path / "plan.yaml"
+    config.write_text("num_seeds: 3\nnum_attempts: 40\nvalidation_episodes: 1\n")
+    parse = build_parser().parse_args
+    args = parse(["ablate", "--study", "navigator", "--out", str(tmp_path), "--config",
+                  str(config), "--set", "num_attempts=60", "--budget", "70"])
+    settings = _navigator_settings(args)
+    assert (settings.num_seeds, settings.num_attempts, settings.validation_episodes) == (3, 70, 1)
+    args = parse(["ablate", "--out", str(tmp_path), "--set", "scenarios=[curve]"])
+    assert _preset_settings(args).scenarios == ("curve",)
+    assert main(["ablate", "--out", str(tmp_path), "--set", "num_seed=3"]) == 2
+    assert "unknown ablation setting num_seed (valid:" in capsys.readouterr().err

@@ -7,6 +7,7 @@ checkpoint with a fresh server and ends as a run that never stopped.
 
 from __future__ import annotations
 
+import json
 import time
 
 import pytest
@@ -121,3 +122,20 @@ def test_a_coppeliasim_run_replays_on_the_server_it_is_told_of(tmp_path, capsys)
     assert video.stat().st_size > 0
     assert main(["replay", str(run), "--attempt", "2", "--out", str(video)]) == 2
     assert "trained in coppeliasim: replay it there" in capsys.readouterr().err
+
+
+def test_a_run_records_where_coppeliasim_is_and_its_config_finds_it_again(tmp_path, capsys):
+    out = tmp_path / "run"
+    with FakeCoppeliaSim(World()) as server:
+        flags = ["train", "--backend", "coppeliasim", "--host", "127.0.0.1", "--port",
+                 str(server.port), "--coppeliasim-timeout", str(TIMEOUT_S), "--attempts", "1",
+                 "--time-limit", "0.3", "--quiet", "--out", str(out)]
+        assert main(flags) == 0, capsys.readouterr().err
+        config = json.loads((out / "config.json").read_text())
+        assert config["coppeliasim"] == {"host": "127.0.0.1", "port": server.port,
+                                         "timeout_s": TIMEOUT_S, "scene": "build"}
+        # Its config alone (no connection flags) finds the same server.
+        again = tmp_path / "again"
+        assert main(["train", "--config", str(out / "config.json"), "--quiet", "--out",
+                     str(again)]) == 0, capsys.readouterr().err
+    assert (again / "attempts.csv").read_text() == (out / "attempts.csv").read_text()

@@ -22,10 +22,12 @@ that is.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from pathlib import Path
 
 from evofql.commands.reproduce import add_from_results_argument, seed_from_args
+from evofql.commands.settings_flags import add_plan_config_arguments, settings_given
 from evofql.experiments.ablation import ABLATION_SCENARIOS, AblationSettings
 from evofql.experiments.navigator_ablation import NavigatorAblationSettings
 
@@ -72,6 +74,9 @@ def register(subparsers) -> None:
                              "(the settings are read from DIR's plan)")
     add_from_results_argument(parser, "ablation", "results/ablation")
     parser.add_argument("--quiet", action="store_true", help="no progress display")
+    add_plan_config_arguments(parser, "ablation's settings",
+                              "AblationSettings (navigator: NavigatorAblationSettings)",
+                              "num_seeds=5")
     parser.set_defaults(run=run)
 
 
@@ -90,7 +95,8 @@ def _preset_settings(args) -> AblationSettings:
         values["scenarios"] = tuple(args.scenarios)
     if args.ingredients:
         values["ingredients"] = tuple(args.ingredients)
-    return AblationSettings(**values)
+    base, _ = settings_given(AblationSettings, AblationSettings(), args, "ablation settings")
+    return dataclasses.replace(base, **values)
 
 
 def _navigator_settings(args) -> NavigatorAblationSettings:
@@ -103,7 +109,9 @@ def _navigator_settings(args) -> NavigatorAblationSettings:
                     validation_episodes="validation_episodes")
     if args.ingredients:
         values["ingredients"] = tuple(args.ingredients)
-    return NavigatorAblationSettings(**values)
+    base, _ = settings_given(NavigatorAblationSettings, NavigatorAblationSettings(), args,
+                             "navigator ablation settings")
+    return dataclasses.replace(base, **values)
 
 
 def _train(jobs, args, console) -> list:

@@ -51,11 +51,13 @@ when the page differs from what DIR generates.
 from __future__ import annotations
 
 import collections
+import dataclasses
 import os
 import sys
 from pathlib import Path
 
 from evofql.commands.evaluate import BASELINE_NAMES
+from evofql.commands.settings_flags import add_plan_config_arguments, settings_given
 
 SUITES = ("train", "validation", "test")
 """The splits of :data:`evofql.world.layouts.SPLITS`, kept here so that the parser does not
@@ -70,7 +72,7 @@ def register(subparsers) -> None:
                         help="finished training runs (FQL or PPO) to benchmark")
     parser.add_argument("--policy", action="append", choices=BASELINE_NAMES, default=[],
                         help="a baseline to benchmark (repeatable)")
-    parser.add_argument("--suite", choices=SUITES, default="test",
+    parser.add_argument("--suite", choices=SUITES, default=None,
                         help="the split whose fixed suite of layouts is driven (default: test)")
     parser.add_argument("--per-family", type=int, default=None, metavar="N",
                         help="layouts of each family (default: 25; 0: the --scenario only)")
@@ -83,7 +85,7 @@ def register(subparsers) -> None:
     parser.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                         help="simulated seconds per episode on every layout (default: each "
                              "layout's own)")
-    parser.add_argument("--seed", type=int, default=0,
+    parser.add_argument("--seed", type=int, default=None,
                         help="seed of every layout's starts and the policies' draws "
                              "(default: 0)")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
@@ -106,26 +108,30 @@ def register(subparsers) -> None:
     parser.add_argument("--check", action="store_true",
                         help="with --report: write nothing; exit 1 if FILE differs from what "
                              "DIR generates")
+    add_plan_config_arguments(parser, "benchmark's settings", "BenchmarkPlan",
+                              "per_family=10")
     parser.set_defaults(run=run)
 
 
 def _plan(args):
-    """The plan the flags ask for (a one-line error for a subject that is none)."""
-    from evofql.experiments.benchmark_plan import (
-        DEFAULT_EPISODES,
-        DEFAULT_PER_FAMILY,
-        BenchmarkPlan,
-        baseline_subject,
-        run_subject,
-    )
+    """The plan that the subjects given, then ``--config``, ``--set`` and the flags ask for,
+    each over the one before (a one-line error for a subject that is none)."""
+    from evofql.experiments.benchmark_plan import BenchmarkPlan, baseline_subject, run_subject
 
     subjects = ([run_subject(path) for path in args.run_dirs]
                 + [baseline_subject(name) for name in args.policy])
-    return BenchmarkPlan(
-        subjects=tuple(subjects), suite=args.suite,
-        per_family=DEFAULT_PER_FAMILY if args.per_family is None else args.per_family,
-        num_episodes=DEFAULT_EPISODES if args.episodes is None else args.episodes,
-        scenarios=tuple(args.scenario), seed=args.seed, time_limit_s=args.time_limit)
+    base = BenchmarkPlan(subjects=tuple(subjects)) if subjects else None
+    if base is None:
+        BenchmarkPlan(subjects=())  # the one-line error: no subject
+    plan, _ = settings_given(
+        BenchmarkPlan, base, args, "benchmark settings", fixed=("subjects",),
+        build=lambda data: BenchmarkPlan(**{k: tuple(v) if isinstance(v, list) else v
+                                            for k, v in data.items()}))
+    flags = {"suite": args.suite, "per_family": args.per_family,
+             "num_episodes": args.episodes, "seed": args.seed,
+             "time_limit_s": args.time_limit,
+             "scenarios": tuple(args.scenario) if args.scenario else None}
+    return dataclasses.replace(plan, **{k: v for k, v in flags.items() if v is not None})
 
 
 def _overall_line(results, subject) -> str:

@@ -71,11 +71,11 @@ the target, so it is a test of the pipeline, not a result.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import os
 import sys
 from pathlib import Path
 
+from evofql.commands.settings_flags import add_plan_config_arguments, settings_given
 from evofql.experiments.jobs import (
     MODEL_NAMES,
     QUICK,
@@ -131,14 +131,7 @@ def register(subparsers) -> None:
                         help="run on this Dask scheduler instead of a local pool")
     add_from_results_argument(parser, "reproduction", "results/tables")
     parser.add_argument("--quiet", action="store_true", help="no progress display")
-    parser.add_argument("--config", type=Path, default=None, metavar="FILE",
-                        help="the plan's settings from a YAML or JSON mapping of PlanSettings' "
-                             "fields (a reproduction's plan.json can be given): "
-                             "{num_seeds: 5, presets: [paper]}; the flags above override it")
-    parser.add_argument("--set", dest="set_values", action="append", default=[],
-                        metavar="KEY=VALUE",
-                        help="one of the plan's settings, the value as YAML, e.g. --set "
-                             "num_seeds=5 (repeatable; over --config, under the flags)")
+    add_plan_config_arguments(parser, "plan's settings", "PlanSettings", "num_seeds=5")
     parser.set_defaults(run=run)
 
 
@@ -183,30 +176,8 @@ def settings_from_args(args) -> PlanSettings:
 
 def plan_settings_given(base: PlanSettings, args) -> tuple[PlanSettings, set[str]]:
     """``base`` with what ``--config`` and ``--set`` give, and the keys they give
-    (:class:`~evofql.training.settings_loader.SettingsError` in one line for an unknown key
-    or a bad value)."""
-    from evofql.commands.settings_flags import parse_set_value, read_settings_file
-    from evofql.training.settings_loader import SettingsError
-
-    given: dict[str, object] = {}
-    if args.config is not None:
-        given.update(read_settings_file(args.config))
-    for item in args.set_values:
-        key, equals, text = item.partition("=")
-        if not equals or not key.strip():
-            raise SettingsError(f"--set {item!r}: expected KEY=VALUE, e.g. --set num_seeds=5")
-        given[key.strip()] = parse_set_value(text)
-    if not given:
-        return base, set()
-    fields = {f.name for f in dataclasses.fields(PlanSettings)}
-    unknown = sorted(set(given) - fields)
-    if unknown:
-        raise SettingsError(f"unknown plan setting {', '.join(unknown)} (valid: "
-                            f"{', '.join(sorted(fields))})")
-    try:
-        return PlanSettings.from_dict({**dataclasses.asdict(base), **given}), set(given)
-    except (TypeError, ValueError) as error:
-        raise SettingsError(f"plan settings: {error}") from None
+    (:func:`~evofql.commands.settings_flags.settings_given`)."""
+    return settings_given(PlanSettings, base, args, "plan settings")
 
 
 def fidelity_from_args(args, presets) -> bool:

@@ -425,3 +425,47 @@ def source_of(key: str | None, sources: Mapping[str, str]) -> str | None:
     found = {label for given, label in sources.items()
              if given == key or given.startswith(f"{key}.") or key.startswith(f"{given}.")}
     return found.pop() if len(found) == 1 else None
+
+
+def add_plan_config_arguments(parser, what: str, type_name: str, example: str) -> None:
+    """``--config FILE`` and ``--set KEY=VALUE`` for a command whose settings are the
+    dataclass named ``type_name`` (``what`` names them in the help, ``example`` is a
+    ``KEY=VALUE``); :func:`settings_given` applies them."""
+    parser.add_argument("--config", type=Path, default=None, metavar="FILE",
+                        help=f"the {what} from a YAML or JSON mapping of {type_name}'s "
+                             "fields; the flags override it")
+    parser.add_argument("--set", dest="set_values", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help=f"one of the {what}, the value as YAML, e.g. --set {example} "
+                             "(repeatable; over --config, under the flags)")
+
+
+def settings_given(cls: type, base: Any, args, what: str, *,
+                   build: Callable[[dict[str, Any]], Any] | None = None,
+                   fixed: Sequence[str] = ()) -> tuple[Any, set[str]]:
+    """``base`` (a ``cls``) with what ``--config`` and ``--set`` give, and the keys they give
+    (:class:`~evofql.training.settings_loader.SettingsError` in one line for an unknown key
+    or a bad value). The new settings are made by ``build`` from every field's value, else
+    ``cls.from_dict`` if it has one, else ``cls``; ``fixed`` fields are not settable so."""
+    given: dict[str, Any] = {}
+    if args.config is not None:
+        given.update(read_settings_file(args.config))
+    given.pop("provenance", None)  # a plan file given as the config
+    for item in args.set_values:
+        key, equals, text = item.partition("=")
+        if not equals or not key.strip():
+            raise SettingsError(f"--set {item!r}: expected KEY=VALUE")
+        given[key.strip()] = parse_set_value(text)
+    if not given:
+        return base, set()
+    fields = {f.name for f in dataclasses.fields(cls)} - set(fixed)
+    unknown = sorted(set(given) - fields)
+    if unknown:
+        raise SettingsError(f"unknown {what.removesuffix('s')} {', '.join(unknown)} (valid: "
+                            f"{', '.join(sorted(fields))})")
+    build = build or getattr(cls, "from_dict", None) or (lambda data: cls(**data))
+    values = {f.name: getattr(base, f.name) for f in dataclasses.fields(cls)}
+    try:
+        return build({**values, **given}), set(given)
+    except (TypeError, ValueError) as error:
+        raise SettingsError(f"{what}: {error}") from None

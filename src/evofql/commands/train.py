@@ -55,7 +55,7 @@ def register(subparsers) -> None:
                         help="keep DIR/live.png a picture of the current attempt")
     parser.add_argument("--live-every", type=float, default=5.0, metavar="SECONDS",
                         help="refresh --live's picture at most this often (default: 5)")
-    add_backend_arguments(parser)
+    add_backend_arguments(parser, connection=False)
     parser.set_defaults(run=run, backend=None)  # None: the --config's, --set's or preset's
 
 
@@ -78,6 +78,9 @@ FLAG_ALIASES = {
     "perception.densities": ("--densities",), "perception.ego_motion": ("--ego-motion",),
     "perception.num_regions": ("--regions",), "observation": ("--ppo-observation",),
     "ppo.reward_scale": ("--ppo-reward-scale",),
+    "coppeliasim.host": ("--host",), "coppeliasim.port": ("--port",),
+    "coppeliasim.timeout_s": ("--coppeliasim-timeout",),
+    "coppeliasim.scene": ("--coppeliasim-scene",),
 }
 """The spellings of the flags from before they were generated (README, docs), by key."""
 EXTERNAL_FLAGS = {"backend": "backend"}
@@ -238,7 +241,6 @@ def run_attempts(training, label: str, args, watchers=()):
 
 def run(args) -> int:
     learner, config, ppo_config = train_configs(args)
-    args.backend = config.backend  # the flag's, else the --config's, --set's or preset's
     if learner == "ppo":
         from evofql.learners.ppo.run import PPOTrainingRun
         return _train(args, ppo_config, PPOTrainingRun, kind=f"ppo-{ppo_config.observation}",
@@ -268,9 +270,10 @@ def _train(args, config, run_class, *, kind: str, learned, files: str, final: st
     ``learned(training, summary)`` says what the learner did, ``files`` names its own files
     and ``final`` what ``evofql evaluate`` freezes."""
     from evofql.environment.settings import EnvSettings
-    from evofql.sim.factory import backend_from_args
+    from evofql.sim.factory import make_backend
     scenario = EnvSettings.of(config).load_scenario()
-    backend = backend_from_args(args, scenario, camera_fov_deg=config.camera_fov_deg)
+    backend = make_backend(config.backend, scenario, coppeliasim=config.coppeliasim,
+                           camera_fov_deg=config.camera_fov_deg)
     training = open_run(lambda: run_class(config, args.out, resume=args.resume,
                                           backend=backend), backend)
     place = (scenario.name if config.layouts is None

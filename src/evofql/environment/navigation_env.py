@@ -22,7 +22,7 @@ from gymnasium import spaces
 
 from evofql.environment.rewards import COLLISION_DISTANCE_M, RewardFunction, SensorStep, make_reward
 from evofql.sim.backend import Backend, apply_action
-from evofql.sim.factory import make_backend
+from evofql.sim.factory import CoppeliaSimSettings, make_backend
 from evofql.world import robot
 from evofql.world.layouts import FAMILIES, SPLITS, draw_layout, generate_layout
 from evofql.world.robot import DriveSettings, Pose, wrapped_angle
@@ -143,9 +143,9 @@ class NavigationEnv(gym.Env):
                                                    else "curve"))
         self.reward_fn = make_reward(reward) if isinstance(reward, str) else reward
         self.backend = (
-            make_backend(backend, self.scenario, host=host, port=port,
-                         timeout_s=coppeliasim_timeout_s, use_open_scene=use_open_scene,
-                         camera_fov_deg=camera_fov_deg)
+            make_backend(backend, self.scenario, coppeliasim=CoppeliaSimSettings(
+                host=host, port=port, timeout_s=coppeliasim_timeout_s,
+                scene="open" if use_open_scene else "build"), camera_fov_deg=camera_fov_deg)
             if isinstance(backend, str) else backend
         )
         self.drive = drive or DriveSettings()

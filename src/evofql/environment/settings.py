@@ -6,11 +6,12 @@ camera, d_l and the drive.
 PPO run (:class:`~evofql.learners.ppo.config.PPOConfig`), the evaluation and the baselines
 build their :class:`~evofql.environment.navigation_env.NavigationEnv` from
 (:func:`make_env`); each learner's settings are an :class:`EnvSettings` with fields of its
-own (a run's ``config.json`` keeps them all at its top level). The
-layout settings (``layouts``, ``split``) are written into ``config.json`` only when
-``layouts`` is set, and the perception's bearing sets (``perception.bearing_sets``,
-``perception.bearing_span_deg``) and stall mode (``perception.stall_window_s``,
-``perception.stall_margin_m``) only when they are on (:func:`without_unset_extensions`),
+own (a run's ``config.json`` keeps them all at its top level). The layout settings
+(``layouts``, ``split``) are written into ``config.json`` only when ``layouts`` is set, how
+to reach CoppeliaSim (``coppeliasim``) only with that backend, and the perception's bearing
+sets (``perception.bearing_sets``, ``perception.bearing_span_deg``) and stall mode
+(``perception.stall_window_s``, ``perception.stall_margin_m``) only when they are on
+(:func:`without_unset_extensions`),
 so that the config of a run from before them is the config of the same run now, and it
 resumes (and a committed result still counts as the run of its plan).
 """
@@ -24,7 +25,7 @@ from typing import Any, Literal
 from evofql.environment.navigation_env import NavigationEnv, check_layouts
 from evofql.environment.rewards import COLLISION_DISTANCE_M, R0Settings, R1Settings, make_reward
 from evofql.sim.backend import Backend
-from evofql.sim.factory import make_backend
+from evofql.sim.factory import CoppeliaSimSettings, make_backend
 from evofql.world.layouts import SPLITS, generate_layout
 from evofql.world.robot import CAMERA_FOV_DEG, DriveSettings
 from evofql.world.scenario import Scenario, load_scenario
@@ -45,6 +46,9 @@ class EnvSettings:
     """"r1" (Table II) or "r0" (the fixed reward of [31])."""
     backend: str = "mujoco"
     """"mujoco" or "coppeliasim"."""
+    coppeliasim: CoppeliaSimSettings = field(default_factory=CoppeliaSimSettings)
+    """How to reach CoppeliaSim, with backend "coppeliasim" (written into ``config.json``
+    only then)."""
     time_limit_s: float | None = None
     """Simulated seconds before an attempt is truncated; None: the scenario's own."""
     camera_fov_deg: float = CAMERA_FOV_DEG
@@ -118,6 +122,7 @@ def make_env(settings: EnvSettings, backend: Backend | None = None, *,
     camera, on ``backend`` or a new one of :attr:`EnvSettings.backend`."""
     scenario = scenario or settings.load_scenario()
     backend = backend or make_backend(settings.backend, scenario,
+                                      coppeliasim=settings.coppeliasim,
                                       camera_fov_deg=settings.camera_fov_deg)
     reward = make_reward(settings.reward, **dataclasses.asdict(settings.reward_settings()))
     return NavigationEnv(scenario, reward=reward, backend=backend, drive=settings.drive,
@@ -141,10 +146,13 @@ where they hold this, their default, so those runs' configs stay what they were.
 
 def without_unset_extensions(settings: dict[str, Any]) -> dict[str, Any]:
     """``settings`` (a learner's ``to_dict()``) less :data:`LAYOUT_FIELDS` where ``layouts``
-    is None, less each group of the perception's :data:`PERCEPTION_EXTENSIONS` that is off,
+    is None, less ``coppeliasim`` where the backend is another, less each group of the
+    perception's :data:`PERCEPTION_EXTENSIONS` that is off,
     and less each of :data:`LATER_DEFAULTS` at its default."""
     if settings.get("layouts") is None:
         settings = {k: v for k, v in settings.items() if k not in LAYOUT_FIELDS}
+    if settings.get("backend") != "coppeliasim":
+        settings = {k: v for k, v in settings.items() if k != "coppeliasim"}
     perception = settings.get("perception")
     if isinstance(perception, dict):
         off = {name for switch, names in PERCEPTION_EXTENSIONS.items()

@@ -51,7 +51,7 @@ from evofql.experiments.own_process import JobProcessError, call_in_own_process
 from evofql.learners.fql.agent import FQLAgent, OnlineGreedyAgent
 from evofql.learners.fql.config import TrainConfig, read_train_config
 from evofql.learners.ppo.config import PPOConfig, is_ppo_settings
-from evofql.sim.factory import make_backend
+from evofql.sim.factory import CoppeliaSimSettings, make_backend
 from evofql.training.run_dir import RunDir
 from evofql.world import robot
 from evofql.world.scenario import StartJitter
@@ -89,12 +89,12 @@ class EvaluationOptions:
     """The scenario a trained run is evaluated in (a shipped name or a file, as given), its
     other settings the run's; None: the run's own scenario."""
     backend: str = "mujoco"
-    host: str = "localhost"
-    port: int = 23000
-    coppeliasim_timeout_s: float = 5.0
-    use_open_scene: bool = False
+    coppeliasim: CoppeliaSimSettings = dataclasses.field(default_factory=CoppeliaSimSettings)
+    """How to reach CoppeliaSim, with backend "coppeliasim"."""
 
     def __post_init__(self) -> None:
+        if isinstance(self.coppeliasim, dict):  # sent to a worker as plain data
+            object.__setattr__(self, "coppeliasim", CoppeliaSimSettings(**self.coppeliasim))
         if self.num_episodes < 1:
             raise ValueError(f"the number of episodes must be >= 1, got {self.num_episodes}")
         if self.success_rule not in (None, "disc"):
@@ -148,9 +148,8 @@ class EvaluationOptions:
                    success_rule=None if args.success == "scenario" else args.success,
                    learning=args.learning,
                    in_scenario=args.scenario if args.run_dirs else None,
-                   backend=args.backend, host=args.host,
-                   port=args.port, coppeliasim_timeout_s=args.coppeliasim_timeout,
-                   use_open_scene=args.coppeliasim_scene == "open")
+                   backend=args.backend,
+                   coppeliasim=CoppeliaSimSettings.from_args(args))
 
     def scenario(self, scenario):
         """``scenario`` with the jitter these options ask for (the flags left out: the
@@ -168,9 +167,8 @@ class EvaluationOptions:
 
     def make_backend(self, scenario, *, camera_fov_deg: float):
 
-        return make_backend(self.backend, scenario, host=self.host, port=self.port,
-                            timeout_s=self.coppeliasim_timeout_s,
-                            use_open_scene=self.use_open_scene, camera_fov_deg=camera_fov_deg)
+        return make_backend(self.backend, scenario, coppeliasim=self.coppeliasim,
+                            camera_fov_deg=camera_fov_deg)
 
     def matches(self, document: dict[str, Any], scenario) -> bool:
         """Whether ``document`` (an ``evaluation.json``) was made with these episodes, seed,
