@@ -73,3 +73,19 @@ def test_env_reset_seed_decides_a_jittered_start():
     nominal = scenario.start
     for info in starts:
         assert ((info["x"] - nominal.x) ** 2 + (info["y"] - nominal.y) ** 2) ** 0.5 <= 0.1 + 1e-6
+
+
+def test_the_evaluation_s_settings_come_from_a_file_and_by_key_under_the_flags(tmp_path,
+                                                                              capsys):
+    from evofql.cli import main
+
+    config = tmp_path / "evaluation.yaml"
+    config.write_text("num_episodes: 3\nseed: 5\njitter_xy_m: 0.0\n")
+    out = tmp_path / "forward"
+    assert main(["evaluate", "--policy", "forward", "--scenario", "curve", "--config",
+                 str(config), "--set", "num_episodes=2", "--seed", "7", "--out", str(out)]) == 0
+    document = json.loads((out / "evaluation.json").read_text())
+    assert (document["num_episodes"], document["seed"], document["jitter_xy_m"]) == (2, 7, 0.0)
+    assert main(["evaluate", "--policy", "forward", "--scenario", "curve", "--set",
+                 "in_scenario=maze"]) == 2
+    assert "unknown evaluation setting in_scenario" in capsys.readouterr().err

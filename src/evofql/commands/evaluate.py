@@ -48,6 +48,7 @@ import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+from evofql.commands.settings_flags import add_plan_config_arguments, settings_given
 from evofql.sim.factory import add_backend_arguments
 
 BASELINE_NAMES = ("flow-balance", "braitenberg", "random", "forward", "bug2", "potential-field")
@@ -69,8 +70,8 @@ def register(subparsers) -> None:
                         help="the scenario: a shipped name or a scenario file; a baseline's, "
                              "or one a trained run is evaluated in instead of its own (into "
                              "RUN_DIR/evaluation-NAME)")
-    parser.add_argument("--episodes", type=int, default=20, help="episodes (default: 20)")
-    parser.add_argument("--seed", type=int, default=0,
+    parser.add_argument("--episodes", type=int, default=None, help="episodes (default: 20)")
+    parser.add_argument("--seed", type=int, default=None,
                         help="seed of the episodes' starts, tie-breaks and random draws "
                              "(default: 0)")
     parser.add_argument("--jitter-xy", type=float, default=None, metavar="METRES",
@@ -78,11 +79,11 @@ def register(subparsers) -> None:
                              "start.jitter, else 0.1)")
     parser.add_argument("--jitter-yaw", type=float, default=None, metavar="DEGREES",
                         help="start headings within ± this (default: the scenario's, else 10)")
-    parser.add_argument("--success", choices=("scenario", "disc"), default="scenario",
+    parser.add_argument("--success", choices=("scenario", "disc"), default=None,
                         help="what an episode must reach: the scenario's success rule "
                              "(default) or the target disc itself (the maze's rule is 10 %% "
                              "of the initial distance)")
-    parser.add_argument("--learning", choices=("frozen", "online"), default="frozen",
+    parser.add_argument("--learning", choices=("frozen", "online"), default=None,
                         help="a trained FQL table frozen (default: epsilon 0, no learning) or "
                              "'online': epsilon 0 with the updates of training on within "
                              "each episode, from the trained table at every start "
@@ -100,7 +101,27 @@ def register(subparsers) -> None:
                              "seed and jitter (by default they are skipped: the command "
                              "resumes)")
     add_backend_arguments(parser)
+    add_plan_config_arguments(parser, "evaluation's settings", "EvaluationOptions",
+                              "num_episodes=40")
     parser.set_defaults(run=run)
+
+
+def _resolve_settings(args) -> None:
+    """Fill the flags not given from ``--config``'s and ``--set``'s evaluation settings, else
+    the defaults (:class:`~evofql.experiments.evaluations.EvaluationOptions`), each over the
+    one before: the commands below read the flags."""
+    from evofql.experiments.evaluations import EvaluationOptions
+
+    options, _ = settings_given(EvaluationOptions, EvaluationOptions(), args,
+                                "evaluation settings",
+                                fixed=("in_scenario", "backend", "coppeliasim"))
+    given = {"episodes": options.num_episodes, "seed": options.seed,
+             "jitter_xy": options.jitter_xy_m, "jitter_yaw": options.jitter_yaw_deg,
+             "success": options.success_rule or "scenario", "learning": options.learning}
+    for dest, value in given.items():
+        if getattr(args, dest) is None:
+            setattr(args, dest, value)
+    EvaluationOptions.from_args(args)  # the one-line error for a bad value
 
 
 def _check_form(args) -> None:
@@ -256,5 +277,6 @@ def _trained_runs(args) -> int:
 
 
 def run(args) -> int:
+    _resolve_settings(args)
     _check_form(args)
     return _trained_runs(args) if args.run_dirs else _baseline(args)
