@@ -44,6 +44,7 @@ from evofql.analysis.statistics import (
     successes_within,
 )
 from evofql.experiments.learner_runs import LearnerRun, runs_with_reproductions
+from evofql.training.run_dir import RunDir
 
 HORIZONS = (50, 500)
 """The comparison's horizons: successes within 50 and within 500 attempts."""
@@ -131,6 +132,17 @@ def navigator_comparisons(runs: Sequence[LearnerRun], scenarios: Sequence[str]
                                               True),
                           count_comparison(f"{label}, successes", ours[1], theirs[1])]
     return holm_with_power(found)
+
+
+def safety_routines(runs: Sequence[LearnerRun]) -> dict[str, tuple[float | None, ...]]:
+    """Per learner, the sonar safety routine's distances its runs drove with (None: off;
+    a PPO run has none), from each run's ``config.json``."""
+    found: dict[str, set[float | None]] = {}
+    for run in runs:
+        distance = (RunDir(run.path).read_settings() or {}).get("safety_distance_m")
+        found.setdefault(run.learner, set()).add(distance)
+    return {learner: tuple(sorted(values, key=lambda d: (d is not None, d or 0.0)))
+            for learner, values in found.items()}
 
 
 def learners(runs: Sequence[LearnerRun]) -> list[str]:

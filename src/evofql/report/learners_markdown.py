@@ -15,6 +15,7 @@ from evofql.analysis.learners_table import (
     navigator_comparisons,
     per_seed,
     prefix_matches,
+    safety_routines,
 )
 from evofql.experiments.learner_runs import LearnerRun, runs_with_reproductions
 from evofql.report.markdown_tables import comparisons_markdown
@@ -42,6 +43,16 @@ def per_seed_markdown(runs: Sequence[LearnerRun], scenarios: Sequence[str], hori
     return [*parts, ""]
 
 
+def safety_line(routines: dict[str, tuple[float | None, ...]]) -> str:
+    """The sonar safety routine each learner drove with, in one sentence."""
+    def said(distances: tuple[float | None, ...]) -> str:
+        return " and ".join("off" if d is None else f"on below {d:g} m" for d in distances)
+
+    return ("The sonar safety routine (Section V's hybrid extension; PPO has none): "
+            + "; ".join(f"`{learner}` {said(distances)}"
+                        for learner, distances in sorted(routines.items())) + ".")
+
+
 def learners_markdown(root: Path, reproductions: Sequence[Path] = (), *,
                       figure: str | None = None) -> list[str]:
     """The section's lines for the runs under ``root``, with the FQL runs of the exported
@@ -67,6 +78,7 @@ def learners_markdown(root: Path, reproductions: Sequence[Path] = (), *,
     if compared:
         parts += [f"Bit for bit: {matching} of {compared} shorter runs have the same "
                   "attempts.csv as the first attempts of the longer run of their seed.", ""]
+    parts += [safety_line(safety_routines(runs)), ""]
     if figure:
         parts += [f"![The share of runs with a first success by each attempt (Kaplan–Meier), "
                   f"per learner, within {' and within '.join(map(str, HORIZONS))} attempts]"
