@@ -181,7 +181,8 @@ def test_the_help_shows_each_flags_default_per_preset_and_its_unit(capsys, monke
         name = key.rpartition(".")[2]
         if name.endswith(("_m", "_s", "_deg")) or key == "r1.d_max_cap":
             assert "Unit: " in text, key
-    assert "Default: paper none, tuned 1.0, evofql 1.0." in blocks["--r1.d-max-cap"]
+    assert ("Default: paper none, tuned 1.0, evofql 1.0, paper-classic none."
+            in blocks["--r1.d-max-cap"])
     assert "Unit: m." in blocks["--r1.d-max-cap"]
     assert "Unit: degrees." in blocks["--camera-fov-deg"]
     assert "Unit: rad/s." in blocks["--drive.forward-rad-s"]
@@ -284,7 +285,8 @@ def test_a_runs_config_json_gives_the_same_config(tmp_path):
     ("", ["--seed", "1.5"], "seed: expected an integer, got '1.5'"),
     ("", ["--fov", "200"], "camera_fov_deg: must be from 1 to 179, got 200"),
     ("", ["--flow", "fast"], "perception.flow_method: expected one of ego, pyramid, classic"),
-    ("", ["--preset", "ours"], "preset: expected one of paper, tuned, evofql, got 'ours'"),
+    ("", ["--preset", "ours"],
+     "preset: expected one of paper, tuned, evofql, paper-classic, got 'ours'"),
     ("", ["--learner", "svm"], "learner: expected one of fql, ppo, got 'svm'"),
     ("", ["--discount", "2"], "fql: discount must be in [0, 1], got 2.0"),
     ("", ["--ppo.n-steps", "1024"], "ppo.n_steps: only for --learner ppo"),
@@ -329,4 +331,4 @@ def test_the_presets_are_named_once():
     from evofql.commands import train
     from evofql.experiments.jobs import PlanSettings
     assert train.PRESETS is fql_config.PRESETS is preset_names.PRESETS
-    assert PlanSettings().presets is preset_names.PRESETS
+    assert PlanSettings().presets is preset_names.REPRODUCED_PRESETS

@@ -21,7 +21,7 @@ from evofql.perception.pipeline import PerceptionSettings
 
 
 def test_the_command_line_offers_every_preset():
-    assert TRAIN_PRESETS == PRESETS == ("paper", "tuned", "evofql")
+    assert TRAIN_PRESETS == PRESETS == ("paper", "tuned", "evofql", "paper-classic")
 
 
 def test_each_ingredient_changes_only_its_own_setting():
@@ -119,3 +119,10 @@ def test_a_run_of_the_evofql_preset_is_bit_for_bit_reproducible(tmp_path, monkey
     assert "trajectories/attempt-0003.csv" in first
     assert len(json.loads(first["qtable.json"])["q"]) == 8  # the paper's 3 regions
     assert first == _run_files(tmp_path / "b") == _run_files(tmp_path / "c")
+
+
+def test_paper_classic_is_paper_with_the_paper_s_own_flow():
+    paper, classic = preset_config("paper").to_dict(), preset_config("paper-classic").to_dict()
+    differs = {k for k in paper if paper[k] != classic[k]}
+    assert differs == {"preset", "perception"}
+    assert classic["perception"] == {**paper["perception"], "flow_method": "classic"}

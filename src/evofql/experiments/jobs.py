@@ -41,8 +41,8 @@ from evofql.experiments.scenario_files import (
     run_scenario,
     scenario_group,
 )
-from evofql.learners.fql.presets import preset_config
-from evofql.learners.preset_names import PRESETS
+from evofql.learners.fql.presets import PAPER_FLOW_METHOD, preset_config
+from evofql.learners.preset_names import REPRODUCED_PRESETS
 from evofql.training.run_dir import RunDir
 
 SCENARIOS = ("curve", "s-curve", "maze")
@@ -55,9 +55,6 @@ MODEL_NAMES = tuple(f"{reward}-{'evo' if evolution else 'noevo'}" for reward, ev
 """The models by name (``r0-noevo`` … ``r1-evo``), as :attr:`PlanSettings.models` takes them."""
 FIDELITY_PRESET = "paper"
 """The preset whose Tables III and IV get the fidelity rows (:attr:`PlanSettings.fidelity`)."""
-PAPER_FLOW_METHOD = "classic"
-"""The flow the paper ran (Section III-A): single-scale Horn–Schunck on the full 256² frame
-(:attr:`evofql.perception.pipeline.PerceptionSettings.flow_method`)."""
 
 
 def variant_name(reward: str, evolution: bool, flow_method: str | None = None) -> str:
@@ -126,7 +123,8 @@ class PlanSettings:
     seeds × 50 attempts, the fidelity rows)."""
 
     tables: tuple[int, ...] = (3, 4, 5)
-    presets: tuple[str, ...] = PRESETS
+    presets: tuple[str, ...] = REPRODUCED_PRESETS
+    """The presets run (any of :data:`~evofql.learners.preset_names.PRESETS`)."""
     scenarios: tuple[str, ...] = SCENARIOS
     """The paper's (:data:`SCENARIOS`) and scenario files, as given (Tables III and IV only,
     :mod:`~evofql.experiments.scenario_files`)."""
