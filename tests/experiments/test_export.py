@@ -91,7 +91,7 @@ def test_export_refuses_mixing_experiments(exported, tmp_path):
         export_experiment(other, target)
     with pytest.raises(ValueError, match="holds another reproduction"):
         seed_from_results(target, other)
-    with pytest.raises(ValueError, match=r"not an experiment directory: .* found neither"):
+    with pytest.raises(ValueError, match=r"not an experiment directory: .* found none"):
         open_experiment(tmp_path / "nothing")
 
 

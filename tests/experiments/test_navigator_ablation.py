@@ -124,7 +124,7 @@ def test_the_command_trains_validates_and_decides(tmp_path, capsys):
             "--quiet"]
     assert main(args) == 0
     page = (out / "ablation.md").read_text()
-    assert "Runs trained and validated: 3 of 3." in page
+    assert "Runs trained: 3 of 3; trained and validated: 3 of 3." in page
     assert "Chosen: **`" in page
     cells = sorted(p.parent.name for p in (out / "validation/full/seed-01").glob("*/cell.json"))
     assert cells == ["corridor-1000000", "maze-1000000", "pillars-1000000", "rooms-1000000"]

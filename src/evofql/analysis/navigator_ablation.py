@@ -100,6 +100,8 @@ class AblationValidation:
     settings: NavigatorAblationSettings
     runs: tuple[RunValidation, ...]
     num_planned: int
+    num_trained: int = 0
+    """Runs whose training has finished, validated or not."""
 
     def of(self, variant: str) -> dict[int, RunValidation]:
         """The validated runs of ``variant``, by seed."""
@@ -115,7 +117,8 @@ def ablation_validation(settings: NavigatorAblationSettings,
     """The validation figures of every run of the ablation in ``out_dir`` that has them."""
     planned = plan_runs(settings, out_dir)
     found = [run_validation(settings, run, out_dir) for run in planned]
-    return AblationValidation(settings, tuple(r for r in found if r is not None), len(planned))
+    return AblationValidation(settings, tuple(r for r in found if r is not None), len(planned),
+                              sum(is_finished(run.job) for run in planned))
 
 
 def sign_flip_p(differences: Sequence[float]) -> float:

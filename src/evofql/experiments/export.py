@@ -12,6 +12,7 @@ An exported experiment holds its plan (``plan.json`` of ``evofql reproduce`` or
 its runs were made on), and per finished run (:data:`EXPORTED_FILES`, in the run's own
 directory, the layout of :class:`~evofql.training.run_dir.RunDir`): ``config.json``,
 ``attempts.csv``, ``summary.json``, ``evolution.csv`` (where the run bred children),
+``layouts.csv`` (where the run drew its layouts),
 ``qtable.json`` (the final Q-table: Table V's runs start from it when the experiment is
 resumed from the export), ``timing.json`` (the run's wall time, measured from the times of
 the files left behind, :mod:`~evofql.experiments.wall_time`), ``finished.json`` and, where
@@ -79,7 +80,8 @@ from evofql.training.files import write_atomic
 from evofql.training.provenance import provenance
 from evofql.training.run_dir import RunDir
 
-EXPORTED_FILES = (RunDir.ATTEMPTS, RunDir.SUMMARY, RunDir.EVOLUTION, RunDir.QTABLE)
+EXPORTED_FILES = (RunDir.ATTEMPTS, RunDir.SUMMARY, RunDir.EVOLUTION, RunDir.LAYOUTS,
+                  RunDir.QTABLE)
 """The files of a finished run an export copies as they are, beside its ``config.json``
 (rewritten, see the module) and, last, ``finished.json``."""
 EXPORT_FILE = "export.json"

@@ -40,7 +40,8 @@ def navigator_ablation_markdown(validation: AblationValidation) -> str:
         "a run. Each run is judged frozen (ε = 0, no learning) on the validation suite: "
         f"{settings.validation_per_family} layouts of each family of the validation split, "
         f"{settings.validation_episodes} episodes each, the same starts for every run. Runs "
-        f"trained and validated: {done} of {planned}"
+        f"trained: {validation.num_trained} of {planned}; trained and validated: {done} of "
+        f"{planned}"
         f"{'' if validation.complete else ' (INCOMPLETE: the tables cover those only)'}.", "",
         "Ingredients: " + "; ".join(f"`{name}`: {ingredient(name).description}"
                                     for name in settings.ablated) + ".", "",
