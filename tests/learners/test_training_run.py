@@ -239,7 +239,7 @@ def test_a_refused_directory_releases_the_simulator(finished_run, monkeypatch, c
 
     directory, _ = finished_run
     opened = []
-    real = factory.backend_from_args
+    real = factory.make_backend
 
     def tracked(*args, **kwargs):
         backend = real(*args, **kwargs)
@@ -247,7 +247,7 @@ def test_a_refused_directory_releases_the_simulator(finished_run, monkeypatch, c
         backend.close = lambda: (opened.append("closed"), close())
         return backend
 
-    monkeypatch.setattr(factory, "backend_from_args", tracked)
+    monkeypatch.setattr(factory, "make_backend", tracked)
     assert main(["train", "--out", str(directory), "--attempts", "4", "--quiet"]) == 2
     assert "already holds a training run" in capsys.readouterr().err
     assert opened == ["closed"]
