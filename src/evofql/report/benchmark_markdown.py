@@ -167,6 +167,10 @@ def benchmark_markdown(results: BenchmarkResults, provenance: dict, *,
              "```", "",
              f"Started with evofql {provenance.get('evofql', 'unknown')}, commit "
              f"{provenance.get('git_commit') or 'unknown'}.", "",
+             "A trained FQL subject's episode, driven again and drawn (its camera, flow, "
+             "rules, sonars and path), checked against its cell: `evofql replay --benchmark "
+             "DIR --subject NAME --layout NAME --episode K --out FILE` (NAME: the "
+             "directories of `DIR/cells/<subject>/<layout>/`).", "",
              "## Subjects", "", "| Subject | What it is |", "|---|---|"]
     parts += [f"| {s.label} | {_subject_settings(s)} |" for s in plan.subjects]
     parts += ["", "## Success, SPL, collisions and timeouts by family", "",
