@@ -120,11 +120,9 @@ def _plan(args):
 
     subjects = ([run_subject(path) for path in args.run_dirs]
                 + [baseline_subject(name) for name in args.policy])
-    base = BenchmarkPlan(subjects=tuple(subjects)) if subjects else None
-    if base is None:
-        BenchmarkPlan(subjects=())  # the one-line error: no subject
     plan, _ = settings_given(
-        BenchmarkPlan, base, args, "benchmark settings", fixed=("subjects",),
+        BenchmarkPlan, BenchmarkPlan(subjects=tuple(subjects)), args, "benchmark settings",
+        fixed=("subjects",),
         build=lambda data: BenchmarkPlan(**{k: tuple(v) if isinstance(v, list) else v
                                             for k, v in data.items()}))
     flags = {"suite": args.suite, "per_family": args.per_family,

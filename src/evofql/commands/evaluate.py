@@ -121,7 +121,6 @@ def _resolve_settings(args) -> None:
     for dest, value in given.items():
         if getattr(args, dest) is None:
             setattr(args, dest, value)
-    EvaluationOptions.from_args(args)  # the one-line error for a bad value
 
 
 def _check_form(args) -> None:
