@@ -102,6 +102,10 @@ def register(subparsers) -> None:
                         help="with --report: also tabulate this exported reproduction on "
                              "generated layouts (learning in the layout itself, e.g. "
                              "results/layout-learning)")
+    parser.add_argument("--navigator", action="append", default=[], metavar="PATTERN",
+                        help="with --report: judge the navigator's targets on the subjects "
+                             "whose directory names (DIR/cells/NAME) match PATTERN (fnmatch; "
+                             "repeat to add)")
     parser.add_argument("--markdown", type=Path, default=None, metavar="FILE",
                         help="the page to write with --report (docs/benchmark.md); its figure "
                              "goes into figures/ beside it")
@@ -189,7 +193,7 @@ def _report(args) -> int:
     from evofql.report.benchmark_markdown import benchmark_page, write_benchmark_page
 
     if args.check:
-        _, document = benchmark_page(args.report, args.learning)
+        _, document = benchmark_page(args.report, args.learning, args.navigator)
         current = args.markdown.read_text(encoding="utf-8") if args.markdown.exists() else None
         if current != document:
             print(f"{args.markdown} differs from what {args.report} generates: rerun evofql "
@@ -198,7 +202,8 @@ def _report(args) -> int:
             return 1
         print(f"{args.markdown} is what {args.report} generates")
         return 0
-    written = write_benchmark_page(args.report, args.markdown, args.learning)
+    written = write_benchmark_page(args.report, args.markdown, args.learning,
+                                   args.navigator)
     print(f"wrote {', '.join(map(str, written))}")
     return 0
 
@@ -211,8 +216,8 @@ def run(args) -> int:
             raise ValueError("--report writes the page of a benchmark; it takes no subject "
                              "and no --out")
         return _report(args)
-    if args.markdown is not None or args.check:
-        raise ValueError("--markdown and --check go with --report DIR")
+    if args.markdown is not None or args.check or args.navigator:
+        raise ValueError("--markdown, --navigator and --check go with --report DIR")
     if args.out is None:
         raise ValueError("benchmark needs --out DIR, the benchmark's directory")
     return _benchmark(args)
