@@ -77,7 +77,7 @@ FLAG_ALIASES = {
     "evolution.patience": ("--patience",), "perception.flow_method": ("--flow",),
     "perception.densities": ("--densities",), "perception.ego_motion": ("--ego-motion",),
     "perception.num_regions": ("--regions",), "observation": ("--ppo-observation",),
-    "ppo.reward_scale": ("--ppo-reward-scale",),
+    "ppo.reward_scale": ("--ppo-reward-scale",), "ppo.recurrent": ("--ppo-recurrent",),
     "coppeliasim.host": ("--host",), "coppeliasim.port": ("--port",),
     "coppeliasim.timeout_s": ("--coppeliasim-timeout",),
     "coppeliasim.scene": ("--coppeliasim-scene",),
@@ -243,7 +243,7 @@ def run(args) -> int:
     learner, config, ppo_config = train_configs(args)
     if learner == "ppo":
         from evofql.learners.ppo.run import PPOTrainingRun
-        return _train(args, ppo_config, PPOTrainingRun, kind=f"ppo-{ppo_config.observation}",
+        return _train(args, ppo_config, PPOTrainingRun, kind=ppo_config.learner_name,
                       learned=lambda training, _: f"{training.agent.num_updates} PPO updates",
                       files="ppo-model.zip", final="model")
     from evofql.learners.fql.run import TrainingRun

@@ -81,7 +81,8 @@ class Subject:
     run_dir: str | None = None
     """A trained run's directory, as given; None for a baseline."""
     learner: str | None = None
-    """``fql``, ``ppo-features`` or ``ppo-image``."""
+    """``fql``, or a PPO run's :attr:`~evofql.learners.ppo.config.PPOConfig.learner_name`
+    (``ppo-features``, ``ppo-lstm-features-goal`` ...)."""
     preset: str | None = None
     variant: str | None = None
     """The reward and evolution, e.g. ``r1-evo`` (:func:`~evofql.experiments.jobs.variant_name`);
@@ -132,7 +133,7 @@ def run_subject(run_dir: Path) -> Subject:
                          "a run's final table or model")
     settings = run.read_settings()
     if is_ppo_settings(settings):
-        learner = f"ppo-{PPOConfig.from_dict(settings).observation}"
+        learner = PPOConfig.from_dict(settings).learner_name
         variant = config.reward
     else:
         learner = "fql"

@@ -279,7 +279,7 @@ def trained_agent(run: RunDir, *, seed: int, learning: str = "frozen") -> tuple[
                              "tables only")
         from evofql.learners.ppo.run import greedy_ppo_agent
         ppo_config = PPOConfig.from_dict(run_settings)
-        return greedy_ppo_agent(run, ppo_config), f"ppo-{ppo_config.observation}-greedy"
+        return greedy_ppo_agent(run, ppo_config), f"{ppo_config.learner_name}-greedy"
     q = run.load_qtable(num_rules=config.perception.num_rules,
                         num_actions=robot.NUM_ACTIONS)
     common = dict(perception=config.perception, fql=config.fql,

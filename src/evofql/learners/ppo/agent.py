@@ -21,6 +21,15 @@ the rollout's), and logs into a logger without outputs. The model is saved with 
 ``save`` (a zip of its parameters and settings); ``PPO.load`` unpickles parts of that
 file, so load only models you made yourself.
 
+With :attr:`~evofql.learners.ppo.config.PPOSettings.recurrent`, the model is sb3-contrib's
+``RecurrentPPO`` (an LSTM policy), driven as its own ``collect_rollouts`` drives it: each
+step's LSTM states (actor's and critic's) go into its recurrent rollout buffer with the step,
+the value of a cut step and of the last step before an update are taken with the critic's
+states, and an attempt's first step is an episode start (the LSTM's states zeroed). The
+states an attempt starts from are zeros (sb3-contrib carries the last attempt's, which the
+episode start multiplies by 0): so a resumed run, whose checkpoint does not hold them,
+goes on bit for bit.
+
 Between two attempts, what the agent's next steps depend on beyond the saved model is the
 part of the rollout buffer filled so far, the step and update counts, and the states of the
 random streams that PPO draws from (torch's, for the sampled actions; NumPy's global one,
@@ -40,12 +49,14 @@ from gymnasium import spaces
 
 try:
     import torch
+    from sb3_contrib import RecurrentPPO
+    from sb3_contrib.common.recurrent.type_aliases import RNNStates
     from stable_baselines3 import PPO
     from stable_baselines3.common.logger import Logger
     from stable_baselines3.common.utils import obs_as_tensor
 except ImportError as error:  # the optional extra
-    raise ImportError(f"PPO needs Stable-Baselines3 and torch ({error}); install the "
-                      "optional extra: pip install 'evofql[rl]'") from error
+    raise ImportError(f"PPO needs Stable-Baselines3, sb3-contrib and torch ({error}); "
+                      "install the optional extra: pip install 'evofql[rl]'") from error
 
 from evofql.environment.features import (
     downsampled_gray,
@@ -54,7 +65,7 @@ from evofql.environment.features import (
 )
 from evofql.environment.perceiving import AgentPerception
 from evofql.environment.rollout import Transition
-from evofql.learners.ppo.checkpoint import BUFFER_FIELDS, numpy_state
+from evofql.learners.ppo.checkpoint import buffer_fields, numpy_state
 from evofql.learners.ppo.config import PPOConfig
 from evofql.world import robot
 
@@ -154,13 +165,19 @@ class PPOAgent:
         torch.set_num_threads(config.ppo.num_threads)
         self.config = config
         self.greedy = greedy
+        self.recurrent = config.ppo.recurrent
         self.encoder = make_observation(config)
+        algorithm = RecurrentPPO if self.recurrent else PPO
+        self.fields = buffer_fields(self.recurrent)
+        """The rollout buffer's fields that :meth:`learning_state` keeps."""
         if model is None:
-            self.model = PPO(self.encoder.policy, _SpacesOnly(self.encoder.space),
-                             seed=config.seed, device="cpu", verbose=0,
-                             **config.ppo.model_kwargs())
+            policy = (self.encoder.policy.replace("Policy", "LstmPolicy") if self.recurrent
+                      else self.encoder.policy)
+            self.model = algorithm(policy, _SpacesOnly(self.encoder.space),
+                                   seed=config.seed, device="cpu", verbose=0,
+                                   **config.ppo.model_kwargs())
         else:
-            self.model = PPO.load(io.BytesIO(model), device="cpu")
+            self.model = algorithm.load(io.BytesIO(model), device="cpu")
             if self.model.observation_space != self.encoder.space:
                 raise ValueError(f"the saved PPO model observes {self.model.observation_space}"
                                  f", the config's observation is {self.encoder.space}")
@@ -172,25 +189,51 @@ class PPOAgent:
         self._obs: np.ndarray | None = None
         self._episode_start = True
         self._pending: tuple[Any, torch.Tensor, torch.Tensor] | None = None
+        self._lstm: RNNStates | None = None
+        """A recurrent policy's states after the last step (None: not recurrent)."""
+        self._lstm_before: RNNStates | None = None
+        """Its states before the last step: what the buffer stores with it."""
 
     def _tensor(self, obs: np.ndarray) -> torch.Tensor:
         return obs_as_tensor(obs[None], self.model.device)
 
-    def value(self, obs: np.ndarray) -> float:
-        """The value network's V of one encoded observation."""
+    def _zero_states(self) -> RNNStates:
+        lstm = self.model.policy.lstm_actor
+        shape = (lstm.num_layers, 1, lstm.hidden_size)
+        return RNNStates(*((torch.zeros(shape), torch.zeros(shape)) for _ in range(2)))
+
+    def value(self, obs: np.ndarray, *, episode_start: bool = False) -> float:
+        """The value network's V of one encoded observation (a recurrent critic's from its
+        states after the last step; ``episode_start`` zeroes them)."""
         with torch.no_grad():
-            return float(self.model.policy.predict_values(self._tensor(obs))[0, 0])
+            return float(self._values(obs, episode_start)[0, 0])
+
+    def _values(self, obs: np.ndarray, episode_start: bool) -> torch.Tensor:
+        if not self.recurrent:
+            return self.model.policy.predict_values(self._tensor(obs))
+        starts = torch.tensor([float(episode_start)])
+        return self.model.policy.predict_values(self._tensor(obs), self._lstm.vf, starts)
 
     def reset(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> None:
         self._obs = self.encoder.start(observation, info)
         self._episode_start = True
+        if self.recurrent:
+            self._lstm = self._zero_states()
 
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
         with torch.no_grad():
-            if self.greedy:
+            if self.recurrent:
+                starts = torch.tensor([float(self._episode_start)])
+                self._lstm_before = self._lstm
+                actions, values, log_probs, self._lstm = self.model.policy(
+                    self._tensor(self._obs), self._lstm, starts, deterministic=self.greedy)
+                if self.greedy:
+                    return int(actions[0])
+            elif self.greedy:
                 return int(self.model.policy._predict(self._tensor(self._obs),
                                                       deterministic=True)[0])
-            actions, values, log_probs = self.model.policy(self._tensor(self._obs))
+            else:
+                actions, values, log_probs = self.model.policy(self._tensor(self._obs))
         self._pending = (actions.cpu().numpy().reshape(-1, 1), values, log_probs)
         return int(self._pending[0][0, 0])
 
@@ -206,15 +249,16 @@ class PPOAgent:
         reward = transition.reward * self.config.ppo.reward_scale
         if transition.truncated and not transition.terminated:
             reward += self.model.gamma * self.value(reached)
+        recurrent = {"lstm_states": self._lstm_before} if self.recurrent else {}
         self.buffer.add(self._obs[None], actions, np.array([reward], np.float32),
-                        np.array([self._episode_start]), values, log_probs)
+                        np.array([self._episode_start]), values, log_probs, **recurrent)
         self.model.num_timesteps += 1
         if self.buffer.full:
             self._update(reached, transition.terminated or transition.truncated)
 
     def _update(self, reached: np.ndarray, done: bool) -> None:
         with torch.no_grad():
-            last_values = self.model.policy.predict_values(self._tensor(reached))
+            last_values = self._values(reached, done)
         self.buffer.compute_returns_and_advantage(last_values=last_values,
                                                   dones=np.array([done]))
         self.model.train()
@@ -227,7 +271,7 @@ class PPOAgent:
 
     def learning_state(self) -> dict[str, Any]:
         """Between attempts, all that the next attempt depends on beyond the model: the
-        filled part of the rollout buffer (``BUFFER_FIELDS``, NumPy arrays; the observations
+        filled part of the rollout buffer (:attr:`fields`, NumPy arrays; the observations
         in the observation space's type), the counts
         (``num_updates``, ``num_timesteps``) and the random streams' states (``torch_rng``,
         a uint8 array; ``numpy_rng``, NumPy's legacy global state as a JSON-able dict)."""
@@ -236,7 +280,7 @@ class PPOAgent:
         kind, keys, position, has_gauss, cached = np.random.get_state()  # noqa: NPY002
         return {
             "buffer": {name: getattr(self.buffer, name)[:filled].astype(self._dtype(name))
-                       for name in BUFFER_FIELDS},
+                       for name in self.fields},
             "num_updates": self.num_updates, "num_timesteps": self.model.num_timesteps,
             "torch_rng": torch.get_rng_state().numpy().copy(),
             "numpy_rng": {"kind": kind, "keys": keys.tolist(), "position": int(position),
@@ -254,11 +298,14 @@ class PPOAgent:
         """Put back what :meth:`learning_state` gave (after ``PPO.load``, which reseeds the
         streams). Raises ValueError if the buffer's arrays do not fit this agent's."""
         self.buffer.reset()
-        lengths = {len(state["buffer"][name]) for name in BUFFER_FIELDS}
+        missing = [name for name in self.fields if name not in state["buffer"]]
+        if missing:
+            raise ValueError(f"the saved rollout buffer lacks {', '.join(missing)}")
+        lengths = {len(state["buffer"][name]) for name in self.fields}
         if len(lengths) != 1 or lengths.pop() >= self.buffer.buffer_size:
             raise ValueError(f"the saved rollout buffer's fields differ in length or fill "
                              f"it (n_steps is {self.buffer.buffer_size})")
-        for name in BUFFER_FIELDS:
+        for name in self.fields:
             saved, mine = state["buffer"][name], getattr(self.buffer, name)
             if saved.shape[1:] != mine.shape[1:] or saved.dtype != self._dtype(name):
                 raise ValueError(f"the saved rollout buffer's {name} are {saved.dtype} "

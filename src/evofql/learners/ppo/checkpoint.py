@@ -35,6 +35,15 @@ from evofql.training.run_dir import ATTEMPT_INTEGERS, ATTEMPT_NUMBERS, RunDir
 BUFFER_FIELDS = ("observations", "actions", "rewards", "episode_starts", "values", "log_probs")
 """The fields of SB3's rollout buffer that :meth:`~evofql.learners.ppo.agent.PPOAgent.observe` fills
 (the returns and advantages are computed from them at each update)."""
+RECURRENT_BUFFER_FIELDS = ("hidden_states_pi", "cell_states_pi", "hidden_states_vf",
+                           "cell_states_vf")
+"""The LSTM states that sb3-contrib's recurrent buffer holds beside them, each step's."""
+
+
+def buffer_fields(recurrent: bool) -> tuple[str, ...]:
+    """The rollout buffer's fields a checkpoint holds (:attr:`PPOSettings.recurrent
+    <evofql.learners.ppo.config.PPOSettings.recurrent>`: with the LSTM states)."""
+    return BUFFER_FIELDS + (RECURRENT_BUFFER_FIELDS if recurrent else ())
 FORMAT = "evofql-ppo-checkpoint"
 VERSION = 2
 """1: the rows of ``attempts.csv`` in the checkpoint; 2: the attempts done and the lengths of
@@ -66,7 +75,7 @@ def save(path: Path, config: dict[str, Any], appended: dict[str, Any], model: by
              **{k: learning_state[k] for k in ("num_updates", "num_timesteps", "numpy_rng")}}
     arrays = io.BytesIO()
     np.savez(arrays, torch_rng=learning_state["torch_rng"],
-             **{f"buffer.{name}": learning_state["buffer"][name] for name in BUFFER_FIELDS})
+             **{f"buffer.{name}": array for name, array in learning_state["buffer"].items()})
     data = io.BytesIO()
     with zipfile.ZipFile(data, "w", zipfile.ZIP_STORED) as archive:
         for name, content in ((STATE, json.dumps(state).encode()), (MODEL, model),
@@ -100,16 +109,18 @@ def load(path: Path) -> dict[str, Any]:
     model = members[MODEL]
     files.check_checkpoint_header(state, path, name="PPO checkpoint", format=FORMAT,
                                   parts=PARTS)
-    _check(path, state, arrays)
+    fields = _check(path, state, arrays)
     learning_state = {
-        "buffer": {name: arrays[f"buffer.{name}"] for name in BUFFER_FIELDS},
+        "buffer": {name: arrays[f"buffer.{name}"] for name in fields},
         "torch_rng": arrays["torch_rng"],
         **{k: state[k] for k in ("num_updates", "num_timesteps", "numpy_rng")}}
     return {**state, "model": model, "learning_state": learning_state}
 
 
-def _check(path: Path, state: dict[str, Any], arrays: dict[str, np.ndarray]) -> None:
-    """The parts' types; whether the buffer fits the agent is
+def _check(path: Path, state: dict[str, Any], arrays: dict[str, np.ndarray]
+           ) -> tuple[str, ...]:
+    """The parts' types, and the buffer's fields the run's config needs (returned); whether
+    the buffer fits the agent is
     :meth:`~evofql.learners.ppo.agent.PPOAgent.restore_learning_state`'s to say."""
     def fail(key: str, reason: str) -> CheckpointError:
         return CheckpointError(f"{path}: damaged PPO checkpoint ({key}: {reason})")
@@ -131,9 +142,11 @@ def _check(path: Path, state: dict[str, Any], arrays: dict[str, np.ndarray]) -> 
         np.random.RandomState().set_state(numpy_state(state["numpy_rng"]))
     except (TypeError, ValueError, KeyError, OverflowError) as error:
         raise fail("numpy_rng", f"not a NumPy random state ({error})") from None
-    names = ["torch_rng", *(f"buffer.{name}" for name in BUFFER_FIELDS)]
+    fields = buffer_fields(config.ppo.recurrent)
+    names = ["torch_rng", *(f"buffer.{name}" for name in fields)]
     missing = [name for name in names if name not in arrays]
     if missing:
         raise fail(ARRAYS, f"missing {', '.join(missing)}")
     if arrays["torch_rng"].dtype != np.uint8 or arrays["torch_rng"].ndim != 1:
         raise fail("torch_rng", "expected a flat uint8 array")
+    return fields

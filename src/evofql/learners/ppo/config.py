@@ -70,6 +70,11 @@ class PPOSettings:
     """Largest norm of the gradient (clipped beyond it)."""
     num_threads: int = 1
     """Torch threads (results are bit-for-bit reproducible for the same number)."""
+    recurrent: bool = False
+    """sb3-contrib's ``RecurrentPPO`` with an LSTM policy (``MlpLstmPolicy`` /
+    ``CnnLstmPolicy``, its defaults: one layer of 256 cells for the actor and one for the
+    critic) instead of PPO: a memory of the attempt so far, which the feed-forward policy
+    lacks."""
     reward_scale: float = 1.0
     """Factor on every reward before PPO learns from it (not on the rewards recorded).
     R1's unit α is 1e-5 (Table II), so its returns are far below the value network's
@@ -88,10 +93,10 @@ class PPOSettings:
             raise ValueError(f"PPO's num_threads must be >= 1, got {self.num_threads}")
 
     def model_kwargs(self) -> dict[str, Any]:
-        """The keyword arguments of ``stable_baselines3.PPO`` (all but ``num_threads`` and
-        ``reward_scale``, which the agent applies)."""
+        """The keyword arguments of ``stable_baselines3.PPO`` or ``RecurrentPPO`` (all but
+        ``num_threads``, ``reward_scale`` and ``recurrent``, which the agent applies)."""
         return {k: v for k, v in dataclasses.asdict(self).items()
-                if k not in ("num_threads", "reward_scale")}
+                if k not in ("num_threads", "reward_scale", "recurrent")}
 
 
 @dataclass(frozen=True)
@@ -123,6 +128,12 @@ class PPOConfig(EnvSettings):
             raise ValueError(f"PPO's image_size must be >= 36 (SB3's NatureCNN), "
                              f"got {self.image_size}")
         self.env_config()  # checks the preset and the budget as a FQL run's
+
+    @property
+    def learner_name(self) -> str:
+        """The run's learner as tables name it: ``ppo-<observation>``, ``ppo-lstm-...`` for
+        the recurrent policy."""
+        return f"ppo-{'lstm-' if self.ppo.recurrent else ''}{self.observation}"
 
     @classmethod
     def from_train_config(cls, config: TrainConfig, **ppo_fields: Any) -> PPOConfig:
