@@ -72,6 +72,11 @@ def register(subparsers) -> None:
                         help="finished training runs (FQL or PPO) to benchmark")
     parser.add_argument("--policy", action="append", choices=BASELINE_NAMES, default=[],
                         help="a baseline to benchmark (repeatable)")
+    parser.add_argument("--at-attempts", type=int, nargs="+", default=[], metavar="N",
+                        help="drive each FQL run's tables as each attempt N began instead of "
+                             "its final one (its starts/ records; the attempt after its last: "
+                             "the final table; the run need not be finished): its learning "
+                             "curve, and the training cost to a success rate")
     parser.add_argument("--suite", choices=SUITES, default=None,
                         help="the split whose fixed suite of layouts is driven (default: test)")
     parser.add_argument("--per-family", type=int, default=None, metavar="N",
@@ -120,10 +125,10 @@ def register(subparsers) -> None:
 def _plan(args):
     """The plan that the subjects given, then ``--config``, ``--set`` and the flags ask for,
     each over the one before (a one-line error for a subject that is none)."""
-    from evofql.experiments.benchmark_plan import BenchmarkPlan, baseline_subject, run_subject
+    from evofql.experiments.benchmark_plan import BenchmarkPlan, baseline_subject
 
-    subjects = ([run_subject(path) for path in args.run_dirs]
-                + [baseline_subject(name) for name in args.policy])
+    subjects = [subject for path in args.run_dirs for subject in _run_subjects(path, args)]
+    subjects += [baseline_subject(name) for name in args.policy]
     plan, _ = settings_given(
         BenchmarkPlan, BenchmarkPlan(subjects=tuple(subjects)), args, "benchmark settings",
         fixed=("subjects",),
@@ -134,6 +139,16 @@ def _plan(args):
              "time_limit_s": args.time_limit,
              "scenarios": tuple(args.scenario) if args.scenario else None}
     return dataclasses.replace(plan, **{k: v for k, v in flags.items() if v is not None})
+
+
+def _run_subjects(path, args) -> list:
+    """The run in ``path``'s subjects: its final table or model, or with ``--at-attempts``
+    its tables as each of those attempts began (the attempt after the last: the final)."""
+    from evofql.experiments.benchmark_plan import run_subject
+
+    if not args.at_attempts:
+        return [run_subject(path)]
+    return [run_subject(path, attempt) for attempt in args.at_attempts]
 
 
 def _overall_line(results, subject) -> str:
@@ -212,7 +227,7 @@ def run(args) -> int:
     if args.report is not None:
         if args.markdown is None:
             raise ValueError("--report DIR needs --markdown FILE, the page to write")
-        if args.run_dirs or args.policy or args.out is not None:
+        if args.run_dirs or args.policy or args.at_attempts or args.out is not None:
             raise ValueError("--report writes the page of a benchmark; it takes no subject "
                              "and no --out")
         return _report(args)

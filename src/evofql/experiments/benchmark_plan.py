@@ -2,7 +2,8 @@
 stopped benchmark resume.
 
 - A **subject** (:class:`Subject`) is a finished training run, its final Q-table greedy and
-  frozen, or a PPO run's saved model (:func:`run_subject`), or a baseline of
+  frozen, or a PPO run's saved model (:func:`run_subject`), or a FQL run's table as one of
+  its attempts began (a point of its learning curve), or a baseline of
   :data:`evofql.baselines.registry.BASELINES` (:func:`baseline_subject`). Its label comes from
   typed data, never from its path: a run's ``config.json`` (learner, preset, reward and
   evolution, the scenario or layouts it trained in, seed), a baseline's name. Two subjects
@@ -38,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from evofql.experiments.evaluations import run_env_config
+from evofql.experiments.evaluations import has_started_table, run_env_config
 from evofql.experiments.jobs import variant_name
 from evofql.experiments.scenario_files import (
     check_scenarios,
@@ -94,6 +95,15 @@ class Subject:
     safety_distance_m: float | None = None
     """The sonar safety routine of the run's config (None: off; always off for a baseline
     and for PPO)."""
+    attempt: int | None = None
+    """A FQL run's table as attempt N began (its start record, ``starts/``): a point of its
+    learning curve; None: the run's final table."""
+    trained_steps: int | None = None
+    """With :attr:`attempt`: the control steps of the attempts before it."""
+    trained_s: float | None = None
+    """With :attr:`attempt`: the wall time of the attempts before it on the machine that
+    ran them (:func:`~evofql.experiments.wall_time.measure_run`, breaks left out); None
+    where the files cannot time it."""
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -115,24 +125,33 @@ def baseline_subject(policy: str) -> Subject:
                    policy=policy)
 
 
-def run_subject(run_dir: Path) -> Subject:
+def run_subject(run_dir: Path, attempt: int | None = None) -> Subject:
     """The finished training run in ``run_dir``, labelled by its ``config.json``:
     ``<learner> <preset> <variant>, <trained in>, seed <seed>``, e.g. ``fql evofql r1-evo,
-    curve, seed 3``.
+    curve, seed 3``; with ``attempt``, the table the FQL run began attempt N with (a point of
+    its learning curve, ``..., seed 3, before attempt 51``; the run need not be finished).
 
     Raises
     ------
     ValueError
-        No run there, its config damaged, or the run not finished (no ``finished.json``:
-        a benchmark drives a run's final table).
+        No run there, its config damaged, the run not finished (no ``finished.json``:
+        a benchmark drives a run's final table), or ``attempt`` given for a PPO run or one
+        without that attempt's start record.
     """
+    from evofql.experiments.wall_time import measure_run
+
     run = RunDir(run_dir)
     config = run_env_config(run)
-    if not run.is_finished():
+    settings = run.read_settings()
+    ppo = is_ppo_settings(settings)
+    if attempt is not None and (ppo or not has_started_table(run, attempt)):
+        raise ValueError(f"{run_dir}: no table as attempt {attempt} began (a FQL run's "
+                         f"{run.start_file(attempt).relative_to(run.path)}, or the final "
+                         "table of a finished run for the attempt after its last)")
+    if attempt is None and not run.is_finished():
         raise ValueError(f"{run_dir}: not finished (no {RunDir.FINISHED}): a benchmark drives "
                          "a run's final table or model")
-    settings = run.read_settings()
-    if is_ppo_settings(settings):
+    if ppo:
         learner = PPOConfig.from_dict(settings).learner_name
         variant = config.reward
     else:
@@ -141,10 +160,20 @@ def run_subject(run_dir: Path) -> Subject:
     trained_in = (scenario_group(config.scenario) if config.layouts is None
                   else f"layouts {config.layouts} ({config.split})")
     label = f"{learner} {config.preset} {variant}, {trained_in}, seed {config.seed}"
+    cost = {}
+    if attempt is not None:
+        label += f", before attempt {attempt}"
+        before = [row for row in run.read_attempts() if int(row["attempt"]) < attempt]
+        timing = measure_run(run, before_attempt=attempt) if before else None
+        cost = {"attempt": attempt,
+                "trained_steps": sum(int(row["num_steps"]) for row in before),
+                "trained_s": 0.0 if not before else None if timing is None
+                else timing["wall_time_s"]}
     return Subject(label=label, name=directory_name(label), run_dir=str(run_dir),
                    learner=learner, preset=config.preset, variant=variant,
                    trained_in=trained_in, seed=config.seed,
-                   safety_distance_m=None if learner != "fql" else config.safety_distance_m)
+                   safety_distance_m=None if learner != "fql" else config.safety_distance_m,
+                   **cost)
 
 
 def check_subjects(subjects: tuple[Subject, ...]) -> None:

@@ -131,7 +131,7 @@ def cell_policy(subject: Subject, seed: int):
     settings = dataclasses.replace(EnvSettings.of(run_env_config(run)), layouts=None,
                                    time_limit_s=None, backend="mujoco",
                                    collision_distance_m=COLLISION_DISTANCE_M)
-    agent, _ = trained_agent(run, seed=seed)
+    agent, _ = trained_agent(run, seed=seed, attempt=subject.attempt)
     return agent, settings
 
 

@@ -256,9 +256,11 @@ def plan_evaluations(run_dirs: Sequence[Path], options: EvaluationOptions, *,
     return planned
 
 
-def trained_agent(run: RunDir, *, seed: int, learning: str = "frozen") -> tuple[Policy, str]:
+def trained_agent(run: RunDir, *, seed: int, learning: str = "frozen",
+                  attempt: int | None = None) -> tuple[Policy, str]:
     """The policy of the trained run in ``run`` and its evaluation's label: a FQL run's final
-    Q-table greedy (ε = 0; frozen, or learning within each episode with ``learning="online"``,
+    Q-table (with ``attempt``: the table it began attempt N with, its start record) greedy
+    (ε = 0; frozen, or learning within each episode with ``learning="online"``,
     :data:`LEARNING_MODES`), with the run's perception, drive, camera and safety routine, its
     ties broken by ``numpy.random.default_rng(seed)``; or a PPO run's saved model, greedy.
     What ``evofql evaluate`` and ``evofql benchmark`` drive.
@@ -280,8 +282,11 @@ def trained_agent(run: RunDir, *, seed: int, learning: str = "frozen") -> tuple[
         from evofql.learners.ppo.run import greedy_ppo_agent
         ppo_config = PPOConfig.from_dict(run_settings)
         return greedy_ppo_agent(run, ppo_config), f"{ppo_config.learner_name}-greedy"
-    q = run.load_qtable(num_rules=config.perception.num_rules,
-                        num_actions=robot.NUM_ACTIONS)
+    if attempt is None:
+        q = run.load_qtable(num_rules=config.perception.num_rules,
+                            num_actions=robot.NUM_ACTIONS)
+    else:
+        q = _started_table(run, attempt, (config.perception.num_rules, robot.NUM_ACTIONS))
     common = dict(perception=config.perception, fql=config.fql,
                   rng=np.random.default_rng(seed), q=q,
                   safety_distance_m=config.safety_distance_m,
@@ -290,6 +295,34 @@ def trained_agent(run: RunDir, *, seed: int, learning: str = "frozen") -> tuple[
     if learning == "online":
         return OnlineGreedyAgent(**common), "fql-greedy-online"
     return FQLAgent(**common, greedy=True), "fql-greedy"
+
+
+def _is_final(run: RunDir, attempt: int) -> bool:
+    """Whether ``attempt`` is the one after a finished run's last."""
+    return run.is_finished() and attempt == len(run.read_attempts()) + 1
+
+
+def has_started_table(run: RunDir, attempt: int) -> bool:
+    """Whether ``run`` has the table it began ``attempt`` with: a start record, or the final
+    table of a finished run for the attempt after its last."""
+    return run.start_file(attempt).exists() or _is_final(run, attempt)
+
+
+def _started_table(run: RunDir, attempt: int, shape: tuple[int, int]):
+    """The Q-table ``run`` began ``attempt`` with (its start record; the attempt after a
+    finished run's last: its final table), of ``shape``."""
+    import numpy as np
+
+    if not run.start_file(attempt).exists() and _is_final(run, attempt):
+        return run.load_qtable(num_rules=shape[0], num_actions=shape[1])
+    record = run.read_start(attempt)
+    if record is None:
+        raise ValueError(f"{run.path}: no start record of attempt {attempt}")
+    q = np.asarray(record["q"], dtype=float)
+    if q.shape != shape:
+        raise ValueError(f"{run.start_file(attempt)}: a table of shape {q.shape}, the run's "
+                         f"rules and actions make {shape}")
+    return q
 
 
 def evaluate_run(run_dir: str, options: dict[str, Any], out: str) -> dict[str, Any]:

@@ -45,12 +45,15 @@ MAX_BREAK_S = 60.0
 METHOD = "file modification times (evofql.experiments.wall_time)"
 
 
-def measure_run(run: RunDir, *, max_break_s: float = MAX_BREAK_S) -> dict[str, Any] | None:
+def measure_run(run: RunDir, *, max_break_s: float = MAX_BREAK_S,
+                before_attempt: int | None = None) -> dict[str, Any] | None:
     """The wall time of the run in ``run`` from its files' modification times: a document
     with ``wall_time_s`` (the attempts' sum, breaks left out), ``num_attempts``,
     ``num_breaks``, ``num_steps`` (the attempts' control steps) and ``method``; None when
-    the run lacks a trajectory or start record to time (e.g. an export, a PPO run)."""
-    attempts = run.read_attempts()
+    the run lacks a trajectory or start record to time (e.g. an export, a PPO run). With
+    ``before_attempt``, of the attempts before it only."""
+    attempts = [row for row in run.read_attempts()
+                if before_attempt is None or int(row["attempt"]) < before_attempt]
     numbers = [int(row["attempt"]) for row in attempts]
     records = [(run.start_file(n), run.trajectory_file(n)) for n in numbers]
     if not attempts or not all(a.exists() and b.exists() for a, b in records):

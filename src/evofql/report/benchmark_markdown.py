@@ -25,6 +25,7 @@ from evofql.analysis.benchmark import (
 from evofql.analysis.benchmark_targets import judge_benchmark_targets, targets_markdown
 from evofql.analysis.layout_learning import LayoutLearning, read_layout_learning
 from evofql.analysis.statistics import BOOTSTRAP_RESAMPLES
+from evofql.analysis.training_cost import learning_curves, training_cost_markdown
 from evofql.environment.rewards import COLLISION_DISTANCE_M
 from evofql.evaluation.episodes import DEFAULT_JITTER
 from evofql.evaluation.paths import PATH_EVERY
@@ -37,6 +38,7 @@ from evofql.experiments.benchmark_plan import (
 from evofql.experiments.benchmark_run import cell_dir, read_paths
 from evofql.report.layout_learning_markdown import layout_learning_markdown
 from evofql.visualisation.benchmark_paths import PathsPanel, plot_benchmark_paths
+from evofql.visualisation.learning_curves import plot_learning_curves
 from evofql.world.layouts import FAMILIES
 
 COMMAND = ("evofql benchmark --report results/benchmark --learning results/layout-learning "
@@ -44,6 +46,8 @@ COMMAND = ("evofql benchmark --report results/benchmark --learning results/layou
 """The command that writes the committed page (from the repository's root)."""
 FIGURE = "figures/benchmark-paths.png"
 """The figure of the paths, relative to the page."""
+CURVES_FIGURE = "figures/benchmark-learning-curves.png"
+"""The figure of the learning curves (a benchmark with ``--at-attempts``), beside the page."""
 FIGURE_PER_FAMILY = 4
 """Layouts of each family in the figure: the first four of the suite's, 16 in all."""
 
@@ -196,6 +200,9 @@ def benchmark_markdown(results: BenchmarkResults, provenance: dict, *,
                      f"{_time(cell)} |")
     if navigator:
         parts += ["", *targets_markdown(*judge_benchmark_targets(results, navigator))]
+    curves = learning_curves(results)
+    if curves:
+        parts += ["", *training_cost_markdown(curves, plan.suite, CURVES_FIGURE)]
     if figure is not None:
         parts += ["", "## Paths", "",
                   f"Every subject's episodes on {len(figure_layouts(results))} layouts of "
@@ -254,4 +261,9 @@ def write_benchmark_page(root: Path, markdown: Path, learning: Path | None = Non
     markdown.parent.mkdir(parents=True, exist_ok=True)
     markdown.write_text(document, encoding="utf-8")
     figure = write_benchmark_figure(root, results, markdown.parent / FIGURE)
-    return [markdown] + ([figure] if figure is not None else [])
+    curves = learning_curves(results)
+    written = [markdown] + ([figure] if figure is not None else [])
+    if curves:
+        written.append(plot_learning_curves(curves, results.plan.suite,
+                                            markdown.parent / CURVES_FIGURE))
+    return written
