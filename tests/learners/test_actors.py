@@ -99,3 +99,21 @@ def test_the_command_trains_with_two_actors_and_refuses_the_live_view(tmp_path, 
     assert len(RunDir(out).read_attempts()) == 2 and RunDir(out).is_finished()
     assert main([*flags[:-1], str(tmp_path / "live"), "--live", str(tmp_path / "live.png")]) == 2
     assert "--live follows one robot's steps" in capsys.readouterr().err
+
+
+def test_dask_actors_write_the_files_of_local_actors(two_actors, tmp_path, dask_command_line):
+    """Two actors on two one-thread Dask workers started the usual way: the same run, bit
+    for bit, as on local processes."""
+    address = dask_command_line.scheduler()
+    for _ in range(2):
+        dask_command_line.worker(nthreads=1)
+    dask_command_line.wait_for_workers(2)
+    out = tmp_path / "run-on-dask"  # tmp_path / "dask" is the cluster's
+    ActorsTrainingRun(tiny_config(actors=2), out, scheduler=address).run()
+    assert run_files(out) == run_files(two_actors)
+
+
+def test_a_scheduler_needs_actors(tmp_path, capsys):
+    assert main(["train", "--scenario", "curve", "--attempts", "1", "--quiet", "--scheduler",
+                 "tcp://127.0.0.1:8786", "--out", str(tmp_path / "run")]) == 2
+    assert "--scheduler places the actors of --actors N" in capsys.readouterr().err

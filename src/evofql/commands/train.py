@@ -22,6 +22,7 @@ bad one.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import sys
 from pathlib import Path
 from typing import Any, Literal
@@ -55,6 +56,10 @@ def register(subparsers) -> None:
                         help="keep DIR/live.png a picture of the current attempt")
     parser.add_argument("--live-every", type=float, default=5.0, metavar="SECONDS",
                         help="refresh --live's picture at most this often (default: 5)")
+    parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                        help="with --actors above 1: the actors live on this Dask "
+                             "scheduler's workers (start them with --nthreads 1), not in "
+                             "local processes")
     add_backend_arguments(parser, connection=False)
     parser.set_defaults(run=run, backend=None)  # None: the --config's, --set's or preset's
 
@@ -241,6 +246,9 @@ def run_attempts(training, label: str, args, watchers=()):
 
 def run(args) -> int:
     learner, config, ppo_config = train_configs(args)
+    if args.scheduler is not None and (learner == "ppo" or config.actors < 2):
+        raise SettingsError("--scheduler places the actors of --actors N (N above 1) on a "
+                            "Dask cluster; a one-robot run has none")
     if learner == "ppo":
         from evofql.learners.ppo.run import PPOTrainingRun
         return _train(args, ppo_config, PPOTrainingRun, kind=ppo_config.learner_name,
@@ -256,7 +264,7 @@ def run(args) -> int:
         if config.backend != "mujoco":
             raise SettingsError(f"--actors above 1 needs the embedded simulator (each actor "
                                 f"builds its own), not backend {config.backend!r}")
-        run_class = ActorsTrainingRun
+        run_class = functools.partial(ActorsTrainingRun, scheduler=args.scheduler)
     return _train(args, config, run_class,
                   kind="evo" if config.evolution.enabled else "non-evo",
                   learned=lambda _, summary: f"{summary.num_children_bred} children bred",

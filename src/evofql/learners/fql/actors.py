@@ -30,16 +30,24 @@ middle of a round resumes at the round's start (the attempts after the checkpoin
 from the append-only files and driven again), ending with the files of a run never stopped.
 
 The actors are processes of this machine (``multiprocessing``'s spawn start method: each
-builds its own MuJoCo scene and renderer once). The live view (``--live``) follows one
-robot's steps and is not offered with more than one actor; nor is the CoppeliaSim backend
-(one simulator).
+builds its own MuJoCo scene and renderer once), or, with ``--scheduler tcp://HOST:PORT``,
+Dask actors (:class:`Actor` objects living on the cluster's workers, ``client.submit(Actor,
+..., actor=True)``), placed round robin over the workers; start the workers with one thread
+each (``dask worker tcp://HOST:PORT --nthreads 1``; more workers than cores gains nothing),
+since a worker runs its actors' calls one at a time. As any process can drive any actor's
+attempt, a run on Dask writes the files of the same run on local processes, bit for bit.
+A scheduler or worker lost in a round stops the run with its last round's checkpoint
+written: the same command with ``--resume`` goes on from there. The live view (``--live``)
+follows one robot's steps and is not offered with more than one actor; nor is the
+CoppeliaSim backend (one simulator).
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import multiprocessing
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -118,18 +126,75 @@ def _drive(attempt: int, q: np.ndarray, stream_state: dict[str, Any]) -> Attempt
     return _ACTOR.drive(attempt, q, stream_state)
 
 
+class DaskActor(Actor):
+    """An :class:`Actor` built on a Dask worker from the run's settings as plain data."""
+
+    def __init__(self, config: dict[str, Any]):
+        super().__init__(TrainConfig.from_dict(config))
+
+
+Drive = Callable[[int, int, np.ndarray, dict[str, Any]], Any]
+"""``drive(actor, attempt, q, stream_state)``: a future-like (``.result()``) of actor number
+``actor``'s :class:`AttemptReport`."""
+
+
+@contextlib.contextmanager
+def local_actors(config: TrainConfig) -> Iterator[Drive]:
+    """``config.actors`` actors in processes of this machine."""
+    context = multiprocessing.get_context("spawn")
+    with cf.ProcessPoolExecutor(config.actors, mp_context=context, initializer=_start_actor,
+                                initargs=(config.to_dict(),)) as pool:
+        yield lambda actor, attempt, q, state: pool.submit(_drive, attempt, q, state)
+
+
+@contextlib.contextmanager
+def dask_actors(config: TrainConfig, scheduler: str) -> Iterator[Drive]:
+    """``config.actors`` Dask actors on the workers of the scheduler at ``scheduler``.
+
+    Raises
+    ------
+    OSError
+        The scheduler cannot be reached.
+    ValueError
+        Not a scheduler address.
+    RuntimeError
+        The cluster has no workers.
+    """
+    from distributed import Client
+
+    try:
+        client = Client(scheduler, timeout="20s")
+    except OSError as error:
+        raise OSError(f"cannot reach the Dask scheduler at {scheduler}: {error}") from error
+    except ValueError as error:
+        raise ValueError(f"not a Dask scheduler address: {scheduler}: {error}") from None
+    try:
+        workers = sorted(client.nthreads())
+        if not workers:
+            raise RuntimeError(f"the Dask cluster at {scheduler} has no workers")
+        futures = [client.submit(DaskActor, config.to_dict(), actor=True, pure=False,
+                                 workers=[workers[i % len(workers)]])
+                   for i in range(config.actors)]
+        actors = [future.result() for future in futures]
+        yield lambda actor, attempt, q, state: actors[actor].drive(attempt, q, state)
+    finally:
+        client.close()
+
+
 class ActorsTrainingRun(TrainingRun):
     """A :class:`~evofql.learners.fql.run.TrainingRun` whose attempts ``config.actors``
     actors drive in rounds (module docstring); the same files, checkpoint and resume.
 
-    ``backend`` is not used (each actor builds its own simulator) and is closed at once.
+    ``backend`` is not used (each actor builds its own simulator) and is closed at once;
+    ``scheduler``: the Dask scheduler whose workers hold the actors (None: local processes).
     """
 
     def __init__(self, config: TrainConfig, out_dir: Path, *, resume: bool = False,
-                 backend: Backend | None = None):
+                 backend: Backend | None = None, scheduler: str | None = None):
         if backend is not None:
             backend.close()
         super().__init__(config, out_dir, resume=resume)
+        self.scheduler = scheduler
         states = actor_stream_states(config.seed, config.actors)
         if self._resumed_rng is not None:
             saved = self._resumed_rng.get("actors")
@@ -154,24 +219,23 @@ class ActorsTrainingRun(TrainingRun):
         """Do the remaining attempts in rounds; ``callbacks`` see each attempt's end (not its
         steps, which are in the actors' processes) after its files are written."""
         if self.num_attempts_done < self.config.num_attempts:
-            context = multiprocessing.get_context("spawn")
-            with cf.ProcessPoolExecutor(self.config.actors, mp_context=context,
-                                        initializer=_start_actor,
-                                        initargs=(self.config.to_dict(),)) as pool:
+            actors = (local_actors(self.config) if self.scheduler is None
+                      else dask_actors(self.config, self.scheduler))
+            with actors as drive:
                 while self.num_attempts_done < self.config.num_attempts:
-                    self._round(pool, callbacks)
+                    self._round(drive, callbacks)
         summary = self.summary()
         if self.num_attempts_done >= self.config.num_attempts:
             self.run_dir.finish(asdict(summary))
         return summary
 
-    def _round(self, pool: cf.Executor, callbacks: Sequence[Callback]) -> None:
+    def _round(self, drive: Drive, callbacks: Sequence[Callback]) -> None:
         first = self.num_attempts_done + 1
         count = min(self.config.actors, self.config.num_attempts - first + 1)
         q = self.agent.controller.q
         starts = self.stream_states[:count]
         reports = [future.result() for future in [
-            pool.submit(_drive, first + i, q, starts[i]) for i in range(count)]]
+            drive(i, first + i, q, starts[i]) for i in range(count)]]
         evolved = int(self._round_from_child)
         child = None
         for report, start in zip(reports, starts, strict=True):
