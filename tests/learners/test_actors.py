@@ -117,3 +117,68 @@ def test_a_scheduler_needs_actors(tmp_path, capsys):
     assert main(["train", "--scenario", "curve", "--attempts", "1", "--quiet", "--scheduler",
                  "tcp://127.0.0.1:8786", "--out", str(tmp_path / "run")]) == 2
     assert "--scheduler places the actors of --actors N" in capsys.readouterr().err
+
+
+def test_replay_learns_from_the_steps_as_the_controller_did():
+    from evofql.control.fuzzy_q import FQLController, FQLSettings, Transitions, replay
+
+    settings = FQLSettings(learning_rate=0.2, discount=0.9, exploration=0.3)
+    rng = np.random.default_rng(4)
+    controller = FQLController(3, 2, settings=settings, rng=rng, q=rng.normal(size=(3, 2)))
+    start, steps = controller.q, []
+    for k in range(6):
+        phi = rng.dirichlet(np.ones(3))
+        controller.act(phi)
+        phi_next, terminal = rng.dirichlet(np.ones(3)), k == 5
+        steps.append((*controller.pending, k - 2.5, phi_next, terminal))
+        controller.learn(k - 2.5, None if terminal else phi_next, terminal=terminal)
+    transitions = Transitions(*(np.array([s[i] for s in steps]) for i in range(5)))
+    replayed = replay(start, transitions, learning_rate=0.2, discount=0.9)
+    np.testing.assert_array_equal(replayed, controller.q)  # bit for bit
+    # By hand, the first step: q[i, k_i] += 0.2 (r + 0.9 V(x') - Q(x, a)) phi_i.
+    phi, chosen, reward, phi_next, _ = steps[0]
+    value = sum(phi[i] * start[i, chosen[i]] for i in range(3))
+    delta = reward + 0.9 * sum(phi_next[i] * start[i].max() for i in range(3)) - value
+    first = replay(start, Transitions(*(np.array([steps[0][i]]) for i in range(5))),
+                   learning_rate=0.2, discount=0.9)
+    expected = start.copy()
+    expected[np.arange(3), chosen] += 0.2 * delta * phi
+    np.testing.assert_allclose(first, expected, rtol=1e-12)
+
+
+def replay_config(actors):
+    config = dataclasses.replace(tiny_config(actors=actors, num_attempts=3),
+                                 actor_updates="replay")
+    return dataclasses.replace(config, evolution=dataclasses.replace(config.evolution,
+                                                                    enabled=False))
+
+
+def test_replayed_actors_learn_each_others_steps_in_turn(tmp_path):
+    """One actor replaying is the one-robot run; with two, the table after a round is actor
+    0's steps then actor 1's learned from again on the round's table."""
+    from evofql.control.fuzzy_q import replay
+    from evofql.learners.fql.actors import Actor
+
+    TrainingRun(dataclasses.replace(replay_config(1), actor_updates="sum"),
+                tmp_path / "one-robot").run()
+    ActorsTrainingRun(replay_config(1), tmp_path / "one-actor").run()
+    one_robot = without_checkpoint(run_files(tmp_path / "one-robot"))
+    one_actor = without_checkpoint(run_files(tmp_path / "one-actor"))
+    assert {k: v for k, v in one_actor.items() if k != "config.json"} == \
+        {k: v for k, v in one_robot.items() if k != "config.json"}
+    config = replay_config(2)
+    ActorsTrainingRun(config, tmp_path / "two").run()
+    assert json.loads((tmp_path / "two" / "config.json").read_text())["actor_updates"] == \
+        "replay"
+    actor, q0 = Actor(config), np.zeros((8, 4))
+    reports = [actor.drive(1 + i, q0, state)
+               for i, state in enumerate(actor_stream_states(config.seed, 2))]
+    actor.env.close()
+    np.testing.assert_array_equal(replay(q0, reports[0].transitions, learning_rate=0.2,
+                                         discount=0.9), reports[0].q_end)
+    shared = q0
+    for report in reports:
+        shared = replay(shared, report.transitions, learning_rate=0.2, discount=0.9)
+    assert RunDir(tmp_path / "two").read_start(3)["q"] == shared.tolist()
+    summed = reports[0].q_end + (reports[1].q_end - q0)
+    assert not np.array_equal(shared, summed)

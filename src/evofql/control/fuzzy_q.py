@@ -279,6 +279,40 @@ def _apply_td_error(
     return q_next
 
 
+@dataclass(frozen=True)
+class Transitions:
+    """The steps an agent learned from, in order, as :meth:`FQLController.learn` saw them:
+    each step's firing strengths ``phi`` and rules' actions ``chosen`` (shape (T, rules)),
+    its ``reward`` and ``terminal`` flag (T,), and the next state's firing strengths
+    ``phi_next`` (T, rules; a terminal step's row is not read)."""
+
+    phi: np.ndarray
+    chosen: np.ndarray
+    reward: np.ndarray
+    phi_next: np.ndarray
+    terminal: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.reward)
+
+
+def replay(q: np.ndarray, transitions: Transitions, *, learning_rate: float,
+           discount: float) -> np.ndarray:
+    """The table after learning from ``transitions`` in order from ``q``, each step as
+    :meth:`FQLController.learn` does it (eqs. (4)–(6), ΔQ against the table as it is then):
+    from the table an agent started with, its own steps give the table it ended with, bit
+    for bit."""
+    q = np.array(q, dtype=float)
+    for k in range(len(transitions)):
+        terminal = bool(transitions.terminal[k])
+        phi, chosen = transitions.phi[k], transitions.chosen[k]
+        delta = td_error(q, phi, chosen, float(transitions.reward[k]),
+                         None if terminal else transitions.phi_next[k], discount=discount,
+                         terminal=terminal)
+        q = _apply_td_error(q, phi, chosen, delta, learning_rate=learning_rate)
+    return q
+
+
 class FQLController:
     """The live q table and the step awaiting its reward, for a training loop.
 
@@ -325,6 +359,14 @@ class FQLController:
     def q(self) -> np.ndarray:
         """A copy of the live q table, shape (num_rules, num_actions)."""
         return self._q.copy()
+
+    @property
+    def pending(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The step awaiting its reward: its state's firing strengths and the rules'
+        actions (copies), or None."""
+        if self._pending is None:
+            return None
+        return self._pending[0].copy(), self._pending[1].copy()
 
     @property
     def awaiting_reward(self) -> bool:

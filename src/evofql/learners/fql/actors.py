@@ -15,7 +15,14 @@ where Q_i is actor i's table at the end of its attempt: the accumulated updates 
 asynchronous one-step Q-learning (Mnih et al., "Asynchronous methods for deep reinforcement
 learning", ICML 2016), applied once a round instead of as they come, so that the run is
 deterministic given its seed and N (and with N = 1 it is the one-robot run, bit for bit:
-Q ← Q_0). Each attempt is then archived and scored by the evolutionary correction in
+Q ← Q_0). With ``actor_updates = "replay"`` (``--actor-updates replay``), the actors send
+back the steps they learned from instead, and the learner learns from them again, actor
+after actor, each step's ΔQ of eq. (4) taken against the shared table as it is then
+(:func:`~evofql.control.fuzzy_q.replay`): batched updates from the actors' transitions.
+Actor 0's steps give Q_0 exactly; actor 1's then move the table from there rather than from
+Q, so that two actors' changes of the same entries are not counted twice over (a sum of two
+changes of step ε each is one change of step 2ε). Still deterministic, and the one-robot run
+with N = 1. Each attempt is then archived and scored by the evolutionary correction in
 attempt order, as in a one-robot run (its table: the actor's Q_i); when the trigger breeds
 a child after one of the round's attempts (eq. 7), the last child bred is the next round's
 table instead of the sum.
@@ -54,6 +61,7 @@ from typing import Any
 
 import numpy as np
 
+from evofql.control.fuzzy_q import Transitions, replay
 from evofql.environment.rollout import AttemptResult, Callback, rollout
 from evofql.environment.settings import EnvSettings, make_env
 from evofql.learners.fql.agent import FQLAgent
@@ -85,6 +93,8 @@ class AttemptReport:
     """Its exploration stream's state after the attempt."""
     layout: dict[str, Any] | None
     """The row of ``layouts.csv`` (a run that draws its layouts), else None."""
+    transitions: Transitions | None = None
+    """The steps the actor learned from (``actor_updates = "replay"``), else None."""
 
 
 class Actor:
@@ -102,15 +112,47 @@ class Actor:
 
     def drive(self, attempt: int, q: np.ndarray, stream_state: dict[str, Any]) -> AttemptReport:
         """Attempt ``attempt`` from table ``q`` with the exploration stream at
-        ``stream_state``, learning online."""
-        self.agent.controller.set_q(q)
+        ``stream_state``, learning online (and recording the steps learned from, with
+        ``actor_updates = "replay"``)."""
+        controller = self.agent.controller
+        controller.set_q(q)
         self.rng.bit_generator.state = stream_state
         recorder = TrajectoryRecorder()
-        result, = rollout(self.env, self.agent, num_attempts=1, first_attempt=attempt,
-                          seed=self.config.seed, callbacks=[recorder])
+        steps: list[tuple] = []
+        if self.config.actor_updates == "replay":
+            learn = controller.learn
+
+            def recording_learn(reward, phi_next, *, terminal):
+                phi, chosen = controller.pending
+                steps.append((phi, chosen, reward,
+                              None if phi_next is None else np.array(phi_next, dtype=float),
+                              terminal))
+                return learn(reward, phi_next, terminal=terminal)
+
+            controller.learn = recording_learn
+        try:
+            result, = rollout(self.env, self.agent, num_attempts=1, first_attempt=attempt,
+                              seed=self.config.seed, callbacks=[recorder])
+        finally:
+            vars(controller).pop("learn", None)
         layout = layout_row(attempt, self.env) if self.config.layouts is not None else None
-        return AttemptReport(result, recorder.rows, self.agent.controller.end_attempt(),
-                             self.rng.bit_generator.state, layout)
+        transitions = (_transitions(steps, controller.num_rules)
+                       if self.config.actor_updates == "replay" else None)
+        return AttemptReport(result, recorder.rows, controller.end_attempt(),
+                             self.rng.bit_generator.state, layout, transitions)
+
+
+def _transitions(steps: list[tuple], num_rules: int) -> Transitions:
+    """The recorded ``(phi, chosen, reward, phi_next, terminal)`` steps as arrays (a
+    terminal step's ``phi_next``, which may be None, as NaN)."""
+    empty = np.full(num_rules, np.nan)
+    return Transitions(
+        phi=np.array([s[0] for s in steps], dtype=float).reshape(-1, num_rules),
+        chosen=np.array([s[1] for s in steps], dtype=np.int64).reshape(-1, num_rules),
+        reward=np.array([s[2] for s in steps], dtype=float),
+        phi_next=np.array([empty if s[3] is None else s[3] for s in steps],
+                          dtype=float).reshape(-1, num_rules),
+        terminal=np.array([s[4] for s in steps], dtype=bool))
 
 
 _ACTOR: Actor | None = None
@@ -255,6 +297,12 @@ class ActorsTrainingRun(TrainingRun):
             self.stream_states[i] = report.stream_state
         if child is not None:
             shared = child
+        elif self.config.actor_updates == "replay":
+            shared = q
+            for report in reports:
+                shared = replay(shared, report.transitions,
+                                learning_rate=self.config.fql.learning_rate,
+                                discount=self.config.fql.discount)
         else:
             shared = reports[0].q_end.copy()
             for report in reports[1:]:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 from evofql.control.evolution import EvolutionSettings
 from evofql.control.fuzzy_q import FQLSettings
@@ -25,6 +25,8 @@ from evofql.training.run_dir import RunDir
 from evofql.training.settings_loader import MAX_MAGNITUDE, settings_from_dict
 from evofql.world.robot import DriveSettings
 
+ACTOR_UPDATES = ("sum", "replay")
+"""The values of :attr:`TrainConfig.actor_updates`."""
 SETTING_RANGES: dict[str, tuple[float, float]] = {
     "seed": (0, 2**63 - 1),
     "num_attempts": (1, 1_000_000),
@@ -75,8 +77,13 @@ class TrainConfig(EnvSettings):
     actors: int = 1
     """Robots driving attempts in parallel, each in a process of its own, for one shared
     Q-table (:mod:`evofql.learners.fql.actors`: rounds of ``actors`` attempts from the same
-    table, their updates summed); 1: one robot, the paper's loop. Written into
-    ``config.json`` only when not 1."""
+    table, their updates summed or replayed, :attr:`actor_updates`); 1: one robot, the
+    paper's loop. Written into ``config.json`` only when not 1."""
+    actor_updates: Literal["sum", "replay"] = "sum"
+    """How a round's actors update the shared table (:mod:`evofql.learners.fql.actors`):
+    ``"sum"``, each actor's change of the table added to it; ``"replay"``, each actor's steps
+    learned from again, actor after actor, on the shared table. Written into
+    ``config.json`` only when not ``"sum"``."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -84,6 +91,9 @@ class TrainConfig(EnvSettings):
             raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {self.preset!r}")
         if self.num_attempts < 1:
             raise ValueError(f"num_attempts must be >= 1, got {self.num_attempts}")
+        if self.actor_updates not in ACTOR_UPDATES:
+            raise ValueError(f"actor_updates must be one of {', '.join(ACTOR_UPDATES)}, got "
+                             f"{self.actor_updates!r}")
         if self.safety_ring_m is not None and self.safety_distance_m is None:
             raise ValueError("safety_ring_m extends the safety routine: set "
                              "safety_distance_m too")
@@ -95,6 +105,8 @@ class TrainConfig(EnvSettings):
         document = super().to_dict()
         if self.actors == 1:
             del document["actors"]
+        if self.actor_updates == "sum":
+            del document["actor_updates"]
         if self.safety_ring_m is None:
             del document["safety_ring_m"]
         return document
