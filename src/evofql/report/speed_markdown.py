@@ -37,10 +37,18 @@ def _read(folder: Path, name: str) -> dict[str, Any] | None:
     return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
 
 
+ACTORS_COMPARISONS = (
+    ("actors", "Learning per attempt with two actors", "`--actors 2`"),
+    ("actors-replay", "Learning per attempt with two actors replaying each other's steps",
+     "`--actors 2 --actor-updates replay`"))
+"""The learning comparisons of two actors with one robot: the folder beside
+``results/speed`` that holds the runs, the section's title, and the actors' flags."""
+
+
 def speed_markdown(folder: Path, actors_runs: Path | None = None) -> str:
     """The page's text from the benchmarks' files in ``folder`` (``results/speed``) and the
-    learning comparison of two actors in ``actors_runs`` (default: ``folder``'s sibling
-    ``actors``, i.e. ``results/actors``)."""
+    learning comparisons of two actors (:data:`ACTORS_COMPARISONS`) in the folders beside
+    it, or the first of them in ``actors_runs``."""
     lines = [
         "# Speed and scale", "",
         "Generated from `results/speed/` by `" + PAGE_COMMAND + "`; every figure below was "
@@ -54,8 +62,9 @@ def speed_markdown(folder: Path, actors_runs: Path | None = None) -> str:
     lines += _training_section(_read(folder, TRAINING_FILE))
     lines += _soak_section(_read(folder, SOAK_FILE))
     lines += _actors_section(_read(folder, ACTORS_FILE))
-    lines += _actors_learning_section(
-        compare_actors(actors_runs if actors_runs is not None else folder.parent / "actors"))
+    for index, (name, title, flags) in enumerate(ACTORS_COMPARISONS):
+        runs = actors_runs if actors_runs is not None and index == 0 else folder.parent / name
+        lines += _actors_learning_section(compare_actors(runs), name, title, flags)
     return "\n".join(lines).rstrip("\n") + "\n"
 
 
@@ -161,13 +170,16 @@ def _actors_section(actors: dict[str, Any] | None) -> list[str]:
     return lines
 
 
-def _actors_learning_section(comparison: ActorsComparison | None) -> list[str]:
-    lines = ["## Learning per attempt with two actors", "",
+def _actors_learning_section(comparison: ActorsComparison | None, name: str, title: str,
+                             flags: str) -> list[str]:
+    lines = [f"## {title}", "",
              "The rule, written before the runs, and the commands are in "
-             "`results/actors/README.md`: preset `evofql`, s-curve, 50 attempts, fresh seeds "
-             "100–109, one robot against `--actors 2`.", ""]
+             f"`results/{name}/README.md`: preset `evofql`, s-curve, 50 attempts, fresh seeds, "
+             f"one robot against {flags}.", ""]
     if comparison is None:
         return [*lines, "Not run yet (no seed finished in both cells).", ""]
+    lines[-2] = lines[-2].replace("fresh seeds", "fresh seeds "
+                                  f"{comparison.seeds[0]}–{comparison.seeds[-1]}")
     one, two = comparison.successes["one"], comparison.successes["two"]
     first_one, first_two = comparison.first["one"], comparison.first["two"]
     test, survival = comparison.successes_test, comparison.first_test
