@@ -23,6 +23,7 @@ def test_a_ppo_config_keeps_the_environment_of_the_train_config_it_came_from():
     ({"learner": "fql"}, "learner must be 'ppo'"),
     ({"ppo": {"reward_scale": 0.0}}, "reward_scale must be > 0"),
     ({"num_attempts": 0}, "num_attempts: must be from 1 to"),
+    ({"safety_ring_m": 0.15}, "safety_ring_m extends the safety routine"),
 ])
 def test_bad_ppo_settings_are_refused_with_the_reason(settings, message):
     data = {**PPOConfig().to_dict(), **settings}
@@ -33,7 +34,7 @@ def test_bad_ppo_settings_are_refused_with_the_reason(settings, message):
 
 
 @pytest.mark.parametrize("flags", [["--learning-rate", "0.1"], ["--patience", "3"],
-                                   ["--safety-distance", "0.3"]])
+                                   ["--init-qtable", "q.json"]])
 def test_train_refuses_fql_flags_for_ppo(flags, tmp_path, capsys):
     assert main(["train", "--learner", "ppo", "--out", str(tmp_path / "run"), *flags]) == 2
     assert "not for --learner ppo" in capsys.readouterr().err

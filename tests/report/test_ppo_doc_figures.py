@@ -68,17 +68,17 @@ def _ppo_configs() -> list[tuple[Path, dict]]:
 
 
 def test_ppo_has_no_safety_routine_and_fql_evofql_drives_with_it():
-    from evofql.commands.train import FQL_ONLY
+    from evofql.commands.train import PPO_SAFETY
     from evofql.learners.ppo.config import PPOConfig
-    assert "safety_distance_m" in FQL_ONLY
-    assert "safety_distance_m" not in {f.name for f in dataclasses.fields(PPOConfig)}
+    assert "safety_distance_m" in PPO_SAFETY
+    assert PPOConfig().safety_distance_m is None  # off unless asked for, whatever the preset
     ppo = _ppo_configs()
     assert len(ppo) > 100 and all("safety_distance_m" not in config for _, config in ppo)
     assert all(row["num_safety_steps"] == "0" and row["evolved"] == "0"
                for run, _ in ppo for row in _rows(run / "attempts.csv"))
-    assert ("`--learner ppo` refuses it; a PPO run's `config.json` has no `safety_distance_m` "
-            "and its `attempts.csv` counts no safety step") in DOC
-    assert "(`evolved` and `num_safety_steps` are 0)" in DOC
+    assert ("every committed PPO run so far ran without it: its `config.json` has no "
+            "`safety_distance_m` and its `attempts.csv` counts no safety step") in DOC
+    assert "(`evolved` is 0, and so is `num_safety_steps` without the safety routine)" in DOC
 
     def distances(preset: str) -> set:
         runs = [*LEARNERS.glob(f"attempts-*/fql-{preset}/*/seed-*"),

@@ -179,6 +179,7 @@ def _configs(overrides: dict[str, Any]):
             raise SettingsError(f"{', '.join(keys)}: only for --learner ppo",
                                 keys[0] if len(keys) == 1 else None)
         return learner, config, None
+    safety = {key: overrides.pop(key) for key in PPO_SAFETY if key in overrides}
     fql_only = [key for key in flat_keys(overrides) if key in FQL_ONLY or (
         key.split(".")[0] in FQL_ONLY and key not in ALSO_FOR_PPO)]
     if fql_only:
@@ -186,7 +187,7 @@ def _configs(overrides: dict[str, Any]):
                             fql_only[0] if len(fql_only) == 1 else None)
     environment = config.to_dict()
     ppo_config = PPOConfig.from_dict({**{name: environment[name] for name in ENV_FIELDS
-                                         if name in environment}, **ppo_own})
+                                         if name in environment}, **ppo_own, **safety})
     return learner, config, ppo_config
 
 
@@ -302,8 +303,11 @@ def _train(args, config, run_class, *, kind: str, learned, files: str, final: st
     return 0
 
 
-FQL_ONLY = ("init_qtable", "safety_distance_m", "fql", "evolution")
+FQL_ONLY = ("init_qtable", "fql", "evolution")
 """Settings (and sections) that a PPO run cannot honour: the FQL method's."""
+PPO_SAFETY = ("safety_distance_m", "safety_ring_m")
+"""The sonar safety routine: a PPO run has it only where given (``--safety-distance``),
+never from the preset, whose routine is the FQL method's."""
 ALSO_FOR_PPO = ("evolution.enabled",)
 """Settings of :data:`FQL_ONLY`'s sections that ``--learner ppo`` takes and ignores
 (``--no-evo``, as before the flags were generated)."""

@@ -21,6 +21,13 @@ the rollout's), and logs into a logger without outputs. The model is saved with 
 ``save`` (a zip of its parameters and settings); ``PPO.load`` unpickles parts of that
 file, so load only models you made yourself.
 
+With the sonar safety routine (:attr:`~evofql.learners.ppo.config.PPOConfig.safety_distance_m`,
+the FQL method's :func:`~evofql.learners.fql.safety.safety_action`), a step the routine takes
+over is driven by it and left out of the rollout buffer, as the FQL controller neither acts
+nor learns on it: the buffer holds the policy's steps only, each with its own reward (the
+steps between two of them in the routine's hands are not bootstrapped across, as SB3's loop
+would with no gap: a simplification for both learners alike).
+
 With :attr:`~evofql.learners.ppo.config.PPOSettings.recurrent`, the model is sb3-contrib's
 ``RecurrentPPO`` (an LSTM policy), driven as its own ``collect_rollouts`` drives it: each
 step's LSTM states (actor's and critic's) go into its recurrent rollout buffer with the step,
@@ -65,6 +72,7 @@ from evofql.environment.features import (
 )
 from evofql.environment.perceiving import AgentPerception
 from evofql.environment.rollout import Transition
+from evofql.learners.fql.safety import safety_action
 from evofql.learners.ppo.checkpoint import buffer_fields, numpy_state
 from evofql.learners.ppo.config import PPOConfig
 from evofql.world import robot
@@ -193,6 +201,8 @@ class PPOAgent:
         """A recurrent policy's states after the last step (None: not recurrent)."""
         self._lstm_before: RNNStates | None = None
         """Its states before the last step: what the buffer stores with it."""
+        self._reflex = False
+        """Whether the safety routine took the last step."""
 
     def _tensor(self, obs: np.ndarray) -> torch.Tensor:
         return obs_as_tensor(obs[None], self.model.device)
@@ -221,6 +231,11 @@ class PPOAgent:
             self._lstm = self._zero_states()
 
     def act(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> int:
+        reflex = safety_action(observation["sonar"], self.config.safety_distance_m,
+                               self.config.safety_ring_m)
+        self._reflex = reflex is not None
+        if self._reflex:
+            return reflex
         with torch.no_grad():
             if self.recurrent:
                 starts = torch.tensor([float(self._episode_start)])
@@ -239,6 +254,9 @@ class PPOAgent:
 
     def observe(self, transition: Transition) -> None:
         reached = self.encoder.update(transition)
+        if self._reflex:  # the routine's step: perceived, not the policy's, not learned
+            self._obs = reached
+            return
         if not self.greedy:
             self._store(transition, reached)
         self._obs = reached
@@ -267,7 +285,7 @@ class PPOAgent:
         self.num_updates += 1
 
     def step_details(self) -> dict[str, Any]:
-        return self.encoder.details()
+        return {**self.encoder.details(), "safety": int(self._reflex)}
 
     def learning_state(self) -> dict[str, Any]:
         """Between attempts, all that the next attempt depends on beyond the model: the

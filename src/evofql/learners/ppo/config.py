@@ -115,10 +115,22 @@ class PPOConfig(EnvSettings):
     num_attempts: int = 50
     perception: PerceptionSettings = field(default_factory=PerceptionSettings)
     """The flow perception of the ``"features"`` observation."""
+    safety_distance_m: float | None = None
+    """The sonar safety routine of a FQL run (:mod:`evofql.learners.fql.safety`), for PPO on
+    the same terms: a central sonar below this distance runs the escape routine instead of
+    the policy, and PPO neither chooses nor learns from that step (it is not put into the
+    rollout buffer); None: off, whatever the preset's FQL routine (``--safety-distance`` sets
+    it for ``--learner ppo``). Written into ``config.json`` only when set."""
+    safety_ring_m: float | None = None
+    """The routine's side and rear sonars too (FQL's ``safety_ring_m``); None: the central
+    sonars only. Written into ``config.json`` only when set."""
     learner: str = LEARNER
 
     def __post_init__(self) -> None:
         super().__post_init__()
+        if self.safety_ring_m is not None and self.safety_distance_m is None:
+            raise ValueError("safety_ring_m extends the safety routine: set "
+                             "safety_distance_m too")
         if self.learner != LEARNER:
             raise ValueError(f"a PPO config's learner must be {LEARNER!r}, got {self.learner!r}")
         if self.observation not in OBSERVATIONS:
@@ -128,6 +140,15 @@ class PPOConfig(EnvSettings):
             raise ValueError(f"PPO's image_size must be >= 36 (SB3's NatureCNN), "
                              f"got {self.image_size}")
         self.env_config()  # checks the preset and the budget as a FQL run's
+
+    def to_dict(self) -> dict[str, Any]:
+        """The settings as plain data (a run's ``config.json``); the safety routine's only
+        when set, so that a run without it has the config it had before PPO could have it."""
+        document = super().to_dict()
+        for name in ("safety_distance_m", "safety_ring_m"):
+            if document[name] is None:
+                del document[name]
+        return document
 
     @property
     def learner_name(self) -> str:

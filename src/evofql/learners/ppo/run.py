@@ -5,7 +5,8 @@ The attempt budget is a FQL run's: ``num_attempts`` episodes, whatever their len
 updates every ``n_steps`` steps within them. The files (:class:`~evofql.training.run_dir.RunDir`)
 are a FQL run's, less what only the FQL method has: ``config.json`` (:class:`PPOConfig`,
 ``"learner": "ppo"``, with torch's and SB3's versions in the provenance), ``attempts.csv``
-(``evolved`` and ``num_safety_steps`` are 0), ``trajectories/``, ``ppo-model.zip`` (after
+(``evolved`` is 0; ``num_safety_steps`` counts the safety routine's steps, 0 without it),
+``trajectories/``, ``ppo-model.zip`` (after
 the first attempt and every attempt in which PPO updated), ``ppo-checkpoint.zip`` (after every
 attempt, the other files first), ``summary.json`` and ``finished.json``. ``evofql evaluate``
 evaluates the saved model greedily.
@@ -85,7 +86,8 @@ class PPOTrainingRun(AttemptRun):
     def on_attempt_end(self, result: AttemptResult) -> None:
         """Write the attempt's row and trajectory, the model if PPO updated, then the
         checkpoint."""
-        self._append_attempt(result)
+        self._append_attempt(result, num_safety_steps=sum(
+            step["safety"] for step in self._trajectory.rows))
         model = self.agent.save_model()
         if self.agent.num_updates != self._saved_updates:
             self.run_dir.save_ppo_model(model)
