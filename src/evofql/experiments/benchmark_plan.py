@@ -93,8 +93,8 @@ class Subject:
     e.g. ``layouts corridor,rooms (train)``."""
     seed: int | None = None
     safety_distance_m: float | None = None
-    """The sonar safety routine of the run's config (None: off; always off for a baseline
-    and for PPO)."""
+    """The sonar safety routine of the run's config (None: off; always off for a baseline,
+    and for a PPO run unless it was trained with ``--safety-distance``)."""
     attempt: int | None = None
     """A FQL run's table as attempt N began (its start record, ``starts/``): a point of its
     learning curve; None: the run's final table."""
@@ -152,11 +152,13 @@ def run_subject(run_dir: Path, attempt: int | None = None) -> Subject:
         raise ValueError(f"{run_dir}: not finished (no {RunDir.FINISHED}): a benchmark drives "
                          "a run's final table or model")
     if ppo:
-        learner = PPOConfig.from_dict(settings).learner_name
-        variant = config.reward
+        ppo_config = PPOConfig.from_dict(settings)
+        learner, variant = ppo_config.learner_name, config.reward
+        safety = ppo_config.safety_distance_m
     else:
         learner = "fql"
         variant = variant_name(config.reward, config.evolution.enabled)
+        safety = config.safety_distance_m
     trained_in = (scenario_group(config.scenario) if config.layouts is None
                   else f"layouts {config.layouts} ({config.split})")
     label = f"{learner} {config.preset} {variant}, {trained_in}, seed {config.seed}"
@@ -172,7 +174,7 @@ def run_subject(run_dir: Path, attempt: int | None = None) -> Subject:
     return Subject(label=label, name=directory_name(label), run_dir=str(run_dir),
                    learner=learner, preset=config.preset, variant=variant,
                    trained_in=trained_in, seed=config.seed,
-                   safety_distance_m=None if learner != "fql" else config.safety_distance_m,
+                   safety_distance_m=safety,
                    **cost)
 
 
