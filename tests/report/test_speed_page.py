@@ -87,3 +87,14 @@ def test_the_learning_comparison_follows_its_rule(tmp_path):
         (tmp_path / "actors" / "two" / f"seed-{seed}").rename(tmp_path / f"old-{seed}")
         fake_run(tmp_path / "actors" / "two" / f"seed-{seed}", "cccccs")
     assert compare_actors(tmp_path / "actors").verdict == "worse"
+
+
+def test_a_comparison_short_of_its_seeds_has_no_verdict(tmp_path):
+    for seed in range(3):
+        fake_run(tmp_path / "actors-replay" / "one" / f"seed-{seed}", "ccsscs")
+        fake_run(tmp_path / "actors-replay" / "two" / f"seed-{seed}", "cccccs")
+    page = speed_markdown(tmp_path / "speed", tmp_path / "no-actors")
+    section = page.split("## Learning per attempt with two actors replaying")[1]
+    assert "INCOMPLETE: 3 of the rule's 10 seeds, no verdict yet" in section
+    assert "Verdict by the rule" not in section and "finished so far: 0–2" in section
+    assert "no effect is detectable at this size" in section

@@ -43,6 +43,9 @@ ACTORS_COMPARISONS = (
      "`--actors 2 --actor-updates replay`"))
 """The learning comparisons of two actors with one robot: the folder beside
 ``results/speed`` that holds the runs, the section's title, and the actors' flags."""
+ACTORS_RULE_SEEDS = 10
+"""The seeds each comparison's rule names (its README): with fewer finished in both cells,
+the figures so far are shown and no verdict."""
 
 
 def speed_markdown(folder: Path, actors_runs: Path | None = None) -> str:
@@ -178,8 +181,10 @@ def _actors_learning_section(comparison: ActorsComparison | None, name: str, tit
              f"one robot against {flags}.", ""]
     if comparison is None:
         return [*lines, "Not run yet (no seed finished in both cells).", ""]
-    lines[-2] = lines[-2].replace("fresh seeds", "fresh seeds "
-                                  f"{comparison.seeds[0]}–{comparison.seeds[-1]}")
+    done = f"{comparison.seeds[0]}–{comparison.seeds[-1]}"
+    lines[-2] = lines[-2].replace("fresh seeds", f"fresh seeds {done}"
+                                  if len(comparison.seeds) >= ACTORS_RULE_SEEDS
+                                  else f"fresh seeds (finished so far: {done})")
     one, two = comparison.successes["one"], comparison.successes["two"]
     first_one, first_two = comparison.first["one"], comparison.first["two"]
     test, survival = comparison.successes_test, comparison.first_test
@@ -194,10 +199,15 @@ def _actors_learning_section(comparison: ActorsComparison | None, name: str, tit
         f"p = {test.p_value:.3g}, r = {test.rank_biserial:+.2f}; first success, log-rank "
         f"p = {survival.p_value:.3g}"
         + ("" if survival.hazard_ratio is None else f", hazard ratio {survival.hazard_ratio:.2f}")
-        + f". Verdict by the rule: **{comparison.verdict}**. With "
-        f"{len(comparison.seeds)} pairs the Wilcoxon test detects (α = 0.05, 80 % power) "
-        f"only |r| ≥ {comparison.detectable_r:.2f}"
-        + (" (no effect is detectable at this size)" if comparison.detectable_r > 1 else "")
+        + (f". Verdict by the rule: **{comparison.verdict}**. With "
+           if len(comparison.seeds) >= ACTORS_RULE_SEEDS else
+           f". INCOMPLETE: {len(comparison.seeds)} of the rule's {ACTORS_RULE_SEEDS} seeds, "
+           "no verdict yet. With ")
+        + f"{len(comparison.seeds)} pairs "
+        + ("no effect is detectable at this size (α = 0.05, 80 % power)"
+           if comparison.detectable_r > 1 else
+           f"the Wilcoxon test detects (α = 0.05, 80 % power) only |r| ≥ "
+           f"{comparison.detectable_r:.2f}")
         + ".", ""]
     return lines
 
