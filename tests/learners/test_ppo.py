@@ -15,7 +15,7 @@ pytest.importorskip("stable_baselines3", reason="PPO needs the optional extra: "
 import torch
 
 from evofql.cli import main
-from evofql.environment.rollout import Callback, rollout
+from evofql.environment.rollout import rollout
 from evofql.environment.settings import EnvSettings, make_env
 from evofql.learners.fql.presets import preset_config
 from evofql.learners.ppo.agent import PPOAgent
@@ -23,6 +23,7 @@ from evofql.learners.ppo.config import PPOConfig, PPOSettings
 from evofql.learners.ppo.run import PPOTrainingRun
 from evofql.training.files import CheckpointError
 from evofql.training.run_dir import RunDir
+from run_callbacks import Rewards, StopAfter
 
 TINY_PPO = PPOSettings(n_steps=16, batch_size=8, n_epochs=2)
 
@@ -32,14 +33,6 @@ def tiny_config(observation="features", *, seed=5, time_limit_s=2.5, num_attempt
     environment = preset_config("tuned", scenario="curve", seed=seed,
                                 num_attempts=num_attempts, time_limit_s=time_limit_s)
     return PPOConfig.from_train_config(environment, observation=observation, ppo=TINY_PPO)
-
-
-class Rewards(Callback):
-    def __init__(self):
-        self.rewards = []
-
-    def on_step(self, step):
-        self.rewards.append(step.transition.reward)
 
 
 def parameters(agent):
@@ -125,17 +118,6 @@ def test_a_ppo_run_refuses_a_directory_that_holds_a_run(finished_ppo_run):
     directory, _ = finished_ppo_run
     with pytest.raises(FileExistsError, match="continue it with --resume"):
         PPOTrainingRun(tiny_config(), directory)
-
-
-class StopAfter(Callback):
-    """Stops the run (as Ctrl-C does) once attempt ``attempt`` has ended and been written."""
-
-    def __init__(self, attempt):
-        self.attempt = attempt
-
-    def on_attempt_end(self, result):
-        if result.attempt == self.attempt:
-            raise KeyboardInterrupt
 
 
 def model_parameters(directory):

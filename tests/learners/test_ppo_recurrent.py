@@ -14,34 +14,16 @@ pytest.importorskip("sb3_contrib", reason="RecurrentPPO needs the optional extra
 import torch
 
 from evofql.cli import main
-from evofql.environment.rollout import Callback, rollout
+from evofql.environment.rollout import rollout
 from evofql.environment.settings import EnvSettings, make_env
 from evofql.learners.fql.presets import preset_config
 from evofql.learners.ppo.agent import PPOAgent
 from evofql.learners.ppo.config import PPOConfig, PPOSettings
 from evofql.learners.ppo.run import PPOTrainingRun
 from evofql.training.run_dir import RunDir
+from run_callbacks import Rewards, StopAfter
 
 TINY_LSTM = PPOSettings(n_steps=16, batch_size=8, n_epochs=2, recurrent=True)
-
-
-class Rewards(Callback):
-    def __init__(self):
-        self.rewards = []
-
-    def on_step(self, step):
-        self.rewards.append(step.transition.reward)
-
-
-class StopAfter(Callback):
-    """Stops the run (as Ctrl-C does) once attempt ``attempt`` has ended and been written."""
-
-    def __init__(self, attempt):
-        self.attempt = attempt
-
-    def on_attempt_end(self, result):
-        if result.attempt == self.attempt:
-            raise KeyboardInterrupt
 
 
 def parameters(agent):

@@ -9,6 +9,8 @@ import re
 import statistics
 from pathlib import Path
 
+from doc_anchors import heading_anchors
+
 ROOT = Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "results"
 BASELINES = RESULTS / "baselines"
@@ -240,19 +242,9 @@ def test_where_the_goal_seeking_baselines_fail():
             "collide") in DOC
 
 
-def _slugs(page: str) -> set[str]:
-    found, seen = set(), {}
-    for line in (ROOT / "docs" / page).read_text().splitlines():
-        if line.startswith("#"):
-            slug = re.sub(r"[^\w\- ]", "", line.lstrip("#").strip().lower()).replace(" ", "-")
-            count = seen.get(slug, 0)
-            seen[slug] = count + 1
-            found.add(slug if count == 0 else f"{slug}-{count}")
-    return found
-
 
 def test_the_links_to_sections_land():
     links = re.findall(r"\]\(([\w.-]*\.md)?#([^)]+)\)", DOC)
     assert {page for page, _ in links} >= {"results.md", ""}
     for page, anchor in links:
-        assert anchor in _slugs(page or "baselines.md"), (page, anchor)
+        assert anchor in heading_anchors(ROOT / "docs" / (page or "baselines.md")), (page, anchor)

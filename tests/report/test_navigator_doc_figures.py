@@ -10,6 +10,7 @@ import re
 import statistics
 from pathlib import Path
 
+from doc_anchors import heading_anchors
 from evofql.analysis import navigator_targets
 from evofql.analysis.statistics import (
     first_success,
@@ -451,20 +452,10 @@ def test_the_pilots_without_the_ring():
             f"{collisions[0]} and {collisions[1]} % collisions") in DOC
 
 
-def _slugs(page: str) -> set[str]:
-    found, seen = set(), {}
-    for line in (ROOT / "docs" / page).read_text().splitlines():
-        if line.startswith("#"):
-            slug = re.sub(r"[^\w\- ]", "", line.lstrip("#").strip().lower()).replace(" ", "-")
-            count = seen.get(slug, 0)
-            seen[slug] = count + 1
-            found.add(slug if count == 0 else f"{slug}-{count}")
-    return found
-
 
 def test_the_links_to_generated_sections_land():
     links = re.findall(r"\]\(([\w.-]*\.md)?#([^)]+)\)", DOC)
     assert {page for page, _ in links} >= {"results.md", "speed.md"}
     assert ("results.md", "navigator-ablation-navigator-ablation") in links
     for page, anchor in links:
-        assert anchor in _slugs(page or "navigator.md"), (page, anchor)
+        assert anchor in heading_anchors(ROOT / "docs" / (page or "navigator.md")), (page, anchor)

@@ -11,6 +11,8 @@ import statistics
 from functools import cache
 from pathlib import Path
 
+from doc_anchors import heading_anchors
+
 ROOT = Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "results"
 LEARNERS = RESULTS / "learners"
@@ -440,19 +442,9 @@ def test_the_old_paper_runs_against_the_reproductions():
             < statistics.median(o.count("success") for o in there))
 
 
-def _slugs(page: str) -> set[str]:
-    found, seen = set(), {}
-    for line in (ROOT / "docs" / page).read_text().splitlines():
-        if line.startswith("#"):
-            slug = re.sub(r"[^\w\- ]", "", line.lstrip("#").strip().lower()).replace(" ", "-")
-            count = seen.get(slug, 0)
-            seen[slug] = count + 1
-            found.add(slug if count == 0 else f"{slug}-{count}")
-    return found
-
 
 def test_the_links_to_generated_sections_land():
     links = re.findall(r"\]\(([\w.-]+\.md)#([^)]+)\)", DOC)
     assert {page for page, _ in links} >= {"results.md", "speed.md"}
     for page, anchor in links:
-        assert anchor in _slugs(page), (page, anchor)
+        assert anchor in heading_anchors(ROOT / "docs" / page), (page, anchor)
