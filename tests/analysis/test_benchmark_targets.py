@@ -118,3 +118,23 @@ def test_the_page_gets_the_targets_with_navigator(tmp_path, capsys):
     assert document.index("## The navigator's targets") < document.index("## Paths")
     assert main(["benchmark", "--policy", "bug2", "--navigator", NAVIGATOR]) != 0
     assert "--navigator and --check go with --report DIR" in capsys.readouterr().err
+
+
+def test_ppo_runs_of_two_budgets_are_two_arms(tmp_path):
+    from types import SimpleNamespace
+
+    from evofql.analysis.benchmark_targets import Arm, ppo_arms
+    from evofql.experiments.benchmark_plan import Subject
+
+    def ppo(seed, attempts):
+        run = tmp_path / f"ppo-{attempts}-{seed}"
+        run.mkdir()
+        (run / "config.json").write_text(f'{{"num_attempts": {attempts}}}')
+        return Subject(label=f"ppo {attempts} {seed}", name=f"ppo-{attempts}-{seed}",
+                       run_dir=str(run), learner="ppo-features-goal", preset="evofql",
+                       variant="r1", trained_in="layouts corridor (train)", seed=seed)
+
+    subjects = (ppo(1, 300), ppo(2, 300), ppo(1, 3000))
+    arms = ppo_arms(SimpleNamespace(plan=SimpleNamespace(subjects=subjects)), Arm("none", ()))
+    assert [(len(a.subjects), a.label.split(", ")[-1]) for a in arms] == [
+        (2, "300 attempts (2 seeds)"), (1, "3000 attempts (1 seed)")]

@@ -51,6 +51,7 @@ from __future__ import annotations
 import csv
 import fnmatch
 import itertools
+import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -190,6 +191,10 @@ def paired_difference(results: BenchmarkResults, a: Arm, b: Arm, group: str, mea
                             len(layouts))
 
 
+def _seeds(count: int) -> str:
+    return f"{count} seed{'s' if count > 1 else ''}"
+
+
 def navigator_arm(results: BenchmarkResults, patterns: Sequence[str]) -> Arm:
     """The subjects whose directory names match any of ``patterns``, as one arm.
 
@@ -210,21 +215,33 @@ def navigator_arm(results: BenchmarkResults, patterns: Sequence[str]) -> Arm:
     learners = {(s.learner, s.preset, s.variant, s.trained_in) for s in subjects}
     label = (" + ".join(sorted(f"{learner} {preset} {variant}, {trained}"
                                for learner, preset, variant, trained in learners))
-             + f" ({len(subjects)} seed{'s' if len(subjects) > 1 else ''})")
+             + f" ({_seeds(len(subjects))})")
     return Arm(label, subjects)
+
+
+def _budget(subject: Subject) -> int | None:
+    """The attempts the subject's run was given (its ``config.json``), None where the run's
+    directory is not there."""
+    path = Path(subject.run_dir or "") / "config.json"
+    if subject.run_dir is None or not path.is_file():
+        return None
+    return json.loads(path.read_text(encoding="utf-8")).get("num_attempts")
 
 
 def ppo_arms(results: BenchmarkResults, exclude: Arm) -> list[Arm]:
     """The PPO subjects not in ``exclude``, one arm per (observation, preset, reward,
-    training layouts)."""
+    training layouts, budget of attempts): the runs of one setting at 1× and at 10× the
+    budget are two arms."""
     arms: dict[tuple, list[Subject]] = {}
     for subject in results.plan.subjects:
         if (subject.learner or "").startswith("ppo") and subject not in exclude.subjects:
-            key = (subject.learner, subject.preset, subject.variant, subject.trained_in)
+            key = (subject.learner, subject.preset, subject.variant, subject.trained_in,
+                   _budget(subject))
             arms.setdefault(key, []).append(subject)
-    return [Arm(f"{learner} {preset} {variant}, {trained} ({len(subjects)} seeds)",
-                tuple(subjects))
-            for (learner, preset, variant, trained), subjects in arms.items()]
+    return [Arm(f"{learner} {preset} {variant}, {trained}"
+                + ("" if budget is None else f", {budget} attempts")
+                + f" ({_seeds(len(subjects))})", tuple(subjects))
+            for (learner, preset, variant, trained, budget), subjects in arms.items()]
 
 
 def bug2_arm(results: BenchmarkResults) -> Arm | None:
