@@ -60,6 +60,7 @@ from pathlib import Path
 import numpy as np
 
 from evofql.analysis.benchmark import BenchmarkResults
+from evofql.analysis.navigator_targets import MET, MISSED, NOT_MEASURED, Target
 from evofql.analysis.statistics import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, holm_adjusted
 from evofql.experiments.benchmark_plan import OVERALL, BenchmarkLayout, Subject
 from evofql.world.layouts import FAMILIES
@@ -77,8 +78,7 @@ EXACT_SIGN_FLIP_MAX = 16
 SIGN_FLIP_DRAWS = 20_000
 SIGN_FLIP_SEED = 0
 BUG2 = "bug2"
-MET, MET_NOT_SIGNIFICANT, MISSED, NOT_MEASURED = (
-    "met", "met, not significant", "missed", "not measured")
+MET_NOT_SIGNIFICANT = "met, not significant"
 MEASURES = ("success", "spl")
 
 
@@ -123,15 +123,6 @@ class PairedDifference:
     difference: float
     p_value: float
     num_layouts: int
-
-
-@dataclass(frozen=True)
-class Target:
-    """One target's verdict and the figures behind it."""
-
-    name: str
-    verdict: str
-    detail: str
 
 
 def crossed_bootstrap_interval(matrix: np.ndarray, *, resamples: int = BOOTSTRAP_RESAMPLES,
