@@ -27,7 +27,7 @@ import numpy as np
 from evofql.environment.rollout import Callback, Step, rollout
 from evofql.environment.settings import EnvSettings, make_env
 from evofql.experiments.worker import single_threaded
-from evofql.learners.fql.agent import FQLAgent
+from evofql.learners.fql.agent import FQLAgent, agent_settings
 from evofql.learners.fql.presets import preset_config
 from evofql.learners.ppo.config import PPOConfig
 from evofql.learners.preset_names import PRESETS
@@ -89,11 +89,7 @@ def _agent(learner: str, config, env):
     the flow kernels compiled before the timing)."""
     if learner == "fql":
 
-        agent = FQLAgent(perception=config.perception, fql=config.fql,
-                         rng=np.random.default_rng(config.seed), drive=config.drive,
-                         camera_fov_deg=config.camera_fov_deg,
-                         safety_distance_m=config.safety_distance_m,
-                         safety_ring_m=config.safety_ring_m)
+        agent = FQLAgent(**agent_settings(config), rng=np.random.default_rng(config.seed))
     else:
         from evofql.learners.ppo.agent import PPOAgent
         agent = PPOAgent(PPOConfig.from_train_config(

@@ -27,7 +27,7 @@ import numpy as np
 from evofql.environment.navigation_env import NavigationEnv
 from evofql.environment.rollout import AttemptResult, Callback, Step, rollout
 from evofql.environment.settings import EnvSettings, make_env
-from evofql.learners.fql.agent import FQLAgent
+from evofql.learners.fql.agent import FQLAgent, agent_settings
 from evofql.learners.fql.config import TrainConfig
 from evofql.learners.fql.run import TrainingRun
 from evofql.sim.backend import Backend
@@ -154,10 +154,7 @@ class AttemptReplay:
         start = attempt_start(self.run_dir, self.config, attempt)
         rng = np.random.default_rng()
         rng.bit_generator.state = start.rng_state
-        self.agent = FQLAgent(perception=self.config.perception, fql=self.config.fql, rng=rng,
-                              q=start.q, safety_distance_m=self.config.safety_distance_m,
-                              safety_ring_m=self.config.safety_ring_m,
-                              drive=self.config.drive, camera_fov_deg=self.config.camera_fov_deg)
+        self.agent = FQLAgent(**agent_settings(self.config), rng=rng, q=start.q)
 
     @property
     def scenario(self) -> Scenario:

@@ -48,12 +48,11 @@ from evofql.evaluation.episodes import (
     write_evaluation,
 )
 from evofql.experiments.own_process import JobProcessError, call_in_own_process
-from evofql.learners.fql.agent import FQLAgent, OnlineGreedyAgent
+from evofql.learners.fql.agent import FQLAgent, OnlineGreedyAgent, agent_settings
 from evofql.learners.fql.config import TrainConfig, read_train_config
 from evofql.learners.ppo.config import PPOConfig, is_ppo_settings
 from evofql.sim.factory import CoppeliaSimSettings, make_backend
 from evofql.training.run_dir import RunDir
-from evofql.world import robot
 from evofql.world.scenario import StartJitter
 
 SUCCESS_CRITERION = 0.8
@@ -282,16 +281,12 @@ def trained_agent(run: RunDir, *, seed: int, learning: str = "frozen",
         from evofql.learners.ppo.run import greedy_ppo_agent
         ppo_config = PPOConfig.from_dict(run_settings)
         return greedy_ppo_agent(run, ppo_config), f"{ppo_config.learner_name}-greedy"
+    num_rules, num_actions = config.qtable_shape
     if attempt is None:
-        q = run.load_qtable(num_rules=config.perception.num_rules,
-                            num_actions=robot.NUM_ACTIONS)
+        q = run.load_qtable(num_rules=num_rules, num_actions=num_actions)
     else:
-        q = _started_table(run, attempt, (config.perception.num_rules, robot.NUM_ACTIONS))
-    common = dict(perception=config.perception, fql=config.fql,
-                  rng=np.random.default_rng(seed), q=q,
-                  safety_distance_m=config.safety_distance_m,
-                  safety_ring_m=config.safety_ring_m, drive=config.drive,
-                  camera_fov_deg=config.camera_fov_deg)
+        q = _started_table(run, attempt, config.qtable_shape)
+    common = dict(agent_settings(config), rng=np.random.default_rng(seed), q=q)
     if learning == "online":
         return OnlineGreedyAgent(**common), "fql-greedy-online"
     return FQLAgent(**common, greedy=True), "fql-greedy"

@@ -64,7 +64,7 @@ import numpy as np
 from evofql.control.fuzzy_q import Transitions, replay
 from evofql.environment.rollout import AttemptResult, Callback, rollout
 from evofql.environment.settings import EnvSettings, make_env
-from evofql.learners.fql.agent import FQLAgent
+from evofql.learners.fql.agent import FQLAgent, agent_settings
 from evofql.learners.fql.config import TrainConfig
 from evofql.learners.fql.run import TrainingRun, evolution_rows
 from evofql.sim.backend import Backend
@@ -105,10 +105,7 @@ class Actor:
         self.config = config
         self.env = make_env(EnvSettings.of(config))
         self.rng = np.random.default_rng()
-        self.agent = FQLAgent(perception=config.perception, fql=config.fql, rng=self.rng,
-                              safety_distance_m=config.safety_distance_m,
-                              safety_ring_m=config.safety_ring_m,
-                              drive=config.drive, camera_fov_deg=config.camera_fov_deg)
+        self.agent = FQLAgent(**agent_settings(config), rng=self.rng)
 
     def drive(self, attempt: int, q: np.ndarray, stream_state: dict[str, Any]) -> AttemptReport:
         """Attempt ``attempt`` from table ``q`` with the exploration stream at

@@ -6,7 +6,8 @@ after the environment step, the new frame is perceived and the TD update of eqs.
 uses the reward and the new φ. With Section V's sonar safety routine, a central sonar below
 ``safety_distance_m`` makes the agent run the escape action a4 instead, and that step is
 neither chosen nor learned by the controller; with ``safety_ring_m`` the routine watches the
-side and rear sonars too (:mod:`evofql.learners.fql.safety`).
+side and rear sonars too (:mod:`evofql.learners.fql.safety`). With ``controller_actions`` 3
+the controller chooses among a1–a3 only, and a4 is the routine's alone.
 
 In ``greedy`` mode (evaluation) every rule takes its best action (ε = 0, ties broken at
 random) and nothing is learned. :class:`OnlineGreedyAgent` evaluates a table as the method
@@ -24,6 +25,7 @@ import numpy as np
 from evofql.control.fuzzy_q import FQLController, FQLSettings, select_action
 from evofql.environment.perceiving import AgentPerception
 from evofql.environment.rollout import Transition
+from evofql.learners.fql.config import TrainConfig
 from evofql.learners.fql.safety import safety_action
 from evofql.perception.pipeline import PerceptionOutput, PerceptionSettings
 from evofql.world import robot
@@ -53,6 +55,10 @@ class FQLAgent:
         How the actions drive the wheels (the commanded ego-motion).
     camera_fov_deg : float
         The camera's field of view.
+    controller_actions : int
+        The first this many of Table I's actions are the controller's (its table's
+        columns); 3: a4 is the safety routine's alone
+        (:attr:`~evofql.learners.fql.config.TrainConfig.controller_actions`).
     """
 
     def __init__(self, *, perception: PerceptionSettings | None = None,
@@ -60,10 +66,11 @@ class FQLAgent:
                  q: np.ndarray | None = None, safety_distance_m: float | None = None,
                  greedy: bool = False, drive: DriveSettings | None = None,
                  camera_fov_deg: float = robot.CAMERA_FOV_DEG,
-                 safety_ring_m: float | None = None):
+                 safety_ring_m: float | None = None,
+                 controller_actions: int = robot.NUM_ACTIONS):
         self.perception = AgentPerception(perception, drive=drive,
                                           camera_fov_deg=camera_fov_deg)
-        self.controller = FQLController(self.perception.num_rules, robot.NUM_ACTIONS,
+        self.controller = FQLController(self.perception.num_rules, controller_actions,
                                         settings=fql or FQLSettings(), rng=rng, q=q)
         self.safety_distance_m = safety_distance_m
         self.safety_ring_m = safety_ring_m
@@ -105,6 +112,15 @@ class FQLAgent:
 
     def step_details(self) -> dict[str, Any]:
         return {**self._details, "densities": self.seen.densities}
+
+
+def agent_settings(config: TrainConfig) -> dict[str, Any]:
+    """The keyword arguments of :class:`FQLAgent` that a run's ``config`` sets: its
+    perception, controller, safety routine, drive, camera and actions."""
+    return dict(perception=config.perception, fql=config.fql,
+                safety_distance_m=config.safety_distance_m, safety_ring_m=config.safety_ring_m,
+                drive=config.drive, camera_fov_deg=config.camera_fov_deg,
+                controller_actions=config.controller_actions)
 
 
 class OnlineGreedyAgent(FQLAgent):

@@ -19,7 +19,6 @@ from evofql.learners.fql.config import SETTING_RANGES, TrainConfig
 from evofql.training import files
 from evofql.training.checkpoint_checks import CheckpointPart, check_appended, check_rows
 from evofql.training.run_dir import ATTEMPT_INTEGERS, ATTEMPT_NUMBERS, RunDir
-from evofql.world import robot
 
 
 def load_checkpoint(run_dir: RunDir) -> dict[str, Any]:
@@ -39,7 +38,7 @@ def check_checkpoint(document: dict[str, Any], path: Path) -> None:
         config = TrainConfig.from_dict(document["config"])
     except ValueError as error:
         raise part.fail("config", str(error)) from None
-    shape = (config.perception.num_rules, robot.NUM_ACTIONS)
+    shape = config.qtable_shape
     _check_controller(part, document["controller"], shape)
     _check_evolution(part, document["evolution"], shape)
     rng = part.mapping(document["rng"], "rng", ("controller", "evolution"))

@@ -23,7 +23,7 @@ from evofql.perception.pipeline import PerceptionSettings
 from evofql.training.files import RunFileError
 from evofql.training.run_dir import RunDir
 from evofql.training.settings_loader import MAX_MAGNITUDE, settings_from_dict
-from evofql.world.robot import DriveSettings
+from evofql.world.robot import NUM_ACTIONS, DriveSettings
 
 ACTOR_UPDATES = ("sum", "replay")
 """The values of :attr:`TrainConfig.actor_updates`."""
@@ -43,6 +43,7 @@ SETTING_RANGES: dict[str, tuple[float, float]] = {
     "evolution.parents": (1, 1000),
     "evolution.patience": (1, 1_000_000),
     "actors": (1, 64),
+    "controller_actions": (3, 4),
     "drive.control_period_s": (1e-3, 10.0),
     "drive.a4_reverse_fraction": (0.0, 1.0),
 }
@@ -71,6 +72,12 @@ class TrainConfig(EnvSettings):
     """With the safety routine on, also watch the side and rear sonars: one below this
     distance turns the robot away from it (:mod:`evofql.learners.fql.safety`); None: the
     central sonars only (Section V). Written into ``config.json`` only when set."""
+    controller_actions: int = NUM_ACTIONS
+    """How many of Table I's actions the controller chooses from, in the table's order: 4
+    (a1–a4, the paper) or 3 (a1–a3: a4, back then turn, is left to the safety routine, which
+    must be on). Learning across layouts, tables of four actions came to pick a4 in many of
+    their rules: R1 pays backing away from a wall ahead at every step (docs/navigator.md).
+    The Q-table has this many columns. Written into ``config.json`` only when not 4."""
     fql: FQLSettings = field(default_factory=FQLSettings)
     evolution: EvolutionSettings = field(default_factory=EvolutionSettings)
     perception: PerceptionSettings = field(default_factory=PerceptionSettings)
@@ -97,12 +104,26 @@ class TrainConfig(EnvSettings):
         if self.safety_ring_m is not None and self.safety_distance_m is None:
             raise ValueError("safety_ring_m extends the safety routine: set "
                              "safety_distance_m too")
+        if self.controller_actions not in (3, NUM_ACTIONS):
+            raise ValueError(f"controller_actions must be 3 or {NUM_ACTIONS}, got "
+                             f"{self.controller_actions!r}")
+        if self.controller_actions < NUM_ACTIONS and self.safety_distance_m is None:
+            raise ValueError("controller_actions 3 leaves a4 to the safety routine: set "
+                             "safety_distance_m too")
+
+    @property
+    def qtable_shape(self) -> tuple[int, int]:
+        """(rules, actions) of the run's Q-table: the perception's rules by
+        :attr:`controller_actions`."""
+        return self.perception.num_rules, self.controller_actions
 
     def to_dict(self) -> dict[str, Any]:
-        """The settings as plain data (a run's ``config.json``); ``actors`` only when not 1
-        and ``safety_ring_m`` only when set, so that the config of a run without them is
-        what it was before they existed."""
+        """The settings as plain data (a run's ``config.json``); ``actors`` and
+        ``controller_actions`` only when not 1 and 4, and ``safety_ring_m`` only when set,
+        so that the config of a run without them is what it was before they existed."""
         document = super().to_dict()
+        if self.controller_actions == NUM_ACTIONS:
+            del document["controller_actions"]
         if self.actors == 1:
             del document["actors"]
         if self.actor_updates == "sum":

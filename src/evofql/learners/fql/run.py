@@ -29,7 +29,7 @@ import numpy as np
 from evofql.control.evolution import BreedEvent, EvolutionaryCorrection, attempt_score
 from evofql.control.fuzzy_q import FQLController
 from evofql.environment.rollout import AttemptResult
-from evofql.learners.fql.agent import FQLAgent
+from evofql.learners.fql.agent import FQLAgent, agent_settings
 from evofql.learners.fql.checkpoint import load_checkpoint
 from evofql.learners.fql.config import TrainConfig
 from evofql.sim.backend import Backend
@@ -38,7 +38,6 @@ from evofql.training.attempt_run import AttemptRun
 from evofql.training.files import CheckpointError
 from evofql.training.provenance import provenance
 from evofql.training.run_dir import RunDir
-from evofql.world import robot
 
 
 class TrainingRun(AttemptRun):
@@ -63,20 +62,16 @@ class TrainingRun(AttemptRun):
         self.config = config
         self.run_dir = RunDir(out_dir)
         self.out_dir = self.run_dir.path
-        num_rules = config.perception.num_rules
+        num_rules, num_actions = config.qtable_shape
         init_q = None if config.init_qtable is None else files.load_qtable(
-            Path(config.init_qtable), num_rules=num_rules, num_actions=robot.NUM_ACTIONS)
+            Path(config.init_qtable), num_rules=num_rules, num_actions=num_actions)
         checkpoint = self._open(resume)
         self._resumed_rng = None if checkpoint is None else checkpoint["rng"]
         """The random streams' states of the checkpoint resumed from (None: a fresh run)."""
         seeds = np.random.SeedSequence(config.seed).spawn(2)
         self._controller_rng = np.random.default_rng(seeds[0])
         self._evolution_rng = np.random.default_rng(seeds[1])
-        self.agent = FQLAgent(perception=config.perception, fql=config.fql,
-                              rng=self._controller_rng,
-                              safety_distance_m=config.safety_distance_m,
-                              safety_ring_m=config.safety_ring_m,
-                              drive=config.drive, camera_fov_deg=config.camera_fov_deg)
+        self.agent = FQLAgent(**agent_settings(config), rng=self._controller_rng)
         if checkpoint is None:
             if init_q is not None:
                 self.agent.controller.set_q(init_q)
