@@ -1,5 +1,7 @@
 """Results as data: the export of a reproduction, tables from the copy, resuming from it."""
 
+import csv
+import io
 import json
 import shutil
 from pathlib import Path
@@ -20,9 +22,11 @@ from evofql.experiments.jobs import is_finished, plan_jobs
 from evofql.experiments.reproduction import read_plan
 from evofql.report.csv_tables import tables_csv
 from evofql.report.reproduction import reproduce
+from evofql.training.action_counts import ACTION_COUNT_FIELDS, ACTIONS_FILE
+from evofql.training.run_dir import RunDir
 
 RUN_FILES = {"config.json", "attempts.csv", "summary.json", "evolution.csv", "qtable.json",
-             "timing.json", "finished.json"}
+             "timing.json", "actions.csv", "finished.json"}
 TRANSFER = "runs/tuned/transfer-curve-to-s-curve/r1-evo/seed-00"
 
 
@@ -45,6 +49,28 @@ def test_export_copies_the_compact_files_of_every_finished_run(exported):
     assert not list(target.rglob("trajectories")) and not list(target.rglob("starts"))
     assert {p.name for p in target.iterdir()} == {"plan.json", "runs", EXPORT_FILE}
     assert json.loads((target / EXPORT_FILE).read_text())["num_finished"] == 10
+
+
+def test_the_export_counts_each_attempts_actions_from_its_trajectories(exported, tmp_path):
+    out, target, _ = exported
+    source, copy = RunDir(out / TRANSFER), RunDir(target / TRANSFER)
+    counts = list(csv.DictReader(io.StringIO((copy.path / ACTIONS_FILE).read_text())))
+    attempts = source.read_attempts()
+    assert [int(row["attempt"]) for row in counts] == list(range(1, len(attempts) + 1))
+    for row, attempt in zip(counts, attempts, strict=True):
+        steps = source.read_trajectory(int(attempt["attempt"]))
+        assert sum(int(row[name]) for name in ACTION_COUNT_FIELDS[1:]) == len(steps) == int(
+            attempt["num_steps"])
+        for k in range(4):
+            assert int(row[f"a{k + 1}"]) == sum(
+                s["action"] == str(k + 1) and s["safety"] == "0" for s in steps)
+            assert int(row[f"routine_a{k + 1}"]) == sum(
+                s["action"] == str(k + 1) and s["safety"] == "1" for s in steps)
+    again = tmp_path / "again"
+    export_experiment(target, again)  # an export of the export keeps the file
+    curve = "runs/tuned/curve/r1-evo/seed-00"
+    assert (again / curve / ACTIONS_FILE).read_bytes() == (target / curve / ACTIONS_FILE
+                                                           ).read_bytes()
 
 
 def test_the_export_names_no_path_of_this_machine(exported):

@@ -15,7 +15,9 @@ directory, the layout of :class:`~evofql.training.run_dir.RunDir`): ``config.jso
 ``layouts.csv`` (where the run drew its layouts),
 ``qtable.json`` (the final Q-table: Table V's runs start from it when the experiment is
 resumed from the export), ``timing.json`` (the run's wall time, measured from the times of
-the files left behind, :mod:`~evofql.experiments.wall_time`), ``finished.json`` and, where
+the files left behind, :mod:`~evofql.experiments.wall_time`), ``actions.csv`` (how often
+the controller and the safety routine took each action in each attempt, counted from the
+trajectories: :mod:`~evofql.training.action_counts`), ``finished.json`` and, where
 the run was evaluated (``evofql evaluate RUN_DIR``), its greedy evaluations
 (:attr:`RunDir.EVALUATION_FOLDERS`: ``evaluation/evaluation.json`` and
 ``evaluation/episodes.csv``, both small, and the same in ``evaluation-disc/`` for
@@ -76,6 +78,7 @@ from evofql.experiments.scenario_files import (
     scenario_copy,
 )
 from evofql.experiments.wall_time import run_timing, write_timing
+from evofql.training.action_counts import copy_action_counts
 from evofql.training.files import write_atomic
 from evofql.training.provenance import provenance
 from evofql.training.run_dir import RunDir
@@ -235,6 +238,7 @@ def copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
         else:
             target.file(name).unlink(missing_ok=True)
     write_timing(target, run_timing(source))
+    copy_action_counts(source, target)
     _copy_evaluations(source, target, key, root)
     shutil.copyfile(source.file(RunDir.FINISHED), target.file(RunDir.FINISHED))
 
