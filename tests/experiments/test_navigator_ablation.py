@@ -13,8 +13,10 @@ from evofql.analysis.navigator_ablation import (
     sign_flip_p,
 )
 from evofql.cli import main
+from evofql.experiments import navigator_ablation
 from evofql.experiments.benchmark_plan import OVERALL, Subject
 from evofql.experiments.navigator_ablation import (
+    PLAN_FILE,
     NavigatorAblationSettings,
     load_navigator_plan,
     plan_runs,
@@ -51,13 +53,16 @@ def test_the_variants_drop_each_ingredient_from_the_full_combination(tmp_path):
     assert len(layouts) == 40 and layouts[0].name == "corridor-1000000"
 
 
-def test_bad_settings_are_refused_and_a_plan_is_kept(tmp_path):
+def test_bad_settings_are_refused_and_a_plan_is_kept(tmp_path, monkeypatch):
     with pytest.raises(ValueError, match=r"unknown ingredients \['fov-90'\]"):
         NavigatorAblationSettings(ingredients=("fov-90",))
     with pytest.raises(ValueError, match="must be >= 1"):
         NavigatorAblationSettings(validation_episodes=0)
     save_navigator_plan(NavigatorAblationSettings(num_seeds=2), tmp_path)
-    save_navigator_plan(NavigatorAblationSettings(num_seeds=2), tmp_path)
+    started = (tmp_path / PLAN_FILE).read_text()
+    monkeypatch.setattr(navigator_ablation, "provenance", lambda: {"git_commit": "later"})
+    save_navigator_plan(NavigatorAblationSettings(num_seeds=2), tmp_path)  # a resume
+    assert (tmp_path / PLAN_FILE).read_text() == started  # the start's provenance kept
     assert load_navigator_plan(tmp_path).num_seeds == 2
     with pytest.raises(ValueError, match="holds a navigator ablation with other settings"):
         save_navigator_plan(NavigatorAblationSettings(num_seeds=3), tmp_path)

@@ -136,7 +136,8 @@ def plan_ablation(settings: AblationSettings, out_dir: Path) -> list[Job]:
 
 
 def save_ablation_plan(settings: AblationSettings, out_dir: Path) -> None:
-    """Write ``ablation.json``; refuse a directory that holds an ablation of other settings."""
+    """Write ``ablation.json`` with the provenance of this start; refuse a directory that
+    holds an ablation of other settings, and leave one of the same settings as it is."""
     path = Path(out_dir) / PLAN_FILE
     if path.exists():
         saved = AblationSettings.from_dict(json.loads(path.read_text()))
@@ -144,6 +145,7 @@ def save_ablation_plan(settings: AblationSettings, out_dir: Path) -> None:
                                                                  ingredients=settings.ablated):
             raise ValueError(f"{path}: the directory holds an ablation with other settings "
                              f"({saved.to_dict()}); use the same flags or another --out")
+        return  # resumed: the plan keeps the provenance it was started with
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps({**settings.to_dict(), "provenance": provenance()},
                                indent=2) + "\n")

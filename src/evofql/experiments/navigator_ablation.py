@@ -213,7 +213,8 @@ def validation_cells(settings: NavigatorAblationSettings, run: NavigatorRun,
 
 
 def save_navigator_plan(settings: NavigatorAblationSettings, out_dir: Path) -> None:
-    """Write :data:`PLAN_FILE`; refuse a directory that holds one of other settings."""
+    """Write :data:`PLAN_FILE` with the provenance of this start; refuse a directory that
+    holds one of other settings, and leave one of the same settings as it is."""
     path = Path(out_dir) / PLAN_FILE
     if path.exists():
         saved = load_navigator_plan(out_dir)
@@ -222,6 +223,7 @@ def save_navigator_plan(settings: NavigatorAblationSettings, out_dir: Path) -> N
             raise ValueError(f"{path}: the directory holds a navigator ablation with other "
                              f"settings ({saved.to_dict()}); use the same flags or another "
                              "--out")
+        return  # resumed: the plan keeps the provenance it was started with
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps({**settings.to_dict(), "provenance": provenance()},
                                indent=2) + "\n")
