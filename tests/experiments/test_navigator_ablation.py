@@ -134,6 +134,8 @@ def test_the_command_trains_validates_and_decides(tmp_path, capsys):
     cells = sorted(p.parent.name for p in (out / "validation/full/seed-01").glob("*/cell.json"))
     assert cells == ["corridor-1000000", "maze-1000000", "pillars-1000000", "rooms-1000000"]
     assert main([*args[:5], "--table-only"]) == 0  # the table alone, from the plan
+    assert main([*args[:5], "--workers", "1", "--quiet"]) == 0  # resumed by its plan alone
+    assert (out / "ablation.md").read_text() == page
     # Exported as data, then copied back: nothing left to run, the same page.
     exported = tmp_path / "results" / "navigator"
     assert main(["export", str(out), str(exported)]) == 0
@@ -164,6 +166,11 @@ def test_the_settings_come_from_a_file_and_by_key_under_the_flags(tmp_path, caps
                   str(config), "--set", "num_attempts=60", "--budget", "70"])
     settings = _navigator_settings(args)
     assert (settings.num_seeds, settings.num_attempts, settings.validation_episodes) == (3, 70, 1)
+    save_navigator_plan(settings, tmp_path)  # an earlier round's plan, with other defaults
+    alone = parse(["ablate", "--study", "navigator", "--out", str(tmp_path)])
+    assert _navigator_settings(alone).to_dict() == settings.to_dict()
+    flagged = parse(["ablate", "--study", "navigator", "--out", str(tmp_path), "--seeds", "2"])
+    assert _navigator_settings(flagged).num_seeds == 2  # flags given: the flags' settings
     args = parse(["ablate", "--out", str(tmp_path), "--set", "scenarios=[curve]"])
     assert _preset_settings(args).scenarios == ("curve",)
     assert main(["ablate", "--out", str(tmp_path), "--set", "num_seed=3"]) == 2

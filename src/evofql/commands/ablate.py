@@ -100,6 +100,9 @@ def _preset_settings(args) -> AblationSettings:
 
 
 def _navigator_settings(args) -> NavigatorAblationSettings:
+    """The settings the flags give; with none given, those of the plan in ``--out`` if it
+    holds one (resuming an ablation started with other defaults: an earlier round's)."""
+    from evofql.experiments.navigator_ablation import PLAN_FILE, load_navigator_plan
     if args.scenarios:
         raise ValueError("--scenarios goes with --study preset: the navigator learns across "
                          "the generated layouts")
@@ -109,8 +112,10 @@ def _navigator_settings(args) -> NavigatorAblationSettings:
                     validation_episodes="validation_episodes")
     if args.ingredients:
         values["ingredients"] = tuple(args.ingredients)
-    base, _ = settings_given(NavigatorAblationSettings, NavigatorAblationSettings(), args,
-                             "navigator ablation settings")
+    base, given = settings_given(NavigatorAblationSettings, NavigatorAblationSettings(), args,
+                                 "navigator ablation settings")
+    if not values and not given and (args.out / PLAN_FILE).exists():
+        return load_navigator_plan(args.out)
     return dataclasses.replace(base, **values)
 
 
