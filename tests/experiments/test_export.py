@@ -22,7 +22,11 @@ from evofql.experiments.jobs import is_finished, plan_jobs
 from evofql.experiments.reproduction import read_plan
 from evofql.report.csv_tables import tables_csv
 from evofql.report.reproduction import reproduce
-from evofql.training.action_counts import ACTION_COUNT_FIELDS, ACTIONS_FILE
+from evofql.training.action_counts import (
+    ACTION_COUNT_FIELDS,
+    ACTIONS_FILE,
+    read_action_counts,
+)
 from evofql.training.run_dir import RunDir
 
 RUN_FILES = {"config.json", "attempts.csv", "summary.json", "evolution.csv", "qtable.json",
@@ -66,6 +70,7 @@ def test_the_export_counts_each_attempts_actions_from_its_trajectories(exported,
                 s["action"] == str(k + 1) and s["safety"] == "0" for s in steps)
             assert int(row[f"routine_a{k + 1}"]) == sum(
                 s["action"] == str(k + 1) and s["safety"] == "1" for s in steps)
+    assert read_action_counts(copy) == read_action_counts(source)  # the file, the trajectories
     again = tmp_path / "again"
     export_experiment(target, again)  # an export of the export keeps the file
     curve = "runs/tuned/curve/r1-evo/seed-00"

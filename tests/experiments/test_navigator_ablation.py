@@ -26,6 +26,7 @@ from evofql.experiments.navigator_ablation import (
 )
 from evofql.learners.fql.presets import preset_config
 from evofql.report.results_doc import results_markdown
+from evofql.training.run_dir import RunDir
 
 
 def test_the_variants_drop_each_ingredient_from_the_full_combination(tmp_path):
@@ -131,6 +132,17 @@ def test_the_command_trains_validates_and_decides(tmp_path, capsys):
     page = (out / "ablation.md").read_text()
     assert "Runs trained: 3 of 3; trained and validated: 3 of 3." in page
     assert "Chosen: **`" in page
+    # Training figures, counted from the runs' attempts and trajectories.
+    training = page.split("## Training, run by run")[1].split("## Decision")[0]
+    full = RunDir(out / "runs/layouts/full/seed-01")
+    outcomes = [row["outcome"] for row in full.read_attempts()]
+    steps = [s for a in (1, 2) for s in full.read_trajectory(a)]
+    chosen = [s for s in steps if s["safety"] == "0"]
+    a4 = sum(s["action"] == "4" for s in chosen) / len(chosen)
+    routine = 1 - len(chosen) / len(steps)
+    assert (f"| `full` seed 1 | {outcomes.count('success')} | {100 * a4:.0f} % | "
+            f"{100 * routine:.0f} % |") in training
+    assert training.count("| `") == 3
     cells = sorted(p.parent.name for p in (out / "validation/full/seed-01").glob("*/cell.json"))
     assert cells == ["corridor-1000000", "maze-1000000", "pillars-1000000", "rooms-1000000"]
     assert main([*args[:5], "--table-only"]) == 0  # the table alone, from the plan

@@ -48,6 +48,12 @@ from evofql.experiments.navigator_ablation import (
     variants,
 )
 from evofql.training import files
+from evofql.training.action_counts import (
+    CONTROLLER_COLUMNS,
+    ROUTINE_COLUMNS,
+    read_action_counts,
+)
+from evofql.training.run_dir import RunDir
 from evofql.world.layouts import FAMILIES
 
 SIMPLER_WITHIN = 0.025
@@ -93,6 +99,47 @@ def run_validation(settings: NavigatorAblationSettings, run: NavigatorRun,
     return RunValidation(run.variant, run.seed, figures)
 
 
+TRAINING_BLOCK = 50
+"""Attempts per block of a run's training figures (:class:`RunTraining`)."""
+
+
+@dataclass(frozen=True)
+class RunTraining:
+    """What a finished run did in training (ε-greedy, learning on): not the screen's
+    measure, but where its learning curve and its habits show."""
+
+    variant: NavigatorVariant
+    seed: int
+    block_successes: tuple[int, ...]
+    """Successes in each block of :data:`TRAINING_BLOCK` attempts, in order."""
+    last_block_a4: float | None
+    """In the last block, the share of the steps whose action the controller chose that
+    were a4 (back, then turn); None without the run's action counts
+    (:func:`~evofql.training.action_counts.read_action_counts`)."""
+    last_block_routine: float | None
+    """In the last block, the share of all steps the safety routine took over."""
+
+
+def run_training(run: NavigatorRun) -> RunTraining | None:
+    """``run``'s training figures, from its ``attempts.csv`` and its action counts; None
+    unless its training finished."""
+    if not is_finished(run.job):
+        return None
+    directory = RunDir(run.job.run_dir)
+    successes = [row["outcome"] == "success" for row in directory.read_attempts()]
+    blocks = tuple(sum(successes[i:i + TRAINING_BLOCK])
+                   for i in range(0, len(successes), TRAINING_BLOCK))
+    a4 = routine = None
+    counts = read_action_counts(directory)
+    if counts is not None:
+        rows = counts[-TRAINING_BLOCK:]
+        chosen = sum(row[name] for row in rows for name in CONTROLLER_COLUMNS)
+        taken = sum(row[name] for row in rows for name in ROUTINE_COLUMNS)
+        a4 = sum(row["a4"] for row in rows) / chosen if chosen else None
+        routine = taken / (chosen + taken) if chosen + taken else None
+    return RunTraining(run.variant, run.seed, blocks, a4, routine)
+
+
 @dataclass(frozen=True)
 class AblationValidation:
     """Every validated run of a navigator ablation."""
@@ -102,6 +149,8 @@ class AblationValidation:
     num_planned: int
     num_trained: int = 0
     """Runs whose training has finished, validated or not."""
+    training: tuple[RunTraining, ...] = ()
+    """The training figures of every run whose training finished, in the plan's order."""
 
     def of(self, variant: str) -> dict[int, RunValidation]:
         """The validated runs of ``variant``, by seed."""
@@ -117,8 +166,9 @@ def ablation_validation(settings: NavigatorAblationSettings,
     """The validation figures of every run of the ablation in ``out_dir`` that has them."""
     planned = plan_runs(settings, out_dir)
     found = [run_validation(settings, run, out_dir) for run in planned]
+    trained = tuple(t for t in map(run_training, planned) if t is not None)
     return AblationValidation(settings, tuple(r for r in found if r is not None), len(planned),
-                              sum(is_finished(run.job) for run in planned))
+                              len(trained), trained)
 
 
 def sign_flip_p(differences: Sequence[float]) -> float:

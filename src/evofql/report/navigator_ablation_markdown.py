@@ -8,6 +8,7 @@ import numpy as np
 
 from evofql.analysis.navigator_ablation import (
     SIMPLER_WITHIN,
+    TRAINING_BLOCK,
     AblationValidation,
     chosen_variant,
     comparisons,
@@ -25,6 +26,30 @@ def _share(values: list[float]) -> str:
 
 def _points(value: float) -> str:
     return f"{100 * value:+.1f}"
+
+
+def _percent(share: float | None) -> str:
+    return "" if share is None else f"{100 * share:.0f} %"
+
+
+def _training_lines(validation: AblationValidation) -> list[str]:
+    """The table of the finished runs' training figures (not the screen's measure)."""
+    lines = ["", "## Training, run by run (not the measure)", "",
+             f"Successes in each block of {TRAINING_BLOCK} training attempts, in order "
+             "(ε-greedy exploration, learning on, a new layout of the train split every "
+             "attempt: where a learning curve would show); and in the last block, the share "
+             "of the steps whose action the controller chose that were a4 (back, then turn "
+             "right on the spot), and the share of all steps the safety routine took over "
+             "(from the run's `actions.csv`).", ""]
+    header = ["run", f"successes per {TRAINING_BLOCK} attempts", "a4 (controller)",
+              "safety routine"]
+    lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for run in validation.training:
+        lines.append("| " + " | ".join([
+            f"`{run.variant.name}` seed {run.seed}",
+            ", ".join(map(str, run.block_successes)), _percent(run.last_block_a4),
+            _percent(run.last_block_routine)]) + " |")
+    return lines
 
 
 def navigator_ablation_markdown(validation: AblationValidation) -> str:
@@ -74,6 +99,7 @@ def navigator_ablation_markdown(validation: AblationValidation) -> str:
             f"`{c.with_}` − `{c.without}`", str(len(c.seeds)),
             ", ".join(_points(d) for d in c.differences), _points(c.mean_difference),
             f"{c.p:.3g}", f"{c.p_holm:.3g}", f"{c.mean_spl_difference:+.3f}"]) + " |")
+    lines += _training_lines(validation)
     chosen = chosen_variant(validation)
     lines += ["", "## Decision", "",
               "The rule, written before the runs: the variant of the highest mean validation "

@@ -40,6 +40,17 @@ def action_counts(run: RunDir) -> list[dict[str, int]] | None:
     return rows
 
 
+def read_action_counts(run: RunDir) -> list[dict[str, int]] | None:
+    """``run``'s counts: its ``actions.csv`` where it has one (an export), else counted from
+    its trajectories; None with neither."""
+    path = run.path / ACTIONS_FILE
+    if path.exists():
+        table = files.read_table(path, "action counts", dict.fromkeys(ACTION_COUNT_FIELDS,
+                                                                      files.integer))
+        return [{name: int(row[name]) for name in ACTION_COUNT_FIELDS} for row in table]
+    return action_counts(run)
+
+
 def copy_action_counts(source: RunDir, target: RunDir) -> None:
     """Write ``target``'s ``actions.csv`` from ``source``'s trajectories, or copy
     ``source``'s own file where it has no trajectories (it is an export); remove
