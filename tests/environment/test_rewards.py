@@ -185,6 +185,18 @@ def test_no_success_bonus():
         assert reward(reached) == reward(not_yet)
 
 
+def test_the_success_bonus_is_added_on_the_step_that_reaches_the_target_only():
+    # condition 2 (d_min 0.6 ≥ pd_min 0.5), tuned: α + 500 α (0.31 − 0.29)/0.29, then + 100 α
+    settings = R1Settings(d_max_cap=1.0, progress_gain=500.0, success_bonus=100.0)
+    reached = _step([0.6] * 4, [0.5] * 4, dt=0.29, pdt=0.31, success=True)
+    not_yet = _step([0.6] * 4, [0.5] * 4, dt=0.29, pdt=0.31, success=False)
+    without = ALPHA * (1 + 500 * 0.02 / 0.29)
+    assert R1Reward(settings)(not_yet) == approx(without)
+    assert R1Reward(settings)(reached) == approx(without + 100 * ALPHA)
+    with pytest.raises(ValueError, match="success_bonus"):
+        R1Settings(success_bonus=-1.0)
+
+
 def test_r0_reward():
     assert R0Reward()(_step([0.6] * 4, [0.5] * 4, collision=True)) == approx(-2 * ALPHA)
     assert R0Reward(R0Settings(reward_unit=1.0))(_step([0.1] * 4, [0.5] * 4)) == 1.0

@@ -13,8 +13,9 @@ any :class:`RewardFunction`; :func:`make_reward` builds one by name.
   two changes of preset ``tuned`` (docs/design.md, "Two presets"): :meth:`R1Settings.paper`,
   :meth:`R1Settings.tuned`.
 
-Neither reward gives a bonus for reaching the target: the paper gives none (reaching it only
-ends the attempt), so ``SensorStep.success`` is not read by either.
+Neither reward gives a bonus for reaching the target as the paper writes them (reaching it
+only ends the attempt); ``R1Settings.success_bonus`` adds one, a setting of ours (0 in every
+preset), the only reader of ``SensorStep.success``.
 """
 
 from __future__ import annotations
@@ -170,10 +171,17 @@ class R1Settings:
     """Cap on every reading before d_max is taken (m); None = uncapped, 999 included."""
     progress_gain: float = 1.0
     """Factor on the progress term α (pdt − dt)/dt."""
+    success_bonus: float = 0.0
+    """Added to the reward of the step that reaches the target, in units of α (0, the
+    paper's: none). R1 pays a step for not nearing a wall, so an attempt that goes on
+    earns more than one that ends at the target; learning across layouts, the tables got
+    worse at reaching it the longer they learned (docs/navigator.md)."""
 
     def __post_init__(self) -> None:
         if self.d_max_cap is not None and not self.d_max_cap > 0:
             raise ValueError(f"d_max_cap must be > 0 or None, got {self.d_max_cap}")
+        if not self.success_bonus >= 0:
+            raise ValueError(f"success_bonus must be >= 0, got {self.success_bonus}")
 
     @classmethod
     def paper(cls) -> R1Settings:
@@ -204,7 +212,7 @@ class R1Reward:
     smallest of ``step.sonar_prev[CENTRAL_SONARS]``, dt and pdt the target distances after and
     before the step. A step flagged ``collision`` gets −2α even when the central sonars read
     more than d_l (a body contact the sonars cannot see): condition 1 of Table II, extended
-    to every collision.
+    to every collision. A step flagged ``success`` gets ``success_bonus`` α on top.
     """
 
     settings: R1Settings = field(default_factory=R1Settings)
@@ -215,7 +223,7 @@ class R1Reward:
         central = list(CENTRAL_SONARS)
         readings = np.asarray(step.sonar, dtype=float)[central]
         readings_prev = np.asarray(step.sonar_prev, dtype=float)[central]
-        return r1(
+        reward = r1(
             float(readings.min()),
             float(readings_prev.min()),
             float(readings.max()),
@@ -224,6 +232,9 @@ class R1Reward:
             alpha=self.settings.reward_unit, d_l=step.collision_distance_m,
             d_max_cap=self.settings.d_max_cap, progress_gain=self.settings.progress_gain,
         )
+        if step.success and self.settings.success_bonus:
+            reward += self.settings.success_bonus * self.settings.reward_unit
+        return reward
 
 
 REWARD_NAMES = ("r0", "r1")
