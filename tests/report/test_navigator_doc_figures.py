@@ -459,3 +459,41 @@ def test_the_links_to_generated_sections_land():
     assert ("results.md", "navigator-ablation-navigator-ablation") in links
     for page, anchor in links:
         assert anchor in heading_anchors(ROOT / "docs" / (page or "navigator.md")), (page, anchor)
+
+
+def _successes_per(path: Path, size: int, limit: int) -> list[int]:
+    outcomes = _outcomes(path)[:limit]
+    return [outcomes[i:i + size].count("success") for i in range(0, len(outcomes), size)]
+
+
+def test_the_screens_training_and_the_second_rounds_pilots():
+    screen = sorted((RESULTS / "navigator-ablation" / "runs" / "layouts").glob("*/seed-*"))
+    firsts_lasts = [(_outcomes(run / "attempts.csv")[:50].count("success"),
+                     _outcomes(run / "attempts.csv")[-50:].count("success")) for run in screen]
+    no_better = sum(last <= first for first, last in firsts_lasts)
+    assert (f"{no_better} of its {len(screen)} finished runs reach the target no more often "
+            "in their last 50 attempts than in their first 50") in DOC
+    pilots = RESULTS / "navigator-pilots" / "round-2"
+
+    def blocks(path: Path) -> str:
+        return ", ".join(map(str, _successes_per(path / "attempts.csv", 25, 100)))
+
+    full = RESULTS / "navigator-ablation" / "runs" / "layouts" / "full" / "seed-01"
+    assert f"`full` (the screen's own run): {blocks(full)};" in DOC
+    assert f"(a4 the routine's alone): {blocks(pilots / 'a1-a3' / 'seed-01')};" in DOC
+    gamma = pilots / "a1-a3+gamma-0.99" / "seed-01"
+    assert (f"γ = 0.99 ({len(_outcomes(gamma / 'attempts.csv'))} attempts): "
+            f"{blocks(gamma)};") in DOC
+    assert f"no evolution: {blocks(pilots / 'a1-a3+no-evolution' / 'seed-01')};" in DOC
+    assert (f"a learning rate of 0.05: "
+            f"{blocks(pilots / 'a1-a3+no-evolution+lr-0.05' / 'seed-01')};") in DOC
+    frozen = pilots / "a1-a3+no-learning" / "seed-01"
+    assert (f"{len(_outcomes(frozen / 'attempts.csv'))} attempts): {blocks(frozen)}.") in DOC
+    assert f"Seed 2, with `controller_actions` 3: {blocks(pilots / 'a1-a3' / 'seed-02')} " in DOC
+    configs = {path.parent.parent.name: _json(path)
+               for path in pilots.glob("*/seed-01/config.json")}
+    assert configs["a1-a3"]["controller_actions"] == 3
+    assert configs["a1-a3+gamma-0.99"]["fql"]["discount"] == 0.99
+    assert not configs["a1-a3+no-evolution"]["evolution"]["enabled"]
+    assert configs["a1-a3+no-evolution+lr-0.05"]["fql"]["learning_rate"] == 0.05
+    assert configs["a1-a3+no-learning"]["fql"]["learning_rate"] == 0.0
