@@ -490,6 +490,12 @@ def test_the_screens_training_and_the_second_rounds_pilots():
     frozen = pilots / "a1-a3+no-learning" / "seed-01"
     assert (f"{len(_outcomes(frozen / 'attempts.csv'))} attempts): {blocks(frozen)}.") in DOC
     assert f"Seed 2, with `controller_actions` 3: {blocks(pilots / 'a1-a3' / 'seed-02')} " in DOC
+    learning = [run.parent for run in pilots.glob("*/seed-*/attempts.csv")
+                if run.parent.parent.name != "a1-a3+no-learning"]
+    assert all(max(b[:-1]) >= b[-1] for b in (
+        _successes_per(run / "attempts.csv", 25, 100) for run in learning))
+    assert ("in none of the learning pilots are the last 25 of their first 100 attempts better "
+            "than the best 25 before them") in DOC
     configs = {path.parent.parent.name: _json(path)
                for path in pilots.glob("*/seed-01/config.json")}
     assert configs["a1-a3"]["controller_actions"] == 3
