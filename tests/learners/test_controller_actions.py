@@ -6,7 +6,6 @@ import dataclasses
 import numpy as np
 import pytest
 
-from evofql.environment.rollout import Callback
 from evofql.experiments.evaluations import trained_agent
 from evofql.learners.fql.agent import FQLAgent, agent_settings
 from evofql.learners.fql.config import TrainConfig
@@ -15,10 +14,7 @@ from evofql.learners.fql.run import TrainingRun
 from evofql.learners.fql.safety import A4_ESCAPE
 from evofql.training.run_dir import RunDir
 from evofql.world.robot import NO_DETECTION
-
-
-class Stop(Exception):
-    pass
+from run_callbacks import StopAfter
 
 
 def three_action_config():
@@ -77,13 +73,8 @@ def test_a4_is_the_routines_when_a_wall_is_ahead():
 
 
 def test_a_three_action_run_resumes_bit_for_bit(three_action_run, tmp_path):
-    class StopAfterOne(Callback):
-        def on_attempt_end(self, result):
-            if result.attempt == 1:
-                raise Stop
-
-    with pytest.raises(Stop):
-        TrainingRun(three_action_config(), tmp_path).run([StopAfterOne()])
+    with pytest.raises(KeyboardInterrupt):
+        TrainingRun(three_action_config(), tmp_path).run([StopAfter(1)])
     TrainingRun(three_action_config(), tmp_path, resume=True).run()
     assert run_files(tmp_path) == run_files(three_action_run)
 
