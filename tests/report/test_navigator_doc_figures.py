@@ -471,8 +471,9 @@ def test_the_screens_training_and_the_second_rounds_pilots():
     firsts_lasts = [(_outcomes(run / "attempts.csv")[:50].count("success"),
                      _outcomes(run / "attempts.csv")[-50:].count("success")) for run in screen]
     no_better = sum(last <= first for first, last in firsts_lasts)
-    assert (f"{no_better} of its {len(screen)} finished runs reach the target no more often "
-            "in their last 50 attempts than in their first 50") in DOC
+    assert no_better > len(screen) / 2
+    assert ("most of its finished runs reach the target no more often in their last 50 "
+            "attempts than in their first 50") in DOC
     pilots = RESULTS / "navigator-pilots" / "round-2"
 
     def blocks(path: Path) -> str:
