@@ -490,7 +490,8 @@ def test_the_screens_training_and_the_second_rounds_pilots():
             f"{blocks(pilots / 'a1-a3+no-evolution+lr-0.05' / 'seed-01')};") in DOC
     frozen = pilots / "a1-a3+no-learning" / "seed-01"
     assert (f"{len(_outcomes(frozen / 'attempts.csv'))} attempts): {blocks(frozen)}.") in DOC
-    assert f"Seed 2, with `controller_actions` 3: {blocks(pilots / 'a1-a3' / 'seed-02')} " in DOC
+    assert (f"Seed 2: `full` (the screen's run) {blocks(full.parent / 'seed-02')}; with "
+            f"`controller_actions` 3: {blocks(pilots / 'a1-a3' / 'seed-02')}.") in DOC
     learning = [run.parent for run in pilots.glob("*/seed-*/attempts.csv")
                 if run.parent.parent.name != "a1-a3+no-learning"]
     assert all(max(b[:-1]) >= b[-1] for b in (
