@@ -12,16 +12,12 @@ from evofql.learners.fql.config import read_train_config
 from evofql.learners.fql.run import TrainingRun
 from evofql.training.files import RunFileError, load_checkpoint
 from evofql.training.run_dir import RunDir
+from run_files import run_files
 
 SRC = Path(__file__).resolve().parents[2] / "src"
 REPRODUCE = ["reproduce", "--table", "3", "--presets", "tuned", "--scenarios", "curve",
              "s-curve", "--seeds", "1", "--budget", "6", "--time-limit", "2", "--workers", "2",
              "--quiet"]
-
-
-def run_files(directory: Path) -> dict[str, bytes]:
-    return {p.relative_to(directory).as_posix(): p.read_bytes()
-            for p in sorted(directory.rglob("*")) if p.is_file()}
 
 
 def checkpointed_runs(out: Path) -> dict[Path, int]:

@@ -4,7 +4,6 @@ round resumes to the files of a run never stopped."""
 
 import dataclasses
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,6 +13,7 @@ from evofql.learners.fql.actors import ActorsTrainingRun, actor_stream_states
 from evofql.learners.fql.presets import preset_config
 from evofql.learners.fql.run import TrainingRun
 from evofql.training.run_dir import RunDir
+from run_files import run_files
 
 
 def tiny_config(actors=1, num_attempts=5):
@@ -21,11 +21,6 @@ def tiny_config(actors=1, num_attempts=5):
                            time_limit_s=1.0, actors=actors)
     return dataclasses.replace(config, evolution=dataclasses.replace(config.evolution,
                                                                     patience=1))
-
-
-def run_files(directory: Path) -> dict[str, bytes]:
-    return {p.relative_to(directory).as_posix(): p.read_bytes()
-            for p in sorted(directory.rglob("*")) if p.is_file()}
 
 
 def without_checkpoint(found: dict[str, bytes]) -> dict[str, bytes]:

@@ -15,6 +15,7 @@ from evofql.learners.fql.safety import A4_ESCAPE
 from evofql.training.run_dir import RunDir
 from evofql.world.robot import NO_DETECTION
 from run_callbacks import StopAfter
+from run_files import run_files
 
 
 def three_action_config():
@@ -23,11 +24,6 @@ def three_action_config():
     config = preset_config("evofql", num_attempts=3, seed=4, time_limit_s=3.0,
                            layouts="corridor,maze", controller_actions=3)
     return dataclasses.replace(config, fql=dataclasses.replace(config.fql, exploration=0.5))
-
-
-def run_files(directory):
-    return {p.relative_to(directory).as_posix(): p.read_bytes()
-            for p in sorted(directory.rglob("*")) if p.is_file()}
 
 
 @pytest.fixture(scope="module")

@@ -16,6 +16,7 @@ from evofql.learners.fql.config import TrainConfig
 from evofql.learners.fql.presets import preset_config
 from evofql.learners.fql.run import TrainingRun
 from evofql.world.layouts import FAMILIES, SPLITS, generate_layout
+from run_files import run_files
 
 FAMILY_LIST = ",".join(FAMILIES)
 
@@ -25,11 +26,6 @@ def layout_config(**overrides):
     config = preset_config("evofql", num_attempts=4, seed=3, time_limit_s=2.0,
                            layouts=FAMILY_LIST)
     return dataclasses.replace(config, **overrides)
-
-
-def run_files(directory):
-    return {p.relative_to(directory).as_posix(): p.read_bytes()
-            for p in sorted(directory.rglob("*")) if p.is_file()}
 
 
 @pytest.fixture(scope="module")

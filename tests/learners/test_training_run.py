@@ -15,6 +15,7 @@ from evofql.learners.fql.presets import preset_config
 from evofql.learners.fql.run import TrainingRun
 from evofql.training.files import CheckpointError, load_qtable, save_qtable
 from evofql.training.run_dir import RunDir
+from run_files import run_files
 
 
 def tiny_config(**overrides):
@@ -23,12 +24,6 @@ def tiny_config(**overrides):
     config = dataclasses.replace(config, evolution=dataclasses.replace(config.evolution,
                                                                        patience=1))
     return dataclasses.replace(config, **overrides)
-
-
-def run_files(directory):
-    """Every file a run wrote, by relative path, as bytes."""
-    return {p.relative_to(directory).as_posix(): p.read_bytes()
-            for p in sorted(directory.rglob("*")) if p.is_file()}
 
 
 @pytest.fixture(scope="module")

@@ -19,16 +19,11 @@ from evofql.learners.fql.presets import preset_config
 from evofql.learners.fql.run import TrainingRun
 from evofql.training import files
 from evofql.training.run_dir import RunDir
+from run_files import run_files
 
 SRC = Path(__file__).resolve().parents[2] / "src"
 TRAIN = ["train", "--scenario", "curve", "--seed", "5", "--attempts", "4", "--time-limit", "1",
          "--patience", "1", "--quiet"]
-
-
-def run_files(directory: Path) -> dict[str, bytes]:
-    """Every file under ``directory``, by relative path, as bytes."""
-    return {p.relative_to(directory).as_posix(): p.read_bytes()
-            for p in sorted(directory.rglob("*")) if p.is_file()}
 
 
 @pytest.fixture(scope="module")
