@@ -59,18 +59,21 @@ SPECIAL_VALUES = {"scenario": "maze", "reward": "r0", "backend": "coppeliasim",
                   "safety_distance_m": 0.25, "perception.tol": 0.01, "r1.d_max_cap": 2.0,
                   "ppo.n_steps": 1024, "ppo.batch_size": 128, "evolution.low": 0.9,
                   "evolution.high": 1.1, "layouts": "maze,rooms", "perception.bearing_sets": 3,
+                  "perception.sonar_sets": 3,
                   "coppeliasim.host": "10.0.0.7", "controller_actions": 3}
 """A valid value other than the default, where the rule of :func:`other_value` gives none."""
 BASE_FLAGS = {"perception.warm_start": ["--perception.flow-method", "pyramid"],
               "split": ["--layouts", "corridor"],
               "perception.bearing_span_deg": ["--perception.bearing-sets", "3"],
               "perception.stall_margin_m": ["--perception.stall-window-s", "5"],
+              **{f"perception.sonar_{name}_m": ["--perception.sonar-sets", "3"]
+                 for name in ("near", "far")},
               "safety_ring_m": ["--safety-distance", "0.3"],
               "controller_actions": ["--safety-distance", "0.3"],
               **{f"coppeliasim.{name}": ["--backend", "coppeliasim"]
                  for name in ("host", "port", "timeout_s", "scene")}}
 """Flags that a setting needs beside it (warm_start does not go with the ego flow, a split
-with no layouts, a bearing span with no bearing sets, a ring or a4 left to a safety routine
+with no layouts, a bearing span with no bearing sets, sonar distances with no sonar sets, a ring or a4 left to a safety routine
 that is off, how to reach CoppeliaSim with no CoppeliaSim)."""
 
 

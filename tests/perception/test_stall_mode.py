@@ -52,7 +52,7 @@ def test_the_strengths_are_split_by_the_mode_of_the_target_distance():
     for _ in range(2):
         perception.stall.update(3.0)
     assert perception.stall.following
-    assert perception._strengths(info, np.array([0.0, 1.0]))[1::2].sum() == pytest.approx(1)
+    assert perception._strengths({}, info, np.array([0.0, 1.0]))[1::2].sum() == pytest.approx(1)
 
 
 def test_without_a_stall_window_the_config_is_what_it_was_before_it():

@@ -12,7 +12,9 @@ controller's state also holds where the target is: its bearing from the robot's 
 :attr:`AgentPerception.strengths` are the flow rules' strengths times the bearing's
 memberships, rule by set (the order of ``PerceptionSettings.rule_labels``). With
 ``stall_window_s``, each of those is split again by the seek / follow mode of a
-:class:`~evofql.perception.stall.StallMemory` over the env's ``target_distance``.
+:class:`~evofql.perception.stall.StallMemory` over the env's ``target_distance``. With
+``sonar_sets``, each flow rule is first split by the near / far patterns of the front
+sonars' groups (:mod:`evofql.perception.sonar_sets`), from the observation's ``"sonar"``.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import numpy as np
 from evofql.environment.rollout import Transition
 from evofql.perception.fuzzy import bearing_memberships
 from evofql.perception.pipeline import FlowPerception, PerceptionOutput, PerceptionSettings
+from evofql.perception.sonar_sets import pattern_strengths
 from evofql.perception.stall import StallMemory
 from evofql.world import robot
 from evofql.world.robot import DriveSettings, wrapped_angle
@@ -71,7 +74,7 @@ class AgentPerception:
         self._yaw = info["yaw"]
         self.seen = self.flow(observation["image"])
         mode = self.stall.start(info["target_distance"]) if self.stall else None
-        self.strengths = self._strengths(info, mode)
+        self.strengths = self._strengths(observation, info, mode)
         return self.seen
 
     def update(self, transition: Transition) -> PerceptionOutput:
@@ -82,12 +85,17 @@ class AgentPerception:
         self._yaw = yaw
         info = transition.info
         mode = self.stall.update(info["target_distance"]) if self.stall else None
-        self.strengths = self._strengths(info, mode)
+        self.strengths = self._strengths(transition.observation, info, mode)
         return self.seen
 
-    def _strengths(self, info: dict[str, Any], mode: np.ndarray | None) -> np.ndarray:
+    def _strengths(self, observation: dict[str, np.ndarray], info: dict[str, Any],
+                   mode: np.ndarray | None) -> np.ndarray:
         settings = self.settings
         strengths = self.seen.strengths
+        if settings.sonar_sets:
+            patterns = pattern_strengths(observation["sonar"], settings.sonar_near_m,
+                                         settings.sonar_far_m)
+            strengths = np.outer(strengths, patterns).ravel()
         if settings.bearing_sets:
             bearing = bearing_memberships(info["target_bearing"], settings.bearing_sets,
                                           np.radians(settings.bearing_span_deg))

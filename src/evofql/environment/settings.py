@@ -9,8 +9,10 @@ build their :class:`~evofql.environment.navigation_env.NavigationEnv` from
 own (a run's ``config.json`` keeps them all at its top level). The layout settings
 (``layouts``, ``split``) are written into ``config.json`` only when ``layouts`` is set, how
 to reach CoppeliaSim (``coppeliasim``) only with that backend, and the perception's bearing
-sets (``perception.bearing_sets``, ``perception.bearing_span_deg``) and stall mode
-(``perception.stall_window_s``, ``perception.stall_margin_m``) only when they are on
+sets (``perception.bearing_sets``, ``perception.bearing_span_deg``), stall mode
+(``perception.stall_window_s``, ``perception.stall_margin_m``) and sonar sets
+(``perception.sonar_sets``, ``perception.sonar_near_m``, ``perception.sonar_far_m``) only
+when they are on
 (:func:`without_unset_extensions`),
 so that the config of a run from before them is the config of the same run now, and it
 resumes (and a committed result still counts as the run of its plan).
@@ -136,7 +138,8 @@ LAYOUT_FIELDS = ("layouts", "split")
 
 
 PERCEPTION_EXTENSIONS = {"bearing_sets": ("bearing_sets", "bearing_span_deg"),
-                         "stall_window_s": ("stall_window_s", "stall_margin_m")}
+                         "stall_window_s": ("stall_window_s", "stall_margin_m"),
+                         "sonar_sets": ("sonar_sets", "sonar_near_m", "sonar_far_m")}
 """The perception's settings of the goal in the state, by the one that switches them on:
 left out of a settings dict where that one is off (0)."""
 LATER_DEFAULTS = {("evolution", "score"): "closest", ("r1", "success_bonus"): 0.0}

@@ -20,6 +20,7 @@ from typing import Literal
 
 import numpy as np
 
+from evofql.perception.sonar_sets import pattern_labels
 from evofql.perception.stall import STALL_LABELS
 
 MembershipShape = Literal["linear", "smooth"]
@@ -101,13 +102,18 @@ def _dense_digits(num_regions: int) -> np.ndarray:
     return dense
 
 
-def rule_labels(num_regions: int, bearing_sets: int = 0, stall: bool = False) -> list[str]:
+def rule_labels(num_regions: int, bearing_sets: int = 0, stall: bool = False,
+                sonar: bool = False) -> list[str]:
     """Names of the rules in Table I order, e.g. ``["TTT", "TTD", …, "DDD"]``; with
-    ``bearing_sets`` fuzzy sets over the target's bearing (:func:`bearing_memberships`), each
-    Table I rule once per set, the set last: ``["TTT/L", "TTT/A", "TTT/R", "TTD/L", …]``;
+    ``sonar``, each Table I rule once per pattern of the sonar groups'
+    near / far sets (:mod:`evofql.perception.sonar_sets`): ``["TTT/FFF", "TTT/FFN", …]``;
+    with ``bearing_sets`` fuzzy sets over the target's bearing (:func:`bearing_memberships`), each
+    of those once per set, the set after them: ``["TTT/L", "TTT/A", "TTT/R", "TTD/L", …]``;
     with ``stall``, each of those once per mode of :mod:`evofql.perception.stall`, seek
     then follow: ``["TTT/L/S", "TTT/L/F", …]``."""
     labels = ["".join("TD"[d] for d in row) for row in rule_digits(num_regions)]
+    if sonar:
+        labels = [f"{rule}/{pattern}" for rule in labels for pattern in pattern_labels()]
     if bearing_sets:
         labels = [f"{rule}/{b}" for rule in labels for b in BEARING_LABELS[bearing_sets]]
     if stall:

@@ -85,6 +85,7 @@ from evofql.perception.fuzzy import (
 )
 from evofql.perception.horn_schunck import downsample, gray_downsampled, horn_schunck
 from evofql.perception.regions import region_densities
+from evofql.perception.sonar_sets import FAR_M, NEAR_M, SONAR_GROUPS
 from evofql.world import robot
 from evofql.world.robot import DriveSettings
 
@@ -156,6 +157,14 @@ class PerceptionSettings:
     stall_margin_m: float = 0.05
     """How much closer than its closest distance so far the robot must come for the mode
     to count progress (m)."""
+    sonar_sets: int = 0
+    """Groups of the front sonars whose near / far sets each rule is split by (3: left,
+    ahead, right, :mod:`evofql.perception.sonar_sets`, rules × 8); 0, the paper's state:
+    none."""
+    sonar_near_m: float = NEAR_M
+    """The distance at and below which a sonar group is fully near (m)."""
+    sonar_far_m: float = FAR_M
+    """The distance at and beyond which a sonar group is fully far (m)."""
 
     def __post_init__(self) -> None:
         for name, kind in (("flow_method", FlowMethod), ("ego_motion", EgoMotionSource),
@@ -177,6 +186,12 @@ class PerceptionSettings:
         if self.stall_window_s < 0 or self.stall_margin_m < 0:
             raise ValueError("perception settings stall_window_s and stall_margin_m must be "
                              f">= 0, got {self.stall_window_s} and {self.stall_margin_m}")
+        if self.sonar_sets not in (0, len(SONAR_GROUPS)):
+            raise ValueError(f"perception setting sonar_sets must be 0 or "
+                             f"{len(SONAR_GROUPS)}, got {self.sonar_sets}")
+        if not 0 <= self.sonar_near_m < self.sonar_far_m:
+            raise ValueError("perception settings sonar_near_m and sonar_far_m need 0 <= "
+                             f"near < far, got {self.sonar_near_m} and {self.sonar_far_m}")
 
     @property
     def num_flow_rules(self) -> int:
@@ -185,14 +200,17 @@ class PerceptionSettings:
 
     @property
     def num_rules(self) -> int:
-        """The controller's rules: Table I's 2**n, times the bearing sets if any, times the
-        two modes with a stall window (8; 24; 48)."""
-        return self.num_flow_rules * max(1, self.bearing_sets) * (2 if self.stall_window_s else 1)
+        """The controller's rules: Table I's 2**n, times the 8 sonar patterns with sonar
+        sets, times the bearing sets if any, times the two modes with a stall window (8; 24;
+        48; 384)."""
+        return (self.num_flow_rules * (2**self.sonar_sets) * max(1, self.bearing_sets)
+                * (2 if self.stall_window_s else 1))
 
     @property
     def rule_labels(self) -> list[str]:
         """The rules' names in the Q-table's order (:func:`.fuzzy.rule_labels`)."""
-        return rule_labels(self.num_regions, self.bearing_sets, stall=bool(self.stall_window_s))
+        return rule_labels(self.num_regions, self.bearing_sets, stall=bool(self.stall_window_s),
+                           sonar=bool(self.sonar_sets))
 
     @property
     def flow_grid_factor(self) -> int:

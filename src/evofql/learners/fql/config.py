@@ -37,6 +37,7 @@ SETTING_RANGES: dict[str, tuple[float, float]] = {
     "safety_ring_m": (0.0, 1.0),
     "perception.num_regions": (1, 8),
     "perception.bearing_sets": (0, 5),
+    "perception.sonar_sets": (0, 3),
     "perception.num_iter": (1, 10_000),
     "perception.pyramid_levels": (1, 8),
     "perception.downsample": (1, 64),
