@@ -73,8 +73,9 @@ BASE_FLAGS = {"perception.warm_start": ["--perception.flow-method", "pyramid"],
               **{f"coppeliasim.{name}": ["--backend", "coppeliasim"]
                  for name in ("host", "port", "timeout_s", "scene")}}
 """Flags that a setting needs beside it (warm_start does not go with the ego flow, a split
-with no layouts, a bearing span with no bearing sets, sonar distances with no sonar sets, a ring or a4 left to a safety routine
-that is off, how to reach CoppeliaSim with no CoppeliaSim)."""
+with no layouts, a bearing span with no bearing sets, sonar distances with no sonar sets, a
+ring or a4 left to a safety routine that is off, how to reach CoppeliaSim with no
+CoppeliaSim)."""
 
 
 def other_value(key, default):

@@ -1,6 +1,7 @@
 """The navigator's ablation: its plan, its decision rule worked by hand, and the command."""
 
 import itertools
+from dataclasses import replace
 
 import pytest
 
@@ -17,6 +18,7 @@ from evofql.experiments import navigator_ablation
 from evofql.experiments.benchmark_plan import OVERALL, Subject
 from evofql.experiments.navigator_ablation import (
     PLAN_FILE,
+    ROUND_1,
     NavigatorAblationSettings,
     load_navigator_plan,
     plan_runs,
@@ -30,11 +32,11 @@ from evofql.training.run_dir import RunDir
 
 
 def test_the_variants_drop_each_ingredient_from_the_full_combination(tmp_path):
-    settings = NavigatorAblationSettings(num_seeds=2, first_seed=3)
+    settings = replace(ROUND_1, num_seeds=2, first_seed=3)
     assert [v.name for v in variants(settings)] == [
         "base", "full", "drop-bearing-3", "drop-stall-mode", "drop-safety-ring",
         "drop-relative-score"]
-    assert NavigatorAblationSettings().seeds == range(1, 6)
+    assert ROUND_1.seeds == range(1, 6)
     runs = {run.job.key: run for run in plan_runs(settings, tmp_path)}
     assert len(runs) == 12 and list(runs)[:2] == ["runs/layouts/base/seed-03",
                                                   "runs/layouts/full/seed-03"]
@@ -52,6 +54,32 @@ def test_the_variants_drop_each_ingredient_from_the_full_combination(tmp_path):
     assert runs["runs/layouts/full/seed-03"].validation_key == "validation/full/seed-03"
     layouts = validation_layouts(settings)
     assert len(layouts) == 40 and layouts[0].name == "corridor-1000000"
+
+
+def test_the_second_round_ablates_sonar_and_a4_on_the_first_rounds_full(tmp_path):
+    settings = NavigatorAblationSettings()
+    assert settings.seeds == range(11, 16) and settings.num_attempts == 300
+    assert [v.name for v in variants(settings)] == ["base", "full", "drop-sonar-3",
+                                                   "drop-a1-a3"]
+    runs = {run.job.key: run for run in plan_runs(settings, tmp_path)}
+    assert len(runs) == 20
+    first_full = plan_runs(replace(ROUND_1, first_seed=11), tmp_path)[1].job.config
+    base = runs["runs/layouts/base/seed-11"].job.config
+    assert base == first_full  # the second round's base is the first round's full
+    full = runs["runs/layouts/full/seed-11"].job.config
+    assert full["perception"]["sonar_sets"] == 3 and full["controller_actions"] == 3
+    assert {k: v for k, v in full["perception"].items() if not k.startswith("sonar")} \
+        == base["perception"]
+    only_a3 = runs["runs/layouts/drop-sonar-3/seed-12"].job.config
+    assert "sonar_sets" not in only_a3["perception"] and only_a3["controller_actions"] == 3
+    # The first round's plan, written before base_ingredients, still reads as it was.
+    document = ROUND_1.to_dict()
+    assert "base_ingredients" not in document
+    assert NavigatorAblationSettings.from_dict(document) == ROUND_1
+    with pytest.raises(ValueError, match="both ablated and in the base"):
+        NavigatorAblationSettings(ingredients=("bearing-3",))
+    with pytest.raises(ValueError, match="needs an ingredient to ablate"):
+        NavigatorAblationSettings(ingredients=())
 
 
 def test_bad_settings_are_refused_and_a_plan_is_kept(tmp_path, monkeypatch):
@@ -80,8 +108,7 @@ def test_the_sign_flip_p_is_the_share_of_sign_assignments_as_far_from_zero():
 
 
 def _validation(successes: dict[str, list[float]], spl: float = 0.5) -> AblationValidation:
-    settings = NavigatorAblationSettings(num_seeds=len(next(iter(successes.values()))),
-                                         first_seed=0)
+    settings = replace(ROUND_1, num_seeds=len(next(iter(successes.values()))), first_seed=0)
     subject = Subject(label="x", name="x")
     runs = []
     for variant, seed in itertools.product(variants(settings), settings.seeds):
@@ -125,9 +152,9 @@ def test_no_choice_until_every_run_is_validated():
 def test_the_command_trains_validates_and_decides(tmp_path, capsys):
     out = tmp_path / "navigator"
     args = ["ablate", "--study", "navigator", "--out", str(out), "--seeds", "1",
-            "--budget", "2", "--time-limit", "4", "--ingredients", "bearing-3",
-            "--validation-per-family", "1", "--validation-episodes", "1", "--workers", "1",
-            "--quiet"]
+            "--first-seed", "1", "--budget", "2", "--time-limit", "4", "--ingredients",
+            "bearing-3", "--base-ingredients", "--validation-per-family", "1",
+            "--validation-episodes", "1", "--workers", "1", "--quiet"]
     assert main(args) == 0
     page = (out / "ablation.md").read_text()
     assert "Runs trained: 3 of 3; trained and validated: 3 of 3." in page

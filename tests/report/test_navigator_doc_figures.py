@@ -505,3 +505,33 @@ def test_the_screens_training_and_the_second_rounds_pilots():
     assert not configs["a1-a3+no-evolution"]["evolution"]["enabled"]
     assert configs["a1-a3+no-evolution+lr-0.05"]["fql"]["learning_rate"] == 0.05
     assert configs["a1-a3+no-learning"]["fql"]["learning_rate"] == 0.0
+
+
+def _frozen(name: str, attempt: int | None = None) -> str:
+    document = _json(RESULTS / "navigator-pilots" / "frozen-train-suite" / name
+                     / "benchmark.json")
+    assert (document["suite"], document["per_family"], document["num_episodes"],
+            document["seed"]) == ("train", 5, 2, 7)
+    cells = [c for c in document["cells"] if c["group"] == "overall"
+             and (attempt is None or c["subject"].endswith(f"before attempt {attempt}"))]
+    assert len(cells) == 1 and cells[0]["num_episodes"] == 40
+    cell = cells[0]
+    return (f"{100 * cell['success_rate']:.0f} % (SPL {cell['spl']:.2f}, collisions "
+            f"{100 * cell['collision_rate']:.0f} %)")
+
+
+def test_the_frozen_tables_on_the_train_suite():
+    assert f"Bug2: {_frozen('bug2')};" in DOC
+    assert (f"frozen before its attempt 101: {_frozen('full-seed-01', 101)}; after its 300 "
+            f"attempts: {_frozen('full-seed-01', 301)};") in DOC
+    assert f"seek {_frozen('hand-seek')}, follow {_frozen('hand-follow')};" in DOC
+    assert f"seek {_frozen('hand-sonar-seek')}, follow {_frozen('hand-sonar-follow')}." in DOC
+    assert "from none at attempt 101" in DOC and _frozen("full-seed-01", 101).startswith("0 %")
+    tables = RESULTS / "navigator-pilots" / "frozen-train-suite" / "tables"
+    sonar = _json(tables / "hand-sonar-seek" / "config.json")["perception"]
+    assert (sonar["sonar_sets"], sonar["sonar_near_m"], sonar["sonar_far_m"]) == (3, 0.3, 0.8)
+    assert len(_json(tables / "hand-sonar-seek" / "qtable.json")["rules"]) == 384
+    assert len(_json(tables / "hand-seek" / "qtable.json")["rules"]) == 48
+    bug2 = _frozen("bug2").split(" %")[0]
+    assert int(_frozen("hand-sonar-seek").split(" %")[0]) > int(bug2)
+    assert int(_frozen("hand-seek").split(" %")[0]) < int(bug2)

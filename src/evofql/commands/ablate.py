@@ -59,6 +59,9 @@ def register(subparsers) -> None:
                              "kept for judging the preset)")
     parser.add_argument("--ingredients", nargs="+", default=None, metavar="NAME",
                         help="ingredients to ablate (default: every one of the study)")
+    parser.add_argument("--base-ingredients", nargs="*", default=None, metavar="NAME",
+                        help="navigator: ingredients every variant has, not ablated "
+                             f"(default: {' '.join(navigator.base_ingredients)})")
     parser.add_argument("--validation-per-family", type=int, default=None, metavar="N",
                         help="navigator: validation layouts of each family (default: "
                              f"{navigator.validation_per_family})")
@@ -88,8 +91,9 @@ def _given(args, **names) -> dict:
 
 def _preset_settings(args) -> AblationSettings:
     if args.first_seed is not None or args.validation_per_family is not None \
-            or args.validation_episodes is not None:
-        raise ValueError("--first-seed and --validation-* go with --study navigator")
+            or args.validation_episodes is not None or args.base_ingredients is not None:
+        raise ValueError("--first-seed, --base-ingredients and --validation-* go with "
+                         "--study navigator")
     values = _given(args, seeds="num_seeds", budget="num_attempts", time_limit="time_limit_s")
     if args.scenarios:
         values["scenarios"] = tuple(args.scenarios)
@@ -112,6 +116,8 @@ def _navigator_settings(args) -> NavigatorAblationSettings:
                     validation_episodes="validation_episodes")
     if args.ingredients:
         values["ingredients"] = tuple(args.ingredients)
+    if args.base_ingredients is not None:
+        values["base_ingredients"] = tuple(args.base_ingredients)
     base, given = settings_given(NavigatorAblationSettings, NavigatorAblationSettings(), args,
                                  "navigator ablation settings")
     if not values and not given and (args.out / PLAN_FILE).exists():

@@ -3,8 +3,10 @@ and the validation that judges them (``evofql ablate --study navigator``).
 
 Design (docs/navigator.md, "The navigator's ablation"): the base is the ``evofql`` preset
 learning across the generated layouts, every attempt in a new layout of the train split
-(:mod:`evofql.world.layouts`, every family); the full combination is the base with every
-ingredient of :data:`~evofql.learners.fql.ingredients.NAVIGATOR_INGREDIENTS`. Variants, in
+(:mod:`evofql.world.layouts`, every family), with the plan's ``base_ingredients`` (the
+second round's: the first round's full combination); the full combination is the base with
+every ablated ingredient of
+:data:`~evofql.learners.fql.ingredients.NAVIGATOR_INGREDIENTS`. Variants, in
 the order of the table: ``base``, ``full``, ``drop-<ingredient>`` for each. One run per
 variant × seed, of ``num_attempts`` attempts, in ``runs/layouts/<variant>/seed-NN``; the
 runs of one seed draw the same layouts and starts (the env's stream does not depend on the
@@ -61,13 +63,18 @@ class NavigatorAblationSettings:
     """What ``evofql ablate --study navigator`` runs; saved as :data:`PLAN_FILE`."""
 
     num_seeds: int = 5
-    first_seed: int = 1
-    """1: seed 0's runs on the train split were the pilots the ingredients were found with
-    (docs/navigator.md), so the screen starts at seed 1."""
+    first_seed: int = 11
+    """The second round's: seed 0's runs on the train split were the first pilots, seeds 1
+    and 2 the first round's and the second round's pilots (docs/navigator.md); the first
+    round (:data:`ROUND_1`) started at 1."""
     num_attempts: int = 300
     """Attempts per run (the budget), each in a new layout of the train split."""
-    ingredients: tuple[str, ...] | None = None
+    ingredients: tuple[str, ...] | None = ("sonar-3", "a1-a3")
     """The ingredients ablated; None: every one."""
+    base_ingredients: tuple[str, ...] = ("bearing-3", "stall-mode", "safety-ring",
+                                         "relative-score")
+    """Ingredients every variant has, ``base`` included: not ablated. The second round's:
+    the first round's ``full``."""
     validation_per_family: int = 10
     """Layouts of each family in the validation suite."""
     validation_episodes: int = 2
@@ -84,11 +91,17 @@ class NavigatorAblationSettings:
                              f"{self.num_seeds}, {self.num_attempts}, "
                              f"{self.validation_per_family}, {self.validation_episodes} and "
                              f"{self.first_seed}")
-        if self.ingredients is not None:
-            unknown = set(self.ingredients) - set(ingredient_names())
-            if unknown or not self.ingredients:
+        for names in (self.ingredients or (), self.base_ingredients):
+            unknown = set(names) - set(ingredient_names())
+            if unknown:
                 raise ValueError(f"unknown ingredients {sorted(unknown)}; the navigator's "
                                  f"ingredients are {', '.join(ingredient_names())}")
+        if self.ingredients is not None and not self.ablated:
+            raise ValueError("the navigator ablation needs an ingredient to ablate that "
+                             "is not a base ingredient")
+        both = sorted(set(self.ablated) & set(self.base_ingredients))
+        if both:
+            raise ValueError(f"ingredients {both} are both ablated and in the base")
         suite_layouts(VALIDATION, self.validation_per_family)  # a one-line error: too many
         if self.time_limit_s is not None and not self.time_limit_s > 0:
             raise ValueError(f"the time limit must be > 0 s, got {self.time_limit_s}")
@@ -96,8 +109,9 @@ class NavigatorAblationSettings:
     @property
     def ablated(self) -> tuple[str, ...]:
         """The ingredients ablated, in table order."""
-        chosen = ingredient_names() if self.ingredients is None else self.ingredients
-        return tuple(name for name in ingredient_names() if name in chosen)
+        if self.ingredients is None:
+            return tuple(n for n in ingredient_names() if n not in self.base_ingredients)
+        return tuple(name for name in ingredient_names() if name in self.ingredients)
 
     @property
     def seeds(self) -> range:
@@ -109,13 +123,25 @@ class NavigatorAblationSettings:
         return ()
 
     def to_dict(self) -> dict[str, Any]:
-        return {**dataclasses.asdict(self), "ingredients": list(self.ablated)}
+        document = {**dataclasses.asdict(self), "ingredients": list(self.ablated),
+                    "base_ingredients": list(self.base_ingredients)}
+        if not self.base_ingredients:
+            del document["base_ingredients"]  # the first round's plan, as it was written
+        return document
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> NavigatorAblationSettings:
-        """The settings of a :data:`PLAN_FILE` document (``provenance`` is ignored)."""
-        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()
-                      if k != "provenance"})
+        """The settings of a :data:`PLAN_FILE` document (``provenance`` is ignored); one
+        without ``base_ingredients`` (the first round's) has none."""
+        values = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items()
+                  if k != "provenance"}
+        return cls(**{"base_ingredients": (), **values})
+
+
+ROUND_1 = NavigatorAblationSettings(first_seed=1, ingredients=(
+    "bearing-3", "stall-mode", "safety-ring", "relative-score"), base_ingredients=())
+"""The first round of the screen (commit c4278b7, docs/navigator.md): stopped after 9 of its
+30 runs for the second, whose ``base`` is its ``full``."""
 
 
 @dataclass(frozen=True)
@@ -161,7 +187,7 @@ def variant_config(variant: NavigatorVariant, seed: int,
     """The :meth:`~evofql.learners.fql.config.TrainConfig.to_dict` of one run of ``variant``."""
     base = preset_config(BASE_PRESET, layouts=",".join(FAMILIES), split="train", seed=seed,
                          num_attempts=settings.num_attempts, time_limit_s=settings.time_limit_s)
-    return with_ingredients(base, variant.ingredients).to_dict()
+    return with_ingredients(base, (*settings.base_ingredients, *variant.ingredients)).to_dict()
 
 
 def plan_runs(settings: NavigatorAblationSettings, out_dir: Path) -> list[NavigatorRun]:

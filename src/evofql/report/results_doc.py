@@ -395,7 +395,8 @@ def _ablation_section(experiment: Experiment) -> list[str]:
 def _navigator_flags(settings) -> str:
     defaults = type(settings)()
     flags = [f"--seeds {settings.num_seeds}", f"--first-seed {settings.first_seed}",
-             f"--budget {settings.num_attempts}", "--ingredients " + " ".join(settings.ablated)]
+             f"--budget {settings.num_attempts}", "--ingredients " + " ".join(settings.ablated),
+             " ".join(["--base-ingredients", *settings.base_ingredients])]
     if settings.validation_per_family != defaults.validation_per_family:
         flags.append(f"--validation-per-family {settings.validation_per_family}")
     if settings.validation_episodes != defaults.validation_episodes:

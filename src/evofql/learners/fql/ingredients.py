@@ -41,7 +41,14 @@ generated layouts:
   sonar saw;
 - ``relative-score``: the evolution scores an attempt by its closest approach over its
   start's distance (``evolution.score = "relative"``), comparable between layouts of other
-  sizes, where the paper's closest approach in metres is not.
+  sizes, where the paper's closest approach in metres is not;
+- ``sonar-3``: the front sonars in the state, left / ahead / right near or far
+  (``perception.sonar_sets``, :mod:`evofql.perception.sonar_sets`), each rule split by
+  their 8 patterns;
+- ``a1-a3``: the controller chooses among a1–a3 only, a4 is the safety routine's reflex
+  (``controller_actions`` = 3).
+
+The first round of the screen (docs/navigator.md) ablated the first four; the second, all six.
 """
 
 from __future__ import annotations
@@ -52,6 +59,7 @@ from dataclasses import dataclass
 
 from evofql.environment.rewards import R1Settings
 from evofql.learners.fql.config import TrainConfig
+from evofql.perception.sonar_sets import SONAR_GROUPS
 
 WIDE_FOV_DEG = 90.0
 """The camera's field of view with ``fov-90`` (the paper's is 60°)."""
@@ -65,6 +73,8 @@ STALL_WINDOW_S = 5.0
 """The seconds without a new closest distance after which ``stall-mode`` follows: 50 control
 steps, about 1 m of driving at a1's speed, or a half turn on the spot; chosen before any run,
 as a wall's length in the generated layouts, not measured."""
+SONAR_GROUPS_LABEL = "left / ahead / right"
+"""The groups of ``sonar-3`` (:data:`evofql.perception.sonar_sets.SONAR_GROUPS`)."""
 SAFETY_RING_M = 0.15
 """The side and rear sonars' distance of ``safety-ring``: about 0.1 m of room beyond the body's
 side (the side sonars sit 0.055 m inside it), chosen from the geometry, not tuned."""
@@ -120,6 +130,10 @@ NAVIGATOR_INGREDIENTS: tuple[Ingredient, ...] = (
                f"{SAFETY_RING_M:g} m", _replace(safety_ring_m=SAFETY_RING_M)),
     Ingredient("relative-score", "evolution scores closest approach / start distance",
                _replace_in("evolution", score="relative")),
+    Ingredient("sonar-3", f"the front sonars' {SONAR_GROUPS_LABEL} near / far sets, "
+               "rules x8", _replace_in("perception", sonar_sets=len(SONAR_GROUPS))),
+    Ingredient("a1-a3", "the controller chooses a1-a3, a4 is the safety routine's",
+               _replace(controller_actions=3)),
 )
 """Every ingredient the navigator's ablation measures, in the order of its table."""
 
