@@ -535,3 +535,17 @@ def test_the_frozen_tables_on_the_train_suite():
     bug2 = _frozen("bug2").split(" %")[0]
     assert int(_frozen("hand-sonar-seek").split(" %")[0]) > int(bug2)
     assert int(_frozen("hand-seek").split(" %")[0]) < int(bug2)
+
+    learned = {attempt: _frozen("sonar-seed-01", attempt) for attempt in (51, 101)}
+    assert (f"frozen before its attempt 51: {learned[51]}; after its 100 attempts: "
+            f"{learned[101]}.") in DOC
+    percent = {name: int(text.split(" %")[0]) for name, text in learned.items()}
+    assert max(percent.values()) < int(_frozen("hand-sonar-seek").split(" %")[0]) / 1.5
+    assert percent[51] > percent[101]  # "better before its attempt 51 than at its end"
+    collisions = [int(_frozen(name, attempt).split("collisions ")[1].split(" %")[0])
+                  for name, attempt in (("sonar-seed-01", 51), ("sonar-seed-01", 101),
+                                        ("full-seed-01", 101), ("full-seed-01", 301))]
+    assert max(collisions[:2]) < min(collisions[2:])  # "collides less than the first round's"
+    pilot = RESULTS / "navigator-pilots" / "sonar" / "seed-01"
+    assert _json(pilot / "config.json")["perception"]["sonar_sets"] == 3
+    assert len(_outcomes(pilot / "attempts.csv")) == 100
