@@ -13,7 +13,7 @@ for all), the mean less the env step (the learner's own cost: perception, networ
 and both means as ratios of FQL's in the same run. Every library is held to one thread
 (:data:`evofql.experiments.worker.SINGLE_THREAD_ENV`: torch's OpenMP, llvmpipe's renderer),
 as in the reproduction's jobs; without that, torch's and the renderer's threads compete for
-the cores and the env step of the PPO learners measured up to 5× slower. Needs the ``rl``
+the cores and the env step of the PPO learners measured several times slower. Needs the ``rl``
 extra.
 """
 

@@ -33,13 +33,9 @@ runs its jobs (the workers must see DIR and the runs at the same paths); the fil
 same whichever. A cell that fails is reported and the others go on; the exit status is then
 1 and ``benchmark.csv`` waits for a rerun.
 
-Measured on the shared 2-core development machine (MuJoCo, EGL, one cell at a time, other
-work beside it), on 8 layouts of the test suite, 2 episodes each: a FQL run (preset
-``evofql``) took 1.9 ms a control step and 1.39 s an episode (mean; 729 steps), the baselines
-``flow-balance`` 2.3 ms and 0.73 s (320 steps) and ``braitenberg`` 1.4 ms and 1.21 s (853
-steps), building the scene and the shortest paths included. An episode that runs to the time
-limit, 1200 steps, takes about 2.3 s; the default benchmark (100 layouts × 2 episodes) at
-most about 8 min a subject on one core.
+An episode costs about its control steps (1200 at most, at a generated layout's 120 s) times
+what ``evofql bench step`` measures a step (docs/speed.md), plus building its scene and
+shortest paths; the default benchmark drives 100 layouts × 2 episodes a subject.
 
 The second form writes the page of a finished benchmark (the method, the subjects, the table
 by family, the overall figures) to ``--markdown`` and the figure of every subject's paths on

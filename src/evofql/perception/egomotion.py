@@ -80,7 +80,7 @@ class RotationalFlow:
 
         The flows of the last few yaw changes are kept: the commanded turns of the four
         actions are four values, so from the second step on "ego" perception looks its start
-        up instead of computing it (0.04 ms of the 128² grid's trigonometry per step).
+        up instead of computing the 128² grid's trigonometry at every step.
 
         Parameters
         ----------

@@ -53,17 +53,16 @@ Classic single-scale HS (first row) underestimates every motion of 3 px and more
 100 %; warm start fixes a steady pan but not a change of motion, and keeps stale flow where
 the frame has no texture; the 3-level pyramid fixes both. Default ("pyramid" and "ego"):
 downsample 2, 3 levels, 10 iterations, α = 20, no warm start from the previous flow:
-relEPE ≤ 0.10 on every motion, 1.3 ms per frame.
+relEPE ≤ 0.10 on every motion.
 
-Cost in training, after the bit-identical kernel work (fused gray + block mean,
-the factor-2 block mean unrolled, one compiled call per pyramid level, the warp's clamps as
-branches, the rotational flows of the four commanded turns kept, the strip means in one
-pass): 0.78 ms CPU per step in ``evofql bench step`` (1.05 before), 0.49 ms for the flow
-alone in ``evofql bench flow`` (0.90 before; cv2 DIS in the same runs 9.4 and 11.3 ms), on
-the shared 2-core machine under load; every number the pipeline returns is unchanged. The
-1/4 flow grid (``downsample=4``) halves it again (0.43 ms per step) and still meets the
-bench's targets, with about twice the error (ego, commanded; curve, s-curve, maze: rel EPE
-0.10 0.07 0.14 against 0.05 0.05 0.08, sign 100 %, r ≥ 0.997); it is not the default.
+Its cost, per frame and per control step, is what ``evofql bench flow`` and ``evofql bench
+step`` measure (generated into docs/speed.md), after kernel work that left every number the
+pipeline returns unchanged (fused gray + block mean, the factor-2 block mean unrolled, one
+compiled call per pyramid level, the warp's clamps as branches, the rotational flows of the
+four commanded turns kept, the strip means in one pass). The 1/4 flow grid
+(``downsample=4``) is cheaper still and still meets the bench's targets, with about twice
+the error (ego, commanded; curve, s-curve, maze: rel EPE 0.10 0.07 0.14 against 0.05 0.05
+0.08, sign 100 %, r ≥ 0.997); it is not the default.
 """
 
 from __future__ import annotations

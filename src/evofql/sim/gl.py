@@ -5,8 +5,9 @@ MuJoCo reads ``MUJOCO_GL`` when it is first imported, so :func:`choose_gl` must 
 (llvmpipe) rasterises in the calling thread (``LP_NUM_THREADS=0``) unless the user says
 otherwise, so that parallel training runs do not fight over the cores and a frame costs no
 hand-over to a rasteriser thread: with one such thread (``LP_NUM_THREADS=1``) a 256² frame
-took 2.2–5.2 ms of wall time for 1.3 ms of CPU on the shared 2-core machine under load, in
-the calling thread 1.2–1.4 ms for the same CPU time and the same pixels.
+took several times its CPU time of wall time on the shared 2-core machine under load, in
+the calling thread about its CPU time, for the same pixels (``evofql bench step`` measures
+the render, docs/speed.md).
 """
 
 from __future__ import annotations

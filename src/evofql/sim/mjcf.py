@@ -19,7 +19,7 @@ from evofql.world.scenario import Scenario
 
 PHYSICS_TIMESTEP_S = 0.005
 """MuJoCo integration step; one 0.1 s control period is 20 of them. Twice as long would
-halve the physics of a period (0.28 → 0.15 ms CPU) but not keep the motion: a
+about halve the physics' cost of a period (``evofql bench step``) but not keep the motion: a
 fixed sequence of actions on the curve drifts 5 mm and 0.7° from this step's trajectory
 within 10 periods, 32 mm and 7° within 50."""
 WHEEL_WIDTH_M = 0.04

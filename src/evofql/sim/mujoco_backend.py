@@ -30,11 +30,11 @@ class CameraRenderer(mujoco.Renderer):
     """MuJoCo's offscreen renderer, able to move to another model of the same assets.
 
     Making a :class:`mujoco.Renderer` makes a GL context, a scene and a render context:
-    100–200 ms, most of it the GL context, and more than the reset of a whole attempt when
+    most of the cost is the GL context's, and more than the reset of a whole attempt when
     every attempt is in a new layout. Every model of :func:`~evofql.sim.mjcf.build_mjcf`
     has the same textures and materials and no meshes, skins or flexes, so the GL context
     and the scene can stay: :meth:`rebind` makes only the render context of the new model
-    (its textures uploaded again; a few ms). It sets the renderer's model and render
+    (its textures uploaded again), a small part of it. It sets the renderer's model and render
     context, which :class:`mujoco.Renderer` keeps in private attributes;
     ``tests/sim/test_mujoco_backend.py`` checks that a rebound renderer draws the same
     pixels, depth and segmentation as a new one, so a MuJoCo release that changes them
