@@ -11,9 +11,9 @@ attempt within the budget (one video when they are the same attempt).
 A replay costs its attempt's simulation plus the drawing of its frames, far more than the
 simulation, so at most :data:`MAX_VIDEOS` are made (``evofql report --max-videos``; the
 cells in table order, the rest named as left out), each with at most :data:`MAX_FRAMES`
-frames (every k-th step drawn), 480 pixels wide, VP9 WebM (some 2.5 KB a frame: 250–400 KB a video), in parallel on the
-reproduction's process pool (:func:`~evofql.experiments.executor.make_executor`, one video at a
-time per process).
+frames (every k-th step drawn), 480 pixels wide, VP9 WebM (some 2.5 KB a frame: 250–400 KB a
+video), in parallel on the reproduction's process pool
+(:func:`~evofql.experiments.executor.make_executor`, one video at a time per process).
 """
 
 from __future__ import annotations
