@@ -259,6 +259,28 @@ def test_the_goal_observation_adds_the_target_s_bearing_and_distance(tmp_path):
     assert summary.num_attempts == 2
 
 
+def test_with_sonar_sets_the_features_hold_the_groups_near_memberships_too():
+    from evofql.environment.features import goal_feature_vector
+    from evofql.perception.pipeline import PerceptionSettings
+    from evofql.perception.sonar_sets import near_memberships
+
+    config = tiny_config("features-goal", num_attempts=1)
+    config = dataclasses.replace(config, perception=PerceptionSettings(sonar_sets=3))
+    agent = PPOAgent(config)
+    env = make_env(EnvSettings.of(config))
+    observation, info = env.reset(seed=1)
+    observation = {**observation, "sonar": np.full(16, 999.0)}
+    observation["sonar"][[1, 4]] = 0.55, 0.2  # left halfway near, ahead fully near
+    encoded = agent.encoder.start(observation, info)
+    env.close()
+    # 3 densities, 4 central sonars, then left / ahead / right near, then the goal vector.
+    assert encoded.shape == (13,) == agent.encoder.space.shape
+    assert np.allclose(encoded[7:10], near_memberships(observation["sonar"], 0.3, 0.8))
+    assert np.allclose(encoded[7:10], [0.5, 1.0, 0.0])
+    assert np.allclose(encoded[10:], goal_feature_vector(info["target_bearing"],
+                                                         info["target_distance"]))
+
+
 def test_a_saved_model_is_refused_for_another_observation():
     features = PPOAgent(tiny_config())
     config = dataclasses.replace(tiny_config("image"))

@@ -75,13 +75,16 @@ from evofql.environment.rollout import Transition
 from evofql.learners.fql.safety import safety_action
 from evofql.learners.ppo.checkpoint import buffer_fields, numpy_state
 from evofql.learners.ppo.config import PPOConfig
+from evofql.perception.sonar_sets import near_memberships
 from evofql.world import robot
 
 
 class FeatureObservation:
     """The flow features (densities + central sonars) of each observation, perceived as the
-    FQL agent perceives (:class:`~evofql.environment.perceiving.AgentPerception`); with
-    ``goal``, followed by the goal vector
+    FQL agent perceives (:class:`~evofql.environment.perceiving.AgentPerception`); with the
+    perception's ``sonar_sets``, followed by the sonar groups' memberships in "near" that the
+    FQL state has (:func:`~evofql.perception.sonar_sets.near_memberships`: left, ahead,
+    right); with ``goal``, followed by the goal vector
     (:func:`~evofql.environment.features.goal_feature_vector`)."""
 
     policy = "MlpPolicy"
@@ -90,16 +93,20 @@ class FeatureObservation:
         self.perception = AgentPerception(config.perception, drive=config.drive,
                                           camera_fov_deg=config.camera_fov_deg)
         self.goal = goal
-        size = (self.perception.settings.num_regions + len(robot.CENTRAL_SONARS)
+        settings = self.perception.settings
+        size = (settings.num_regions + len(robot.CENTRAL_SONARS) + settings.sonar_sets
                 + (3 if goal else 0))
         self.space = spaces.Box(0.0, 1.0, (size,), np.float32)
 
     def _features(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> np.ndarray:
-        features = flow_feature_vector(self.perception.seen.densities, observation["sonar"])
-        if not self.goal:
-            return features
-        return np.concatenate((features, goal_feature_vector(info["target_bearing"],
-                                                             info["target_distance"])))
+        settings = self.perception.settings
+        parts = [flow_feature_vector(self.perception.seen.densities, observation["sonar"])]
+        if settings.sonar_sets:
+            parts.append(near_memberships(observation["sonar"], settings.sonar_near_m,
+                                          settings.sonar_far_m).astype(np.float32))
+        if self.goal:
+            parts.append(goal_feature_vector(info["target_bearing"], info["target_distance"]))
+        return np.concatenate(parts)
 
     def start(self, observation: dict[str, np.ndarray], info: dict[str, Any]) -> np.ndarray:
         self.perception.start(observation, info)

@@ -8,7 +8,9 @@ camera and d_l. What differs is the learner: Stable-Baselines3's PPO on one of t
 observations,
 
 - ``"features"``: the region densities of eq. (3) and the four central sonars
-  (:func:`evofql.environment.features.flow_feature_vector`), for an MLP policy;
+  (:func:`evofql.environment.features.flow_feature_vector`), for an MLP policy; with
+  ``perception.sonar_sets``, also the memberships in "near" of the front sonars' left /
+  ahead / right groups that the FQL state gets (:mod:`evofql.perception.sonar_sets`);
 - ``"features-goal"``: the same, then the goal vector from the robot's odometry, the
   target's bearing and distance (:func:`evofql.environment.features.goal_feature_vector`;
   what a PointNav agent's "GPS+compass" gives), for an MLP policy;
