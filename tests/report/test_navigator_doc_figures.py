@@ -549,3 +549,13 @@ def test_the_frozen_tables_on_the_train_suite():
     pilot = RESULTS / "navigator-pilots" / "sonar" / "seed-01"
     assert _json(pilot / "config.json")["perception"]["sonar_sets"] == 3
     assert len(_outcomes(pilot / "attempts.csv")) == 100
+
+    table = _json(pilot / "qtable.json")
+    clear = [row for rule, row in zip(table["rules"], table["q"])
+             if rule.split("/")[1:] == ["FFF", "A", "S"]]
+    hand = _json(tables / "hand-sonar-seek" / "qtable.json")
+    hand_clear = [row for rule, row in zip(hand["rules"], hand["q"])
+                  if rule.split("/")[1:] == ["FFF", "A", "S"]]
+    assert len(clear) == 8 and all(row.index(max(row)) == 0 for row in hand_clear)
+    forward = sum(row.index(max(row)) == 0 for row in clear)
+    assert f"the learned one values a1 highest in {WORDS[forward]} of them" in DOC
