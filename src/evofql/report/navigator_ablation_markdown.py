@@ -18,6 +18,14 @@ from evofql.learners.fql.ingredients import ingredient
 from evofql.world.layouts import FAMILIES
 
 
+def _with_base(names: tuple[str, ...]) -> str:
+    """The base's own ingredients in words (every variant has them; none is ablated)."""
+    if not names:
+        return ""
+    return (", with " + ", ".join(f"`{name}`" for name in names)
+            + " in every variant, not ablated")
+
+
 def _share(values: list[float]) -> str:
     """Mean (min–max) of shares, in per cent."""
     return (f"{100 * np.mean(values):.1f} % ({100 * min(values):.0f}–{100 * max(values):.0f})"
@@ -59,7 +67,8 @@ def navigator_ablation_markdown(validation: AblationValidation) -> str:
     lines = [
         "# Ablation of the navigator for unseen layouts", "",
         f"Base: preset `{BASE_PRESET}` learning across the generated layouts (every attempt in "
-        f"a new layout of the train split, families {', '.join(FAMILIES)}); the full "
+        f"a new layout of the train split, families {', '.join(FAMILIES)})"
+        f"{_with_base(settings.base_ingredients)}; the full "
         "combination adds every ingredient, and each is dropped from it (`drop-…`). Seeds "
         f"{settings.seeds.start}–{settings.seeds.stop - 1}, {settings.num_attempts} attempts "
         "a run. Each run is judged frozen (ε = 0, no learning) on the validation suite: "
