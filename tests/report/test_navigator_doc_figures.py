@@ -551,10 +551,10 @@ def test_the_frozen_tables_on_the_train_suite():
     assert len(_outcomes(pilot / "attempts.csv")) == 100
 
     table = _json(pilot / "qtable.json")
-    clear = [row for rule, row in zip(table["rules"], table["q"])
+    clear = [row for rule, row in zip(table["rules"], table["q"], strict=True)
              if rule.split("/")[1:] == ["FFF", "A", "S"]]
     hand = _json(tables / "hand-sonar-seek" / "qtable.json")
-    hand_clear = [row for rule, row in zip(hand["rules"], hand["q"])
+    hand_clear = [row for rule, row in zip(hand["rules"], hand["q"], strict=True)
                   if rule.split("/")[1:] == ["FFF", "A", "S"]]
     assert len(clear) == 8 and all(row.index(max(row)) == 0 for row in hand_clear)
     forward = sum(row.index(max(row)) == 0 for row in clear)
