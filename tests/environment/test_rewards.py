@@ -197,6 +197,27 @@ def test_the_success_bonus_is_added_on_the_step_that_reaches_the_target_only():
         R1Settings(success_bonus=-1.0)
 
 
+def test_condition3_within_the_approach_range_only():
+    # tuned with condition 3 limited to readings below 0.8 m; dt 2.0, pdt 2.02
+    settings = R1Settings(d_max_cap=1.0, progress_gain=500.0, approach_range_m=0.8)
+    progress = 500 * ALPHA * 0.02 / 2.0
+    # d_min 0.9 < pd_min 0.95, but 0.9 is beyond the range: condition 2, α + progress
+    assert R1Reward(settings)(_step([0.9] * 4, [0.95] * 4)) == approx(ALPHA + progress)
+    # without the range: condition 3, −α·0.9/0.9 + progress (d_max 0.9 as well)
+    assert R1Reward(R1Settings.tuned())(_step([0.9] * 4, [0.95] * 4)) == approx(
+        -ALPHA * 0.9 / 0.9 + progress)
+    # a reading of exactly the range is out of it: condition 2
+    assert R1Reward(settings)(_step([0.8] * 4, [0.95] * 4)) == approx(ALPHA + progress)
+    # d_min 0.5 < 0.8 and < pd_min 0.6: condition 3 as before, −α·0.7/0.5 + progress
+    within = _step([0.5, 0.7, 0.6, 0.6], [0.6] * 4)
+    assert R1Reward(settings)(within) == approx(-ALPHA * 0.7 / 0.5 + progress)
+    assert R1Reward(settings)(within) == R1Reward(R1Settings.tuned())(within)
+    # condition 1 is untouched
+    assert R1Reward(settings)(_step([0.1] * 4, [0.5] * 4)) == approx(-2 * ALPHA)
+    with pytest.raises(ValueError, match="approach_range_m"):
+        R1Settings(approach_range_m=0.0)
+
+
 def test_r0_reward():
     assert R0Reward()(_step([0.6] * 4, [0.5] * 4, collision=True)) == approx(-2 * ALPHA)
     assert R0Reward(R0Settings(reward_unit=1.0))(_step([0.1] * 4, [0.5] * 4)) == 1.0
@@ -209,3 +230,17 @@ def test_make_reward():
     assert make_reward("r0", reward_unit=2.0).settings.reward_unit == 2.0
     with pytest.raises(ValueError, match="r0, r1"):
         make_reward("r2")
+
+
+def test_the_approach_range_is_a_setting_of_the_run_config():
+    from evofql.learners.fql.config import TrainConfig
+    from evofql.learners.fql.presets import preset_config
+
+    config = preset_config("evofql", scenario="curve", seed=3)
+    assert "approach_range_m" not in config.to_dict()["r1"]  # a config as it was before it
+    data = config.to_dict()
+    ranged = TrainConfig.from_dict({**data, "r1": {**data["r1"], "approach_range_m": 0.8}})
+    assert ranged.to_dict()["r1"]["approach_range_m"] == 0.8
+    assert TrainConfig.from_dict(ranged.to_dict()) == ranged
+    assert ranged.reward_settings() == R1Settings(d_max_cap=1.0, progress_gain=500.0,
+                                                  approach_range_m=0.8)

@@ -15,7 +15,8 @@ any :class:`RewardFunction`; :func:`make_reward` builds one by name.
 
 Neither reward gives a bonus for reaching the target as the paper writes them (reaching it
 only ends the attempt); ``R1Settings.success_bonus`` adds one, a setting of ours (0 in every
-preset), the only reader of ``SensorStep.success``.
+preset), the only reader of ``SensorStep.success``. ``R1Settings.approach_range_m``, ours
+too (None in every preset), limits condition 3 to readings below a distance.
 """
 
 from __future__ import annotations
@@ -94,6 +95,7 @@ def r1(
     d_l: float = COLLISION_DISTANCE_M,
     d_max_cap: float | None = None,
     progress_gain: float = 1.0,
+    approach_range_m: float | None = None,
 ) -> float:
     """Reward R1 of Table II, its three conditions checked in the table's order.
 
@@ -133,6 +135,10 @@ def r1(
         condition, except a reading of exactly the range against a previous 999.
     progress_gain : float
         g, the factor on the progress term α (pdt − dt)/dt (preset ``tuned``: 500).
+    approach_range_m : float or None
+        If set, condition 3 applies only where d_min is below this distance (m): a nearest
+        reading at or beyond it meets condition 2, as "nothing detected" does. None (the
+        paper's): condition 3 for any reading less than pd_min.
 
     Returns
     -------
@@ -144,7 +150,8 @@ def r1(
     if d_min <= d_l:
         return -2.0 * alpha
     progress = progress_gain * alpha * (pdt - dt) / max(dt, TARGET_DISTANCE_FLOOR_M)
-    if d_min >= pd_min or d_min >= NO_DETECTION:
+    out_of_range = approach_range_m is not None and d_min >= approach_range_m
+    if d_min >= pd_min or d_min >= NO_DETECTION or out_of_range:
         return alpha + progress
     if d_min <= pd_min:
         if d_max_cap is not None:
@@ -177,7 +184,17 @@ class R1Settings:
     earns more than one that ends at the target; learning across layouts, the tables got
     worse at reaching it the longer they learned (docs/navigator.md)."""
 
+    approach_range_m: float | None = None
+    """Condition 3 only where the nearest central sonar reads below this distance (m);
+    None, the paper's: at any reading. Table II charges every step that brings the
+    nearest reading down, a wall 0.9 m away as much as one 0.2 m away, so a robot that
+    drives on toward the target past walls in range is charged where one turning on the
+    spot is paid (docs/navigator.md, "Condition 3 within a range")."""
+
     def __post_init__(self) -> None:
+        if self.approach_range_m is not None and not self.approach_range_m > 0:
+            raise ValueError(f"approach_range_m must be > 0 or None, got "
+                             f"{self.approach_range_m}")
         if self.d_max_cap is not None and not self.d_max_cap > 0:
             raise ValueError(f"d_max_cap must be > 0 or None, got {self.d_max_cap}")
         if not self.success_bonus >= 0:
@@ -231,6 +248,7 @@ class R1Reward:
             float(step.target_distance_prev),
             alpha=self.settings.reward_unit, d_l=step.collision_distance_m,
             d_max_cap=self.settings.d_max_cap, progress_gain=self.settings.progress_gain,
+            approach_range_m=self.settings.approach_range_m,
         )
         if step.success and self.settings.success_bonus:
             reward += self.settings.success_bonus * self.settings.reward_unit
