@@ -284,3 +284,16 @@ def test_learner_runs_get_their_table_with_the_reproductions_fql_runs_beside(res
     written = write_figures(copied, tmp_path / "docs" / "results.md")
     assert sorted(p.name for p in written) == [
         "learners-first-success.png", "tables-first-success.png"]
+
+
+def test_no_significant_comparison_is_called_undetectable():
+    """A comparison the test rejected is not labelled "no effect detectable" by the power
+    formula's normal approximation, which undersells an exact test at these sizes."""
+    rows = [line.split(" | ") for line in
+            (REPOSITORY / "docs" / "results.md").read_text(encoding="utf-8").splitlines()
+            if line.startswith("| ") and (" | W⁺ = " in line or " | U = " in line)]
+    assert rows, "docs/results.md has no table of comparisons"
+    for cells in rows:
+        holm_p, detectable = float(cells[4]), cells[6]
+        if holm_p < 0.05:
+            assert detectable != "no effect detectable at this size", cells[0]

@@ -83,6 +83,8 @@ def test_the_learning_comparison_follows_its_rule(tmp_path):
     assert comparison.successes_test.rank_biserial == 1.0 and comparison.verdict == "not worse"
     page = speed_markdown(tmp_path / "speed", tmp_path / "actors")
     assert "Verdict by the rule: **not worse**" in page
+    assert "10 pairs the Wilcoxon test detects (α = 0.05, 80 % power) only the largest " \
+        "effect, |r| = 1" in page and "no effect is detectable" not in page
     for seed in range(10):  # now two actors succeed less, on every seed
         (tmp_path / "actors" / "two" / f"seed-{seed}").rename(tmp_path / f"old-{seed}")
         fake_run(tmp_path / "actors" / "two" / f"seed-{seed}", "cccccs")

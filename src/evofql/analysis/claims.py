@@ -245,7 +245,13 @@ def _power_note(tested: Sequence[Comparison], level: float) -> str:
         size = (f"{min(c.result.n[0] for c in tested)} pairs of seeds" if paired
                 else f"{min(min(c.result.n) for c in tested)} runs a cell")
         note = (f"with {POWER:.0%} power at α/m = {level:.3g} no effect is detectable at "
-                f"this size ({size}: not even |rank-biserial r| = 1)")
+                f"this size ({size}: not even |rank-biserial r| = 1, by the normal "
+                "approximation)")
+        rejected = sum(c.significant for c in tested)
+        if rejected:
+            note += (f"; the exact test still rejects where nearly every "
+                     f"{'pair' if paired else 'run'} goes one way, as {rejected} of these "
+                     "comparisons do")
     elif reachable:
         reach = (f"{what} ≥ {min(reachable):.2f}" if min(reachable) == max(reachable)
                  else f"{what} ≥ {min(reachable):.2f} to {max(reachable):.2f}")

@@ -411,7 +411,7 @@ def wilcoxon_signed_rank_test(a: Sequence[float], b: Sequence[float]) -> CountCo
     n = (len(a), len(a))
     nonzero = differences[differences != 0]
     if not len(nonzero):
-        return CountComparison(0.0, 1.0, 0.0, n)
+        return CountComparison(0.0, 1.0, 0.0, n, paired=True)
     ranks = stats.rankdata(np.abs(nonzero))
     positive = float(ranks[nonzero > 0].sum())
     negative = float(ranks[nonzero < 0].sum())

@@ -61,7 +61,8 @@ def _comparison_cells(comparison: Comparison) -> list[str]:
         n = (f"{result.n[0]} pairs of seeds" if result.paired
              else f"{result.n[0]} + {result.n[1]} runs")
         detectable = (f"r beyond ±{comparison.detectable:.2f}" if comparison.detectable <= 1
-                      else "no effect detectable at this size")
+                      else "no effect detectable at this size" if not comparison.significant
+                      else "only an effect near the largest, as here")
         unit = "pairs" if result.paired else "runs per cell"
         needed = "—" if comparison.needed is None else f"{comparison.needed:.0f} {unit}"
     return [comparison.label, n, statistic, f"{result.p_value:.3g}",

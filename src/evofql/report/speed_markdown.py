@@ -205,7 +205,10 @@ def _actors_learning_section(comparison: ActorsComparison | None, name: str, tit
            "no verdict yet. With ")
         + f"{len(comparison.seeds)} pairs "
         + ("no effect is detectable at this size (α = 0.05, 80 % power)"
-           if round(comparison.detectable_r, 2) >= 1 else
+           if round(comparison.detectable_r, 2) > 1 else
+           "the Wilcoxon test detects (α = 0.05, 80 % power) only the largest effect, "
+           "|r| = 1 (every pair the same way)"
+           if round(comparison.detectable_r, 2) == 1 else
            f"the Wilcoxon test detects (α = 0.05, 80 % power) only |r| ≥ "
            f"{comparison.detectable_r:.2f}")
         + ".", ""]
