@@ -58,7 +58,8 @@ def register(subparsers) -> None:
                         help="preset: scenarios (default: curve and s-curve; the maze is "
                              "kept for judging the preset)")
     parser.add_argument("--ingredients", nargs="+", default=None, metavar="NAME",
-                        help="ingredients to ablate (default: every one of the study)")
+                        help="ingredients to ablate (default: preset every one; navigator "
+                             f"{' '.join(navigator.ingredients or ('every one',))})")
     parser.add_argument("--base-ingredients", nargs="*", default=None, metavar="NAME",
                         help="navigator: ingredients every variant has, not ablated "
                              f"(default: {' '.join(navigator.base_ingredients)})")
