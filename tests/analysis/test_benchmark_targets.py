@@ -138,3 +138,31 @@ def test_ppo_runs_of_two_budgets_are_two_arms(tmp_path):
     arms = ppo_arms(SimpleNamespace(plan=SimpleNamespace(subjects=subjects)), Arm("none", ()))
     assert [(len(a.subjects), a.label.split(", ")[-1]) for a in arms] == [
         (2, "300 attempts (2 seeds)"), (1, "3000 attempts (1 seed)")]
+
+
+def test_a_guarded_bug2_is_an_arm_and_a_target_of_its_own(committed):
+    """With Bug2 behind the safety routine in the benchmark (here: the plain Bug2's episodes
+    under the guarded subject's name), the targets gain a row against it, and the plain
+    Bug2's arm is still the plain one alone."""
+    import dataclasses
+
+    from evofql.analysis.benchmark_targets import bug2_arm
+    from evofql.experiments.benchmark_plan import baseline_subject
+
+    plain = next(s for s in committed.plan.subjects if s.policy == "bug2")
+    guarded = baseline_subject("bug2", 0.3, 0.15)
+    episodes = dict(committed.episodes)
+    for (name, layout), value in committed.episodes.items():
+        if name == plain.name:
+            episodes[guarded.name, layout] = value
+    results = dataclasses.replace(
+        committed, episodes=episodes,
+        plan=dataclasses.replace(committed.plan,
+                                 subjects=(*committed.plan.subjects, guarded)))
+    assert bug2_arm(results).subjects == (plain,)
+    assert bug2_arm(results, guarded=True).subjects == (guarded,)
+    _, before = judge_benchmark_targets(committed, [NAVIGATOR])
+    _, targets = judge_benchmark_targets(results, [NAVIGATOR])
+    assert len(targets) == len(before) + 1
+    assert targets[3].name.endswith("of Bug2 behind the navigator's safety routine")
+    assert targets[3].detail == targets[2].detail == before[2].detail  # the same episodes

@@ -6,7 +6,8 @@ against the baselines and the PPO runs of the same benchmark.
 subject the user names (by ``fnmatch`` patterns on the subjects' directory names, e.g.
 ``fql-evofql-r1-evo-layouts-*``), one a seed; each PPO arm is the PPO subjects that differ
 only by seed (the same observation, preset, reward and training layouts); Bug2's arm is the
-``bug2`` baseline. An arm's figure on a group of layouts (a family, the whole suite, or a
+``bug2`` baseline (and, where the benchmark has it, Bug2 behind the safety routine, an arm
+of its own). An arm's figure on a group of layouts (a family, the whole suite, or a
 scenario given) is the mean over its seeds and the group's layouts of each (seed, layout)'s
 mean over its episodes: every seed and every layout weighs the same (with the same episodes
 on every layout, this is the pooled share of the episodes).
@@ -34,7 +35,10 @@ where the benchmark lacks the subjects or layouts):
 1. success ≥ :data:`SUCCESS_OVERALL` over the suite and ≥ :data:`SUCCESS_PER_FAMILY` in
    every family;
 2. SPL ≥ :data:`SPL_OVERALL` over the suite;
-3. at least Bug2's success and SPL in every family (8 paired tests, Holm-adjusted);
+3. at least Bug2's success and SPL in every family (8 paired tests, Holm-adjusted); where
+   the benchmark also has Bug2 behind the navigator's safety routine (``--guarded-policy
+   bug2``, :mod:`evofql.baselines.guarded`), the same against it, a target of its own: the
+   routine that keeps the navigator off the walls is then Bug2's too;
 4. more success than every PPO arm over the suite, at about equal environment steps and at
    ≥ :data:`PPO_STEPS_FACTOR` × the navigator's (an arm's steps: the mean over its runs of
    the steps of their ``attempts.csv``; the ratio to the navigator's is shown);
@@ -235,9 +239,12 @@ def ppo_arms(results: BenchmarkResults, exclude: Arm) -> list[Arm]:
             for (learner, preset, variant, trained, budget), subjects in arms.items()]
 
 
-def bug2_arm(results: BenchmarkResults) -> Arm | None:
-    subjects = tuple(s for s in results.plan.subjects if s.policy == BUG2)
-    return Arm("bug2 (baseline)", subjects) if subjects else None
+def bug2_arm(results: BenchmarkResults, *, guarded: bool = False) -> Arm | None:
+    """The ``bug2`` baseline alone, or (``guarded``) behind the navigator's safety routine
+    (``--guarded-policy bug2``); None where the benchmark has no such subject."""
+    subjects = tuple(s for s in results.plan.subjects if s.policy == BUG2
+                     and (s.safety_distance_m is not None) == guarded)
+    return Arm(subjects[0].label, subjects) if subjects else None
 
 
 def training_steps(arm: Arm) -> float | None:
@@ -294,11 +301,15 @@ def spl_target(results: BenchmarkResults, navigator: Arm) -> Target:
                   f"SPL {_estimate_text(figure, 'spl')}")
 
 
-def bug2_target(results: BenchmarkResults, navigator: Arm) -> Target:
+def bug2_target(results: BenchmarkResults, navigator: Arm, *, guarded: bool = False
+                ) -> Target:
     """Target 3: at least Bug2's success and SPL in every family, 8 paired tests with
-    Holm's adjustment shown."""
-    name = "at least Bug2's success and SPL in every family"
-    bug2, families = bug2_arm(results), _families(results)
+    Holm's adjustment shown; ``guarded``: against Bug2 behind the navigator's safety
+    routine."""
+    name = ("at least Bug2's success and SPL in every family" if not guarded else
+            "at least the success and SPL in every family of Bug2 behind the navigator's "
+            "safety routine")
+    bug2, families = bug2_arm(results, guarded=guarded), _families(results)
     if bug2 is None or not families:
         return Target(name, NOT_MEASURED, "the benchmark has no bug2 baseline or no layout "
                                           "of the suite")
@@ -376,9 +387,11 @@ def judge_benchmark_targets(results: BenchmarkResults, patterns: Sequence[str]
     """The navigator's arm (``patterns``, :func:`navigator_arm`) and its targets, in the
     order of the module's list."""
     navigator = navigator_arm(results, patterns)
+    guarded = ([bug2_target(results, navigator, guarded=True)]
+               if bug2_arm(results, guarded=True) is not None else [])
     return navigator, [success_target(results, navigator), spl_target(results, navigator),
-                       bug2_target(results, navigator), ppo_target(results, navigator),
-                       scenarios_target(results, navigator)]
+                       bug2_target(results, navigator), *guarded,
+                       ppo_target(results, navigator), scenarios_target(results, navigator)]
 
 
 def targets_markdown(navigator: Arm, targets: Sequence[Target]) -> list[str]:

@@ -9,8 +9,9 @@ Two forms::
 The first drives every subject (a finished training run's final Q-table, greedy and frozen,
 or a PPO run's saved model, each in its own perception, drive, camera and safety routine;
 ``--policy NAME``, repeatable, a baseline of :data:`evofql.baselines.registry.BASELINES` with
-the defaults) for ``--episodes`` episodes (default 2) on every layout of the suite
-(``--per-family`` of each family, default 25: 100 layouts) and on each ``--scenario`` (a
+the defaults; ``--guarded-policy NAME`` one behind the navigator's sonar safety routine,
+:mod:`evofql.baselines.guarded`) for ``--episodes`` episodes (default 2) on every layout of
+the suite (``--per-family`` of each family, default 25: 100 layouts) and on each ``--scenario`` (a
 shipped name or a file, repeatable: its own group in the tables, ``scenario <name>``, outside
 the overall figures), from the same seeded jittered starts for every subject (``--seed``). It
 writes into DIR, per subject and layout, ``cells/<subject>/<layout>/`` with ``episodes.csv``,
@@ -54,6 +55,7 @@ from pathlib import Path
 
 from evofql.commands.evaluate import BASELINE_NAMES
 from evofql.commands.settings_flags import add_plan_config_arguments, settings_given
+from evofql.learners.fql.ingredients import SAFETY_DISTANCE_M, SAFETY_RING_M
 
 SUITES = ("train", "validation", "test")
 """The splits of :data:`evofql.world.layouts.SPLITS`, kept here so that the parser does not
@@ -68,6 +70,19 @@ def register(subparsers) -> None:
                         help="finished training runs (FQL or PPO) to benchmark")
     parser.add_argument("--policy", action="append", choices=BASELINE_NAMES, default=[],
                         help="a baseline to benchmark (repeatable)")
+    parser.add_argument("--guarded-policy", action="append", choices=BASELINE_NAMES,
+                        default=[], metavar="NAME",
+                        help="a baseline to benchmark behind the navigator's sonar safety "
+                             "routine, as a subject of its own (repeatable)")
+    parser.add_argument("--guard-distance-m", type=float, default=SAFETY_DISTANCE_M,
+                        metavar="METRES",
+                        help="the routine's distance for --guarded-policy (default: the "
+                             f"navigator's, {SAFETY_DISTANCE_M:g})")
+    parser.add_argument("--guard-ring-m", type=_metres_or_none, default=SAFETY_RING_M,
+                        metavar="METRES|none",
+                        help="the routine's ring for --guarded-policy (default: the "
+                             f"navigator's, {SAFETY_RING_M:g}; none: the central routine "
+                             "alone)")
     parser.add_argument("--at-attempts", type=int, nargs="+", default=[], metavar="N",
                         help="drive each FQL run's tables as each attempt N began instead of "
                              "its final one (its starts/ records; the attempt after its last: "
@@ -118,6 +133,10 @@ def register(subparsers) -> None:
     parser.set_defaults(run=run)
 
 
+def _metres_or_none(text: str) -> float | None:
+    return None if text.lower() == "none" else float(text)
+
+
 def _plan(args):
     """The plan that the subjects given, then ``--config``, ``--set`` and the flags ask for,
     each over the one before (a one-line error for a subject that is none)."""
@@ -125,6 +144,8 @@ def _plan(args):
 
     subjects = [subject for path in args.run_dirs for subject in _run_subjects(path, args)]
     subjects += [baseline_subject(name) for name in args.policy]
+    subjects += [baseline_subject(name, args.guard_distance_m, args.guard_ring_m)
+                 for name in args.guarded_policy]
     plan, _ = settings_given(
         BenchmarkPlan, BenchmarkPlan(subjects=tuple(subjects)), args, "benchmark settings",
         fixed=("subjects",),

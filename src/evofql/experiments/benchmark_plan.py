@@ -93,8 +93,11 @@ class Subject:
     e.g. ``layouts corridor,rooms (train)``."""
     seed: int | None = None
     safety_distance_m: float | None = None
-    """The sonar safety routine of the run's config (None: off; always off for a baseline,
-    and for a PPO run unless it was trained with ``--safety-distance``)."""
+    """The sonar safety routine of the run's config (None: off; for a PPO run unless it was
+    trained with ``--safety-distance``); a baseline's with ``--guarded-policy`` (else off)."""
+    safety_ring_m: float | None = None
+    """A guarded baseline's ring of the safety routine (None: the central routine alone);
+    a run's own ring is in its config."""
     attempt: int | None = None
     """A FQL run's table as attempt N began (its start record, ``starts/``): a point of its
     learning curve; None: the run's final table."""
@@ -119,10 +122,23 @@ def directory_name(label: str) -> str:
     return re.sub(r"[^a-z0-9._-]+", "-", label.lower()).strip("-")
 
 
-def baseline_subject(policy: str) -> Subject:
-    """The baseline ``policy``, labelled by its name; the default drive and camera."""
-    return Subject(label=f"{policy} (baseline)", name=directory_name(f"baseline-{policy}"),
-                   policy=policy)
+def baseline_subject(policy: str, safety_distance_m: float | None = None,
+                     safety_ring_m: float | None = None) -> Subject:
+    """The baseline ``policy``, labelled by its name; the default drive and camera. With
+    ``safety_distance_m``, behind the navigator's safety routine
+    (:mod:`evofql.baselines.guarded`), named in its label and directory."""
+    if safety_distance_m is None:
+        if safety_ring_m is not None:
+            raise ValueError("a safety ring needs the safety routine's distance as well")
+        return Subject(label=f"{policy} (baseline)",
+                       name=directory_name(f"baseline-{policy}"), policy=policy)
+    ring = "" if safety_ring_m is None else f", ring {safety_ring_m:g} m"
+    suffix = "" if safety_ring_m is None else f"-{safety_ring_m:g}"
+    return Subject(label=f"{policy} (baseline, safety routine {safety_distance_m:g} m{ring})",
+                   name=directory_name(f"baseline-{policy}-guarded-{safety_distance_m:g}"
+                                       f"{suffix}"),
+                   policy=policy, safety_distance_m=safety_distance_m,
+                   safety_ring_m=safety_ring_m)
 
 
 def run_subject(run_dir: Path, attempt: int | None = None) -> Subject:

@@ -120,13 +120,16 @@ def plan_cells(plan: BenchmarkPlan, root: Path) -> list[Cell]:
 def cell_policy(subject: Subject, seed: int):
     """The policy of ``subject`` and the environment settings it drives in: a run's own
     perception, drive, camera and safety routine (its layouts off: the benchmark's layout is
-    the one driven), or a baseline with the defaults; ``seed`` seeds its draws. What counts as
+    the one driven), or a baseline with the defaults (behind the safety routine where the
+    subject gives one); ``seed`` seeds its draws. What counts as
     a collision is the task's, the same for every subject: d_l is
     :data:`~evofql.environment.rewards.COLLISION_DISTANCE_M` whatever a run trained with."""
     if subject.policy is not None:
         from evofql.baselines.registry import make_baseline
 
-        return make_baseline(subject.policy, seed=seed), EnvSettings()
+        return make_baseline(subject.policy, seed=seed,
+                             safety_distance_m=subject.safety_distance_m,
+                             safety_ring_m=subject.safety_ring_m), EnvSettings()
     run = RunDir(Path(subject.run_dir))
     settings = dataclasses.replace(EnvSettings.of(run_env_config(run)), layouts=None,
                                    time_limit_s=None, backend="mujoco",
