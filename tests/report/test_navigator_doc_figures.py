@@ -559,3 +559,50 @@ def test_the_frozen_tables_on_the_train_suite():
     assert len(clear) == 8 and all(row.index(max(row)) == 0 for row in hand_clear)
     forward = sum(row.index(max(row)) == 0 for row in clear)
     assert f"the learned one values a1 highest in {WORDS[forward]} of them" in DOC
+
+
+def _quarters(path: Path) -> str:
+    outcomes = _outcomes(path)[:100]
+    return ", ".join(str(outcomes[i:i + 25].count("success")) for i in range(0, 100, 25))
+
+
+def test_the_later_frozen_figures_on_the_train_suite():
+    full = {attempt: _frozen("round-2-full-seed-11", attempt) for attempt in (101, 301)}
+    approach = {attempt: _frozen("approach-seed-11", attempt) for attempt in (51, 101)}
+    assert (f"frozen before its attempt 101: {full[101]}; after its 300 attempts: "
+            f"{full[301]};") in DOC
+    assert (f"before its attempt 51: {approach[51]}; after its 100 attempts: "
+            f"{approach[101]};") in DOC
+    assert f"Bug2 choosing every other step): {_frozen('bug2-guarded')}." in DOC
+
+    def success(text):
+        return int(text.split(" %")[0])
+
+    assert success(full[101]) == success(full[301])  # "as good frozen at 101 as at 301"
+    assert max(map(success, approach.values())) < min(map(success, full.values()))
+    pilot = RESULTS / "navigator-pilots" / "approach-range" / "seed-11"
+    screen = RESULTS / "navigator-round-2" / "runs" / "layouts" / "full" / "seed-11"
+    config = _json(pilot / "config.json")
+    assert config["r1"]["approach_range_m"] == 0.8 == config["perception"]["sonar_far_m"]
+    assert {k: v for k, v in config.items() if k not in ("r1", "num_attempts", "provenance")} \
+        == {k: v for k, v in _json(screen / "config.json").items()
+            if k not in ("r1", "num_attempts", "provenance")}
+    assert (pilot / "layouts.csv").read_text().splitlines()[:101] == (
+        screen / "layouts.csv").read_text().splitlines()[:101]  # the same layouts
+    assert len(_outcomes(pilot / "attempts.csv")) == 100
+    assert (f"successes in each 25 of its 100 attempts {_quarters(pilot / 'attempts.csv')}, "
+            f"against the same seed's `full` on the same layouts and starts, "
+            f"{_quarters(screen / 'attempts.csv')})") in DOC
+    plain, guarded = _frozen("bug2"), _frozen("bug2-guarded")
+
+    def collisions(text):
+        return int(text.split("collisions ")[1].split(" %")[0])
+
+    assert collisions(guarded) < collisions(plain) / 2 and success(guarded) >= success(plain)
+    baselines = " ".join((ROOT / "docs" / "baselines.md").read_text().split())
+    assert f"Bug2 alone reaches the target in {plain} and behind the routine in {guarded}." \
+        in baselines
+    plan = _json(RESULTS / "navigator-pilots" / "frozen-train-suite" / "bug2-guarded"
+                 / "benchmark-plan.json")
+    assert [(s["policy"], s["safety_distance_m"], s["safety_ring_m"])
+            for s in plan["subjects"]] == [("bug2", 0.3, 0.15)]
