@@ -1,5 +1,6 @@
 """R0 and R1 (Table II) at points of every condition, its boundaries and the 999 case."""
 
+import itertools
 import math
 
 import numpy as np
@@ -237,10 +238,62 @@ def test_the_approach_range_is_a_setting_of_the_run_config():
     from evofql.learners.fql.presets import preset_config
 
     config = preset_config("evofql", scenario="curve", seed=3)
-    assert "approach_range_m" not in config.to_dict()["r1"]  # a config as it was before it
+    assert not {"approach_range_m", "progress_from"} & set(config.to_dict()["r1"])  # as before
     data = config.to_dict()
     ranged = TrainConfig.from_dict({**data, "r1": {**data["r1"], "approach_range_m": 0.8}})
     assert ranged.to_dict()["r1"]["approach_range_m"] == 0.8
     assert TrainConfig.from_dict(ranged.to_dict()) == ranged
+    closest = TrainConfig.from_dict({**data, "r1": {**data["r1"], "progress_from": "closest"}})
+    assert closest.reward_settings().progress_from == "closest"
+    assert closest.to_dict()["r1"]["progress_from"] == "closest"
     assert ranged.reward_settings() == R1Settings(d_max_cap=1.0, progress_gain=500.0,
                                                   approach_range_m=0.8)
+
+
+def _step_closest(dt, pdt, closest):
+    step = _step([0.6] * 4, [0.5] * 4, dt=dt, pdt=pdt)  # condition 2 at every step here
+    return SensorStep(**{**step.__dict__, "closest_distance_prev": closest})
+
+
+def test_progress_from_the_closest_approach_pays_only_new_records():
+    closest = R1Reward(R1Settings(d_max_cap=1.0, progress_gain=500.0, progress_from="closest"))
+    previous = R1Reward(R1Settings.tuned())
+    # a new closest approach: 1.98 below the attempt's 2.00; paid from 2.00, not from pdt 2.02
+    assert closest(_step_closest(1.98, 2.02, 2.0)) == approx(ALPHA * (1 + 500 * 0.02 / 1.98))
+    assert previous(_step_closest(1.98, 2.02, 2.0)) == approx(ALPHA * (1 + 500 * 0.04 / 1.98))
+    # nearer than the step before, but not than the attempt's closest: no progress term
+    assert closest(_step_closest(2.01, 2.02, 2.0)) == approx(ALPHA)
+    # moving away: Table II's term charges it, the closest's does not
+    assert closest(_step_closest(2.05, 2.02, 2.0)) == approx(ALPHA)
+    assert previous(_step_closest(2.05, 2.02, 2.0)) == approx(ALPHA * (1 - 500 * 0.03 / 2.05))
+    with pytest.raises(ValueError, match="closest_distance_prev"):
+        closest(_step([0.6] * 4, [0.5] * 4))
+    with pytest.raises(ValueError, match="progress_from must be one of previous, closest"):
+        R1Settings(progress_from="best")
+
+
+def test_the_env_hands_the_reward_the_attempts_closest_approach():
+    from evofql.environment.navigation_env import NavigationEnv
+
+    seen = []
+
+    def reward(step):
+        seen.append(step)
+        return 0.0
+
+    env = NavigationEnv("curve", reward=reward, time_limit_s=2.0)
+    try:
+        for _ in range(2):  # the second attempt starts again from its own start
+            env.reset(seed=3)
+            first = len(seen)
+            done = False
+            while not done:
+                _, _, terminated, truncated, _ = env.step(1)  # a2: an arc, nearer and farther
+                done = terminated or truncated
+            steps = seen[first:]
+            assert steps[0].closest_distance_prev == steps[0].target_distance_prev
+            for before, step in itertools.pairwise(steps):
+                assert step.closest_distance_prev == min(before.closest_distance_prev,
+                                                         before.target_distance)
+    finally:
+        env.close()

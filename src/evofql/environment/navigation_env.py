@@ -161,6 +161,7 @@ class NavigationEnv(gym.Env):
         self._sonar = np.full(robot.NUM_SONARS, robot.NO_DETECTION)
         self._initial_distance = 0.0
         self._target_distance = 0.0
+        self._closest_distance = 0.0
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
@@ -175,15 +176,18 @@ class NavigationEnv(gym.Env):
         self.backend.reset(self.scenario, start=start)
         self._initial_distance = self._distance()
         self._target_distance = self._initial_distance
+        self._closest_distance = self._initial_distance
         return self._observe(), self._info(collision=False, success=False)
 
     def step(self, action):
         if not self.action_space.contains(action):
             raise ValueError(f"action must be in {self.action_space}, got {action!r}")
         sonar_prev, distance_prev = self._sonar, self._target_distance
+        closest_prev = self._closest_distance
         apply_action(self.backend, int(action), self.drive)
         observation = self._observe()
         self._target_distance = self._distance()
+        self._closest_distance = min(closest_prev, self._target_distance)
         central = self._sonar[list(robot.CENTRAL_SONARS)]
         collision = bool(central.min() <= self.collision_distance_m or self.backend.body_contact())
         success = not collision and self.scenario.is_success(
@@ -192,7 +196,7 @@ class NavigationEnv(gym.Env):
         reward = float(self.reward_fn(SensorStep(
             sonar_prev=sonar_prev, sonar=self._sonar, target_distance_prev=distance_prev,
             target_distance=self._target_distance, collision=collision, success=success,
-            collision_distance_m=self.collision_distance_m,
+            collision_distance_m=self.collision_distance_m, closest_distance_prev=closest_prev,
         )))
         truncated = not (collision or success) and (
             self.backend.sim_time() >= self.scenario.time_limit_s - 1e-9

@@ -16,7 +16,9 @@ any :class:`RewardFunction`; :func:`make_reward` builds one by name.
 Neither reward gives a bonus for reaching the target as the paper writes them (reaching it
 only ends the attempt); ``R1Settings.success_bonus`` adds one, a setting of ours (0 in every
 preset), the only reader of ``SensorStep.success``. ``R1Settings.approach_range_m``, ours
-too (None in every preset), limits condition 3 to readings below a distance.
+too (None in every preset), limits condition 3 to readings below a distance;
+``R1Settings.progress_from`` "closest" (ours; "previous", Table II's, in every preset) pays
+the progress term for new closest approaches only.
 """
 
 from __future__ import annotations
@@ -63,6 +65,9 @@ class SensorStep:
     collision_distance_m: float = COLLISION_DISTANCE_M
     """d_l of Table II, as the env that flagged ``collision`` used it (one owner:
     :attr:`evofql.learners.fql.config.TrainConfig.collision_distance_m`)."""
+    closest_distance_prev: float | None = None
+    """The closest the robot had come to the target in the attempt before the step (m; the
+    start's distance at the first step); None where the caller does not track it."""
 
 
 class RewardFunction(Protocol):
@@ -160,6 +165,10 @@ def r1(
     raise ValueError(f"sonar distances must be numbers, got d_min={d_min}, pd_min={pd_min}")
 
 
+PROGRESS_REFERENCES = ("previous", "closest")
+"""The values of :attr:`R1Settings.progress_from`."""
+
+
 @dataclass(frozen=True)
 class R0Settings:
     """Settings of reward R0."""
@@ -184,6 +193,13 @@ class R1Settings:
     earns more than one that ends at the target; learning across layouts, the tables got
     worse at reaching it the longer they learned (docs/navigator.md)."""
 
+    progress_from: str = "previous"
+    """What R1's progress term measures the step's approach from: ``"previous"``, Table II's
+    pdt, the distance before the step (a step away from the target is charged as much as
+    one toward it is paid); ``"closest"``, the closest distance of the attempt before the
+    step: only a new closest approach is paid, and nothing is charged for moving away, so a
+    detour round an obstacle between the robot and the target costs no progress (the
+    record Bug2 leaves a boundary by, and the stall mode's seek and follow are told by)."""
     approach_range_m: float | None = None
     """Condition 3 only where the nearest central sonar reads below this distance (m);
     None, the paper's: at any reading. Table II charges every step that brings the
@@ -192,6 +208,9 @@ class R1Settings:
     spot is paid (docs/navigator.md, "Condition 3 within a range")."""
 
     def __post_init__(self) -> None:
+        if self.progress_from not in PROGRESS_REFERENCES:
+            raise ValueError(f"progress_from must be one of {', '.join(PROGRESS_REFERENCES)}, "
+                             f"got {self.progress_from!r}")
         if self.approach_range_m is not None and not self.approach_range_m > 0:
             raise ValueError(f"approach_range_m must be > 0 or None, got "
                              f"{self.approach_range_m}")
@@ -245,7 +264,7 @@ class R1Reward:
             float(readings_prev.min()),
             float(readings.max()),
             float(step.target_distance),
-            float(step.target_distance_prev),
+            self._progress_reference(step),
             alpha=self.settings.reward_unit, d_l=step.collision_distance_m,
             d_max_cap=self.settings.d_max_cap, progress_gain=self.settings.progress_gain,
             approach_range_m=self.settings.approach_range_m,
@@ -253,6 +272,17 @@ class R1Reward:
         if step.success and self.settings.success_bonus:
             reward += self.settings.success_bonus * self.settings.reward_unit
         return reward
+
+    def _progress_reference(self, step: SensorStep) -> float:
+        """pdt of the progress term: the distance before the step, or (``progress_from``
+        "closest") the attempt's closest before it where the step comes nearer, else dt
+        itself (no progress, no charge)."""
+        if self.settings.progress_from == "previous":
+            return float(step.target_distance_prev)
+        if step.closest_distance_prev is None:
+            raise ValueError("progress_from 'closest' needs the step's "
+                             "closest_distance_prev (the env tracks it)")
+        return max(float(step.closest_distance_prev), float(step.target_distance))
 
 
 REWARD_NAMES = ("r0", "r1")

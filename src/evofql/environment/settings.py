@@ -143,7 +143,7 @@ PERCEPTION_EXTENSIONS = {"bearing_sets": ("bearing_sets", "bearing_span_deg"),
 """The perception's settings of the goal in the state, by the one that switches them on:
 left out of a settings dict where that one is off (0)."""
 LATER_DEFAULTS = {("evolution", "score"): "closest", ("r1", "success_bonus"): 0.0,
-                  ("r1", "approach_range_m"): None}
+                  ("r1", "approach_range_m"): None, ("r1", "progress_from"): "previous"}
 """Settings added after runs were committed, by (section, name): left out of a settings dict
 where they hold this, their default, so those runs' configs stay what they were."""
 
