@@ -37,7 +37,7 @@ where the benchmark lacks the subjects or layouts):
 2. SPL ≥ :data:`SPL_OVERALL` over the suite;
 3. at least Bug2's success and SPL in every family (8 paired tests, Holm-adjusted); where
    the benchmark also has Bug2 behind the navigator's safety routine (``--guarded-policy
-   bug2``, :mod:`evofql.baselines.guarded`), the same against it, a target of its own: the
+   bug2``, :mod:`evofql.evaluation.guarded`), the same against it, a target of its own: the
    routine that keeps the navigator off the walls is then Bug2's too;
 4. more success than every PPO arm over the suite, at about equal environment steps and at
    ≥ :data:`PPO_STEPS_FACTOR` × the navigator's (an arm's steps: the mean over its runs of

@@ -15,7 +15,7 @@
 distance and bearing from the env's info; the others only avoid walls.
 
 Any of them can drive behind the navigator's sonar safety routine
-(:mod:`evofql.baselines.guarded`, ``evofql benchmark --guarded-policy NAME``).
+(:mod:`evofql.evaluation.guarded`, ``evofql benchmark --guarded-policy NAME``).
 
 ``evofql evaluate --policy NAME --scenario S`` evaluates one like a trained run.
 """
@@ -28,7 +28,6 @@ from evofql.baselines.braitenberg import BraitenbergPolicy
 from evofql.baselines.bug2 import Bug2Policy
 from evofql.baselines.floors import ForwardPolicy, RandomPolicy
 from evofql.baselines.flow_balance import FlowBalancePolicy
-from evofql.baselines.guarded import GuardedPolicy
 from evofql.baselines.potential_field import PotentialFieldPolicy
 from evofql.environment.rollout import Policy
 from evofql.world import robot
@@ -39,22 +38,8 @@ BASELINES = ("flow-balance", "braitenberg", "random", "forward", "bug2", "potent
 
 
 def make_baseline(name: str, *, seed: int = 0, drive: DriveSettings | None = None,
-                  camera_fov_deg: float = robot.CAMERA_FOV_DEG,
-                  safety_distance_m: float | None = None,
-                  safety_ring_m: float | None = None) -> Policy:
-    """The baseline ``name`` (:data:`BASELINES`); ``seed`` seeds ``random``'s draws. With
-    ``safety_distance_m``, behind the navigator's safety routine (and its ring with
-    ``safety_ring_m``): :class:`~evofql.baselines.guarded.GuardedPolicy`."""
-    policy = _baseline(name, seed=seed, drive=drive, camera_fov_deg=camera_fov_deg)
-    if safety_distance_m is None:
-        if safety_ring_m is not None:
-            raise ValueError("a safety ring needs the safety routine's distance as well")
-        return policy
-    return GuardedPolicy(policy, safety_distance_m, safety_ring_m)
-
-
-def _baseline(name: str, *, seed: int, drive: DriveSettings | None,
-              camera_fov_deg: float) -> Policy:
+                  camera_fov_deg: float = robot.CAMERA_FOV_DEG) -> Policy:
+    """The baseline ``name`` (:data:`BASELINES`); ``seed`` seeds ``random``'s draws."""
     if name == "flow-balance":
         return FlowBalancePolicy(drive=drive, camera_fov_deg=camera_fov_deg)
     if name == "braitenberg":

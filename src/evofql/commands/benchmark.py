@@ -10,7 +10,7 @@ The first drives every subject (a finished training run's final Q-table, greedy 
 or a PPO run's saved model, each in its own perception, drive, camera and safety routine;
 ``--policy NAME``, repeatable, a baseline of :data:`evofql.baselines.registry.BASELINES` with
 the defaults; ``--guarded-policy NAME`` one behind the navigator's sonar safety routine,
-:mod:`evofql.baselines.guarded`) for ``--episodes`` episodes (default 2) on every layout of
+:mod:`evofql.evaluation.guarded`) for ``--episodes`` episodes (default 2) on every layout of
 the suite (``--per-family`` of each family, default 25: 100 layouts) and on each ``--scenario`` (a
 shipped name or a file, repeatable: its own group in the tables, ``scenario <name>``, outside
 the overall figures), from the same seeded jittered starts for every subject (``--seed``). It

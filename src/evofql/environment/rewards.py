@@ -24,7 +24,7 @@ the progress term for new closest approaches only.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Literal, Protocol, get_args
 
 import numpy as np
 
@@ -44,6 +44,11 @@ instead keeps the reward finite and positive for a step onto the target. Every s
 radius (0.3 m, or 10 % of the start distance) is far above it, so it never changes a reward
 of the paper's scenarios.
 """
+
+
+ProgressReference = Literal["previous", "closest"]
+"""The values of :attr:`R1Settings.progress_from`."""
+PROGRESS_REFERENCES = get_args(ProgressReference)
 
 
 @dataclass(frozen=True)
@@ -165,8 +170,6 @@ def r1(
     raise ValueError(f"sonar distances must be numbers, got d_min={d_min}, pd_min={pd_min}")
 
 
-PROGRESS_REFERENCES = ("previous", "closest")
-"""The values of :attr:`R1Settings.progress_from`."""
 
 
 @dataclass(frozen=True)
@@ -193,7 +196,7 @@ class R1Settings:
     earns more than one that ends at the target; learning across layouts, the tables got
     worse at reaching it the longer they learned (docs/navigator.md)."""
 
-    progress_from: str = "previous"
+    progress_from: ProgressReference = "previous"
     """What R1's progress term measures the step's approach from: ``"previous"``, Table II's
     pdt, the distance before the step (a step away from the target is charged as much as
     one toward it is paid); ``"closest"``, the closest distance of the attempt before the

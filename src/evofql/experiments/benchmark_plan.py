@@ -126,7 +126,7 @@ def baseline_subject(policy: str, safety_distance_m: float | None = None,
                      safety_ring_m: float | None = None) -> Subject:
     """The baseline ``policy``, labelled by its name; the default drive and camera. With
     ``safety_distance_m``, behind the navigator's safety routine
-    (:mod:`evofql.baselines.guarded`), named in its label and directory."""
+    (:mod:`evofql.evaluation.guarded`), named in its label and directory."""
     if safety_distance_m is None:
         if safety_ring_m is not None:
             raise ValueError("a safety ring needs the safety routine's distance as well")

@@ -53,6 +53,7 @@ from evofql.evaluation.episodes import (
     evaluate_policy,
     evaluation_scenario,
 )
+from evofql.evaluation.guarded import GuardedPolicy
 from evofql.evaluation.paths import PATH_FIELDS, PATHS_FILE, PathRecorder, path_rows
 from evofql.experiments.benchmark_plan import (
     BenchmarkLayout,
@@ -127,9 +128,10 @@ def cell_policy(subject: Subject, seed: int):
     if subject.policy is not None:
         from evofql.baselines.registry import make_baseline
 
-        return make_baseline(subject.policy, seed=seed,
-                             safety_distance_m=subject.safety_distance_m,
-                             safety_ring_m=subject.safety_ring_m), EnvSettings()
+        policy = make_baseline(subject.policy, seed=seed)
+        if subject.safety_distance_m is not None:
+            policy = GuardedPolicy(policy, subject.safety_distance_m, subject.safety_ring_m)
+        return policy, EnvSettings()
     run = RunDir(Path(subject.run_dir))
     settings = dataclasses.replace(EnvSettings.of(run_env_config(run)), layouts=None,
                                    time_limit_s=None, backend="mujoco",

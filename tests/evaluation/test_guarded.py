@@ -6,10 +6,10 @@ import json
 import numpy as np
 import pytest
 
-from evofql.baselines.guarded import GuardedPolicy
-from evofql.baselines.registry import make_baseline
 from evofql.cli import main
+from evofql.evaluation.guarded import GuardedPolicy
 from evofql.experiments.benchmark_plan import BenchmarkPlan, Subject, baseline_subject
+from evofql.experiments.benchmark_run import cell_policy
 from evofql.learners.fql.safety import A2_LEFT, A3_RIGHT, A4_ESCAPE
 
 
@@ -60,11 +60,13 @@ def test_the_reflex_replaces_the_baselines_action_where_it_acts():
 
 
 def test_a_guarded_baseline_is_a_subject_of_its_own():
-    assert isinstance(make_baseline("bug2", safety_distance_m=0.3), GuardedPolicy)
-    assert not isinstance(make_baseline("bug2"), GuardedPolicy)
-    with pytest.raises(ValueError, match="needs the safety routine's distance"):
-        make_baseline("bug2", safety_ring_m=0.15)
     plain, guarded = baseline_subject("bug2"), baseline_subject("bug2", 0.3, 0.15)
+    policy, _ = cell_policy(guarded, seed=0)
+    assert isinstance(policy, GuardedPolicy)
+    assert (policy.safety_distance_m, policy.safety_ring_m) == (0.3, 0.15)
+    assert not isinstance(cell_policy(plain, seed=0)[0], GuardedPolicy)
+    with pytest.raises(ValueError, match="needs the safety routine's distance"):
+        baseline_subject("bug2", safety_ring_m=0.15)
     assert plain.label == "bug2 (baseline)" and plain.name == "baseline-bug2"
     assert guarded.label == "bug2 (baseline, safety routine 0.3 m, ring 0.15 m)"
     assert guarded.name == "baseline-bug2-guarded-0.3-0.15"
