@@ -606,3 +606,42 @@ def test_the_later_frozen_figures_on_the_train_suite():
                  / "benchmark-plan.json")
     assert [(s["policy"], s["safety_distance_m"], s["safety_ring_m"])
             for s in plan["subjects"]] == [("bug2", 0.3, 0.15)]
+
+
+def test_the_progress_from_the_closest_approach_on_the_train_suite():
+    closest = {attempt: _frozen("closest-seed-11", attempt) for attempt in (51, 101)}
+    assert (f"before its attempt 51: {closest[51]}; after its 100 attempts: "
+            f"{closest[101]};") in DOC
+    pilot = RESULTS / "navigator-pilots" / "progress-closest" / "seed-11"
+    screen = RESULTS / "navigator-round-2" / "runs" / "layouts" / "full" / "seed-11"
+    config = _json(pilot / "config.json")
+    assert config["r1"]["progress_from"] == "closest" and "approach_range_m" not in config["r1"]
+    assert (pilot / "layouts.csv").read_text().splitlines()[:101] == (
+        screen / "layouts.csv").read_text().splitlines()[:101]
+    assert f"(successes in each 25 of its 100 attempts {_quarters(pilot / 'attempts.csv')})" \
+        in DOC
+    ours = [int(q) for q in _quarters(pilot / "attempts.csv").split(", ")]
+    theirs = [int(q) for q in _quarters(screen / "attempts.csv").split(", ")]
+    assert ours[0] < theirs[0] and ours[-1] > theirs[-1]  # "started slower and ended above"
+
+    def figures(text):
+        return int(text.split(" %")[0]), float(text.split("SPL ")[1].split(",")[0])
+
+    best = figures(closest[101])
+    others = [figures(_frozen(name, attempt)) for name, attempt in (
+        ("round-2-full-seed-11", 101), ("round-2-full-seed-11", 301),
+        ("approach-seed-11", 101), ("sonar-seed-01", 101), ("full-seed-01", 301),
+        ("hand-sonar-seek", None), ("hand-sonar-follow", None), ("bug2", None),
+        ("bug2-guarded", None))]
+    assert all(best[0] > success for success, _ in others)  # "the best frozen one so far"
+    timeouts = {name: _json(RESULTS / "navigator-pilots" / "frozen-train-suite" / name
+                            / "benchmark.json") for name in ("closest-seed-11",
+                                                             "hand-sonar-seek", "bug2-guarded")}
+
+    def timeout_rate(name, attempt=None):
+        cells = [c for c in timeouts[name]["cells"] if c["group"] == "overall"
+                 and (attempt is None or c["subject"].endswith(f"before attempt {attempt}"))]
+        return cells[0]["timeout_rate"]
+
+    assert timeout_rate("closest-seed-11", 101) < min(timeout_rate("hand-sonar-seek"),
+                                                      timeout_rate("bug2-guarded"))
