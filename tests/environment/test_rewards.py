@@ -297,3 +297,13 @@ def test_the_env_hands_the_reward_the_attempts_closest_approach():
                                                          before.target_distance)
     finally:
         env.close()
+
+
+def test_the_progress_closest_ingredient_sets_only_the_progress_reference():
+    from evofql.learners.fql.ingredients import with_ingredients
+    from evofql.learners.fql.presets import preset_config
+
+    config = preset_config("evofql", scenario="curve", seed=3)
+    changed = with_ingredients(config, ["progress-closest"])
+    assert changed.r1 == R1Settings(d_max_cap=1.0, progress_gain=500.0, progress_from="closest")
+    assert changed.to_dict() | {"r1": config.to_dict()["r1"]} == config.to_dict()

@@ -46,9 +46,13 @@ generated layouts:
   (``perception.sonar_sets``, :mod:`evofql.perception.sonar_sets`), each rule split by
   their 8 patterns;
 - ``a1-a3``: the controller chooses among a1–a3 only, a4 is the safety routine's reflex
-  (``controller_actions`` = 3).
+  (``controller_actions`` = 3);
+- ``progress-closest``: R1's progress term from the attempt's closest approach
+  (``r1.progress_from = "closest"``): only a new record is paid, a detour is not charged.
 
-The first round of the screen (docs/navigator.md) ablated the first four; the second, all six.
+The first round of the screen (docs/navigator.md) ablated the first four; the second, on
+them, ``sonar-3`` and ``a1-a3``; ``progress-closest`` came after (a pilot on the train
+split), for a later round.
 """
 
 from __future__ import annotations
@@ -134,6 +138,8 @@ NAVIGATOR_INGREDIENTS: tuple[Ingredient, ...] = (
                "rules x8", _replace_in("perception", sonar_sets=len(SONAR_GROUPS))),
     Ingredient("a1-a3", "the controller chooses a1-a3, a4 is the safety routine's",
                _replace(controller_actions=3)),
+    Ingredient("progress-closest", "R1's progress term from the attempt's closest approach",
+               _replace_in("r1", progress_from="closest")),
 )
 """Every ingredient the navigator's ablation measures, in the order of its table."""
 
