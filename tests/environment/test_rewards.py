@@ -281,20 +281,23 @@ def test_the_env_hands_the_reward_the_attempts_closest_approach():
         seen.append(step)
         return 0.0
 
-    env = NavigationEnv("curve", reward=reward, time_limit_s=2.0)
+    env = NavigationEnv("curve", reward=reward, time_limit_s=3.0)
     try:
         for _ in range(2):  # the second attempt starts again from its own start
             env.reset(seed=3)
             first = len(seen)
             done = False
-            while not done:
-                _, _, terminated, truncated, _ = env.step(1)  # a2: an arc, nearer and farther
+            while not done:  # 1 s of a1 toward the target, then a4 backing away from it
+                action = 0 if len(seen) - first < 10 else 3
+                _, _, terminated, truncated, _ = env.step(action)
                 done = terminated or truncated
             steps = seen[first:]
             assert steps[0].closest_distance_prev == steps[0].target_distance_prev
             for before, step in itertools.pairwise(steps):
                 assert step.closest_distance_prev == min(before.closest_distance_prev,
                                                          before.target_distance)
+            # backing away: the closest approach is not the distance before the step
+            assert any(s.target_distance_prev > s.closest_distance_prev for s in steps)
     finally:
         env.close()
 
