@@ -82,6 +82,23 @@ def test_the_second_round_ablates_sonar_and_a4_on_the_first_rounds_full(tmp_path
         NavigatorAblationSettings(ingredients=())
 
 
+def test_one_ablated_ingredient_is_full_against_base_alone(tmp_path):
+    # The third round's shape: one ingredient on top of a base; drop-<it> would be base.
+    settings = NavigatorAblationSettings(first_seed=21, ingredients=("progress-closest",))
+    assert [v.name for v in variants(settings)] == ["base", "full"]
+    runs = {run.job.key: run for run in plan_runs(settings, tmp_path)}
+    assert len(runs) == 10
+    base = runs["runs/layouts/base/seed-21"].job.config
+    full = runs["runs/layouts/full/seed-21"].job.config
+    assert full["r1"]["progress_from"] == "closest" and "progress_from" not in base["r1"]
+    assert {k: v for k, v in full["r1"].items() if k != "progress_from"} == base["r1"]
+    validation = _validation({"base": [0.50] * 5, "full": [0.52] * 5}, settings=settings)
+    assert [(c.with_, c.without) for c in comparisons(validation)] == [("full", "base")]
+    assert chosen_variant(validation).name == "base"  # 2 points: within the margin
+    validation = _validation({"base": [0.50] * 5, "full": [0.55] * 5}, settings=settings)
+    assert chosen_variant(validation).name == "full"
+
+
 def test_bad_settings_are_refused_and_a_plan_is_kept(tmp_path, monkeypatch):
     with pytest.raises(ValueError, match=r"unknown ingredients \['fov-90'\]"):
         NavigatorAblationSettings(ingredients=("fov-90",))
@@ -107,8 +124,9 @@ def test_the_sign_flip_p_is_the_share_of_sign_assignments_as_far_from_zero():
     assert sign_flip_p([0.1] * 5) == pytest.approx(2 / 32)
 
 
-def _validation(successes: dict[str, list[float]], spl: float = 0.5) -> AblationValidation:
-    settings = replace(ROUND_1, num_seeds=len(next(iter(successes.values()))), first_seed=0)
+def _validation(successes: dict[str, list[float]], spl: float = 0.5,
+                settings: NavigatorAblationSettings = ROUND_1) -> AblationValidation:
+    settings = replace(settings, num_seeds=len(next(iter(successes.values()))), first_seed=0)
     subject = Subject(label="x", name="x")
     runs = []
     for variant, seed in itertools.product(variants(settings), settings.seeds):
@@ -157,8 +175,8 @@ def test_the_command_trains_validates_and_decides(tmp_path, capsys):
             "--validation-episodes", "1", "--workers", "1", "--quiet"]
     assert main(args) == 0
     page = (out / "ablation.md").read_text()
-    assert "Runs trained: 3 of 3; trained and validated: 3 of 3." in page
-    assert "Chosen: **`" in page
+    assert "Runs trained: 2 of 2; trained and validated: 2 of 2." in page
+    assert "Chosen: **`" in page and "dropped from it" not in page  # one ingredient
     # Training figures, counted from the runs' attempts and trajectories.
     training = page.split("## Training, run by run")[1].split("## Decision")[0]
     full = RunDir(out / "runs/layouts/full/seed-01")
@@ -169,7 +187,7 @@ def test_the_command_trains_validates_and_decides(tmp_path, capsys):
     routine = 1 - len(chosen) / len(steps)
     assert (f"| `full` seed 1 | {outcomes.count('success')} | {100 * a4:.0f} % | "
             f"{100 * routine:.0f} % |") in training
-    assert training.count("| `") == 3
+    assert training.count("| `") == 2  # base and full: no drop- of one
     cells = sorted(p.parent.name for p in (out / "validation/full/seed-01").glob("*/cell.json"))
     assert cells == ["corridor-1000000", "maze-1000000", "pillars-1000000", "rooms-1000000"]
     assert main([*args[:5], "--table-only"]) == 0  # the table alone, from the plan
@@ -179,7 +197,7 @@ def test_the_command_trains_validates_and_decides(tmp_path, capsys):
     exported = tmp_path / "results" / "navigator"
     assert main(["export", str(out), str(exported)]) == 0
     assert (exported / "navigator-ablation.json").is_file()
-    assert len(list(exported.glob("validation/*/seed-01/*/cell.json"))) == 12
+    assert len(list(exported.glob("validation/*/seed-01/*/cell.json"))) == 8
     assert not list(exported.glob("runs/**/trajectories"))
     again = tmp_path / "again"
     assert main([*args[:4], str(again), *args[5:], "--from-results", str(exported)]) == 0

@@ -7,7 +7,8 @@ learning across the generated layouts, every attempt in a new layout of the trai
 second round's: the first round's full combination); the full combination is the base with
 every ablated ingredient of
 :data:`~evofql.learners.fql.ingredients.NAVIGATOR_INGREDIENTS`. Variants, in
-the order of the table: ``base``, ``full``, ``drop-<ingredient>`` for each. One run per
+the order of the table: ``base``, ``full``, ``drop-<ingredient>`` for each (none when one
+ingredient is ablated: ``full`` against ``base`` is then the whole comparison). One run per
 variant × seed, of ``num_attempts`` attempts, in ``runs/layouts/<variant>/seed-NN``; the
 runs of one seed draw the same layouts and starts (the env's stream does not depend on the
 controller), so the variants are compared paired by seed.
@@ -156,10 +157,11 @@ class NavigatorVariant:
 
 
 def variants(settings: NavigatorAblationSettings) -> list[NavigatorVariant]:
-    """Every variant of ``settings``, in the order of the table."""
+    """Every variant of ``settings``, in the order of the table. With one ablated
+    ingredient there is no ``drop-`` variant: it would be ``base`` run again."""
     ablated = settings.ablated
     dropped = [NavigatorVariant(f"drop-{name}", tuple(n for n in ablated if n != name), name)
-               for name in ablated]
+               for name in ablated] if len(ablated) > 1 else []
     return [NavigatorVariant("base", ()), NavigatorVariant("full", ablated), *dropped]
 
 
