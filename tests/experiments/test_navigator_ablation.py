@@ -27,6 +27,7 @@ from evofql.experiments.navigator_ablation import (
     variants,
 )
 from evofql.learners.fql.presets import preset_config
+from evofql.report.navigator_ablation_markdown import navigator_ablation_markdown
 from evofql.report.results_doc import results_markdown
 from evofql.training.run_dir import RunDir
 
@@ -97,6 +98,34 @@ def test_one_ablated_ingredient_is_full_against_base_alone(tmp_path):
     assert chosen_variant(validation).name == "base"  # 2 points: within the margin
     validation = _validation({"base": [0.50] * 5, "full": [0.55] * 5}, settings=settings)
     assert chosen_variant(validation).name == "full"
+
+
+def test_a_confirmation_runs_base_and_full_alone_and_chooses_nothing(tmp_path, capsys):
+    settings = NavigatorAblationSettings(
+        first_seed=100, num_seeds=10, ingredients=("sonar-3", "a1-a3", "progress-closest"),
+        only_variants=("full", "base"))
+    assert [v.name for v in variants(settings)] == ["base", "full"]  # the table's order
+    runs = plan_runs(settings, tmp_path)
+    assert len(runs) == 20 and runs[0].job.key == "runs/layouts/base/seed-100"
+    full = runs[1].job.config
+    assert full["perception"]["sonar_sets"] == 3 and full["r1"]["progress_from"] == "closest"
+    assert runs[0].job.config == plan_runs(replace(ROUND_1, first_seed=100),
+                                           tmp_path)[1].job.config  # the first round's full
+    document = settings.to_dict()
+    assert document["only_variants"] == ["full", "base"]
+    assert NavigatorAblationSettings.from_dict(document) == settings
+    assert "only_variants" not in NavigatorAblationSettings().to_dict()  # older plans
+    validation = _validation({"base": [0.1] * 5, "full": [0.9] * 5}, settings=settings)
+    assert [(c.with_, c.without) for c in comparisons(validation)] == [("full", "base")]
+    assert chosen_variant(validation) is None  # compared, not chosen between
+    assert "None: a confirmation, which runs full, base only" in \
+        navigator_ablation_markdown(validation)
+    for names in (("full",), ("base", "full", "drop-fov-90")):
+        with pytest.raises(ValueError, match="must be among base, full, drop-sonar-3"):
+            replace(settings, only_variants=names)
+    assert main(["ablate", "--out", str(tmp_path / "x"), "--variants", "base", "full"]) == 2
+    assert "--variants and --validation-* go with --study navigator" in \
+        capsys.readouterr().err
 
 
 def test_bad_settings_are_refused_and_a_plan_is_kept(tmp_path, monkeypatch):
@@ -190,6 +219,16 @@ def test_the_command_trains_validates_and_decides(tmp_path, capsys):
     assert training.count("| `") == 2  # base and full: no drop- of one
     cells = sorted(p.parent.name for p in (out / "validation/full/seed-01").glob("*/cell.json"))
     assert cells == ["corridor-1000000", "maze-1000000", "pillars-1000000", "rooms-1000000"]
+    # Its runs on another suite, labelled by variant and seed (a confirmation's way).
+    bench = tmp_path / "bench"
+    assert main(["benchmark", "--ablation", str(out), "--at-attempts", "2", "3",
+                 "--per-family", "1", "--episodes", "1", "--time-limit", "1", "--workers", "1",
+                 "--quiet", "--out", str(bench)]) == 0
+    assert sorted(p.name for p in (bench / "cells").iterdir()) == [
+        "base-seed-1-before-attempt-2", "base-seed-1-before-attempt-3",
+        "full-seed-1-before-attempt-2", "full-seed-1-before-attempt-3"]
+    assert main(["benchmark", "--ablation", str(tmp_path), "--out", str(bench)]) == 2
+    assert "no navigator ablation there" in capsys.readouterr().err
     assert main([*args[:5], "--table-only"]) == 0  # the table alone, from the plan
     assert main([*args[:5], "--workers", "1", "--quiet"]) == 0  # resumed by its plan alone
     assert (out / "ablation.md").read_text() == page

@@ -231,8 +231,9 @@ def comparisons(validation: AblationValidation) -> list[PairedComparison]:
 
 def chosen_variant(validation: AblationValidation) -> NavigatorVariant | None:
     """The variant the decision rule chooses (module docstring); None until every planned
-    run has its validation."""
-    if not validation.complete:
+    run has its validation, and for a plan that runs chosen variants only (a confirmation:
+    it compares them, it does not choose)."""
+    if not validation.complete or not validation.settings.chooses:
         return None
     candidates = []
     for variant in variants(validation.settings):

@@ -63,6 +63,10 @@ def register(subparsers) -> None:
     parser.add_argument("--base-ingredients", nargs="*", default=None, metavar="NAME",
                         help="navigator: ingredients every variant has, not ablated "
                              f"(default: {' '.join(navigator.base_ingredients)})")
+    parser.add_argument("--variants", nargs="+", default=None, metavar="NAME",
+                        help="navigator: run these variants only (base and full among them), "
+                             "e.g. a confirmation's base full on fresh seeds: compared, not "
+                             "chosen between (default: every one)")
     parser.add_argument("--validation-per-family", type=int, default=None, metavar="N",
                         help="navigator: validation layouts of each family (default: "
                              f"{navigator.validation_per_family})")
@@ -92,9 +96,10 @@ def _given(args, **names) -> dict:
 
 def _preset_settings(args) -> AblationSettings:
     if args.first_seed is not None or args.validation_per_family is not None \
-            or args.validation_episodes is not None or args.base_ingredients is not None:
-        raise ValueError("--first-seed, --base-ingredients and --validation-* go with "
-                         "--study navigator")
+            or args.validation_episodes is not None or args.base_ingredients is not None \
+            or args.variants is not None:
+        raise ValueError("--first-seed, --base-ingredients, --variants and --validation-* go "
+                         "with --study navigator")
     values = _given(args, seeds="num_seeds", budget="num_attempts", time_limit="time_limit_s")
     if args.scenarios:
         values["scenarios"] = tuple(args.scenarios)
@@ -119,6 +124,8 @@ def _navigator_settings(args) -> NavigatorAblationSettings:
         values["ingredients"] = tuple(args.ingredients)
     if args.base_ingredients is not None:
         values["base_ingredients"] = tuple(args.base_ingredients)
+    if args.variants:
+        values["only_variants"] = tuple(args.variants)
     base, given = settings_given(NavigatorAblationSettings, NavigatorAblationSettings(), args,
                                  "navigator ablation settings")
     if not values and not given and (args.out / PLAN_FILE).exists():

@@ -25,9 +25,12 @@ directory (the layout of DIR:
 
 A subject's label comes from its ``config.json`` (learner, preset, reward and evolution, what
 it trained in, seed) or its baseline's name, and names its row and directory; two subjects
-with one label are refused in one line. ``DIR/benchmark-plan.json`` records the plan: the
-same command resumes a stopped benchmark (the done cells are skipped, and it ends with the
-same files as one never stopped), another plan in the same DIR is refused in one line.
+with one label are refused in one line. ``--ablation DIR`` (repeatable) adds every finished
+run of the navigator ablation in DIR, labelled by its variant and seed instead (``full, seed
+100``: the variants of a seed share a config's label). ``DIR/benchmark-plan.json`` records
+the plan: the same command resumes a stopped benchmark (the done cells are skipped, and it
+ends with the same files as one never stopped), another plan in the same DIR is refused in
+one line.
 ``--workers N`` drives N cells at a time in a pool of processes (default: one per core; 1:
 in this process), ``--scheduler tcp://HOST:PORT`` on a Dask cluster, as ``evofql reproduce``
 runs its jobs (the workers must see DIR and the runs at the same paths); the files are the
@@ -68,6 +71,10 @@ def register(subparsers) -> None:
                           "layouts; or write the page of a benchmark (--report)")
     parser.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR",
                         help="finished training runs (FQL or PPO) to benchmark")
+    parser.add_argument("--ablation", action="append", type=Path, default=[], metavar="DIR",
+                        help="every finished run of the navigator ablation in DIR (evofql "
+                             "ablate --study navigator), labelled by variant and seed, e.g. "
+                             "'full, seed 100' (repeatable)")
     parser.add_argument("--policy", action="append", choices=BASELINE_NAMES, default=[],
                         help="a baseline to benchmark (repeatable)")
     parser.add_argument("--guarded-policy", action="append", choices=BASELINE_NAMES,
@@ -143,6 +150,7 @@ def _plan(args):
     from evofql.experiments.benchmark_plan import BenchmarkPlan, baseline_subject
 
     subjects = [subject for path in args.run_dirs for subject in _run_subjects(path, args)]
+    subjects += [subject for path in args.ablation for subject in _ablation_subjects(path, args)]
     subjects += [baseline_subject(name) for name in args.policy]
     subjects += [baseline_subject(name, args.guard_distance_m, args.guard_ring_m)
                  for name in args.guarded_policy]
@@ -166,6 +174,16 @@ def _run_subjects(path, args) -> list:
     if not args.at_attempts:
         return [run_subject(path)]
     return [run_subject(path, attempt) for attempt in args.at_attempts]
+
+
+def _ablation_subjects(path, args) -> list:
+    """The finished runs of the navigator ablation in ``path``, labelled by variant and
+    seed, as ``--at-attempts`` asks (:func:`~.navigator_ablation.ablation_subjects`)."""
+    from evofql.experiments.navigator_ablation import PLAN_FILE, ablation_subjects
+
+    if not (path / PLAN_FILE).is_file():
+        raise ValueError(f"--ablation {path}: no navigator ablation there (no {PLAN_FILE})")
+    return ablation_subjects(path, tuple(args.at_attempts or ()))
 
 
 def _overall_line(results, subject) -> str:
@@ -244,7 +262,8 @@ def run(args) -> int:
     if args.report is not None:
         if args.markdown is None:
             raise ValueError("--report DIR needs --markdown FILE, the page to write")
-        if args.run_dirs or args.policy or args.at_attempts or args.out is not None:
+        if args.run_dirs or args.ablation or args.policy or args.at_attempts \
+                or args.out is not None:
             raise ValueError("--report writes the page of a benchmark; it takes no subject "
                              "and no --out")
         return _report(args)

@@ -38,7 +38,7 @@ from evofql.experiments.benchmark_plan import (
     run_subject,
 )
 from evofql.experiments.benchmark_run import Cell
-from evofql.experiments.jobs import Job
+from evofql.experiments.jobs import Job, is_finished
 from evofql.learners.fql.ingredients import NAVIGATOR_INGREDIENTS, with_ingredients
 from evofql.learners.fql.presets import preset_config
 from evofql.training.provenance import provenance
@@ -83,6 +83,10 @@ class NavigatorAblationSettings:
     time_limit_s: float | None = None
     """Simulated seconds per training attempt and validation episode; None: each layout's own
     (120 s for a generated one). For smoke tests: a shorter limit changes what is measured."""
+    only_variants: tuple[str, ...] | None = None
+    """The variants run, by name (``base`` and ``full`` among them); None: every one. The
+    confirmation's plan: ``base`` and ``full`` alone, no ``drop-``; such a plan compares but
+    does not choose."""
 
     def __post_init__(self) -> None:
         if min(self.num_seeds, self.num_attempts, self.validation_per_family,
@@ -104,6 +108,12 @@ class NavigatorAblationSettings:
         if both:
             raise ValueError(f"ingredients {both} are both ablated and in the base")
         suite_layouts(VALIDATION, self.validation_per_family)  # a one-line error: too many
+        if self.only_variants is not None:
+            every = [v.name for v in variants(replace(self, only_variants=None))]
+            unknown = sorted(set(self.only_variants) - set(every))
+            if unknown or not {"base", "full"} <= set(self.only_variants):
+                raise ValueError(f"the variants run must be among {', '.join(every)} and "
+                                 f"include base and full, got {', '.join(self.only_variants)}")
         if self.time_limit_s is not None and not self.time_limit_s > 0:
             raise ValueError(f"the time limit must be > 0 s, got {self.time_limit_s}")
 
@@ -113,6 +123,12 @@ class NavigatorAblationSettings:
         if self.ingredients is None:
             return tuple(n for n in ingredient_names() if n not in self.base_ingredients)
         return tuple(name for name in ingredient_names() if name in self.ingredients)
+
+    @property
+    def chooses(self) -> bool:
+        """Whether the plan's decision rule applies: every variant is run (a screen), not a
+        chosen few (a confirmation)."""
+        return self.only_variants is None
 
     @property
     def seeds(self) -> range:
@@ -128,6 +144,10 @@ class NavigatorAblationSettings:
                     "base_ingredients": list(self.base_ingredients)}
         if not self.base_ingredients:
             del document["base_ingredients"]  # the first round's plan, as it was written
+        if self.only_variants is None:
+            del document["only_variants"]  # the plans written before the setting, as they were
+        else:
+            document["only_variants"] = list(self.only_variants)
         return document
 
     @classmethod
@@ -157,12 +177,15 @@ class NavigatorVariant:
 
 
 def variants(settings: NavigatorAblationSettings) -> list[NavigatorVariant]:
-    """Every variant of ``settings``, in the order of the table. With one ablated
-    ingredient there is no ``drop-`` variant: it would be ``base`` run again."""
+    """Every variant ``settings`` runs, in the order of the table (those of its
+    ``only_variants``, where it names them). With one ablated ingredient there is no
+    ``drop-`` variant: it would be ``base`` run again."""
     ablated = settings.ablated
     dropped = [NavigatorVariant(f"drop-{name}", tuple(n for n in ablated if n != name), name)
                for name in ablated] if len(ablated) > 1 else []
-    return [NavigatorVariant("base", ()), NavigatorVariant("full", ablated), *dropped]
+    every = [NavigatorVariant("base", ()), NavigatorVariant("full", ablated), *dropped]
+    return [v for v in every
+            if settings.only_variants is None or v.name in settings.only_variants]
 
 
 @dataclass(frozen=True)
@@ -216,11 +239,28 @@ def validation_layouts(settings: NavigatorAblationSettings) -> list[BenchmarkLay
             for family, seed in suite_layouts(VALIDATION, settings.validation_per_family)]
 
 
-def validation_subject(run: NavigatorRun) -> Subject:
-    """The finished ``run`` as a benchmark subject, labelled by its variant and seed."""
-    subject = run_subject(Path(run.job.run_dir))
+def validation_subject(run: NavigatorRun, attempt: int | None = None) -> Subject:
+    """The finished ``run`` as a benchmark subject, labelled by its variant and seed (the
+    variants of one seed share a config's label); with ``attempt``, the table it began that
+    attempt with (:func:`~evofql.experiments.benchmark_plan.run_subject`)."""
+    subject = run_subject(Path(run.job.run_dir), attempt)
     label = f"{run.variant.name}, seed {run.seed}"
+    if attempt is not None:
+        label += f", before attempt {attempt}"
     return replace(subject, label=label, name=directory_name(label))
+
+
+def ablation_subjects(out_dir: Path, attempts: tuple[int, ...] = ()) -> list[Subject]:
+    """Every finished run of the navigator ablation in ``out_dir`` as a benchmark subject
+    (:func:`validation_subject`; one per attempt of ``attempts`` where given), in the plan's
+    order: what ``evofql benchmark --ablation DIR`` drives, e.g. a confirmation's runs on
+    the test suite."""
+    runs = [run for run in plan_runs(load_navigator_plan(out_dir), out_dir)
+            if is_finished(run.job)]
+    if not runs:
+        raise ValueError(f"{out_dir}: no finished run of its navigator ablation yet")
+    return [validation_subject(run, attempt) for run in runs
+            for attempt in (attempts or (None,))]
 
 
 def validation_plan(settings: NavigatorAblationSettings,

@@ -111,6 +111,11 @@ def navigator_ablation_markdown(validation: AblationValidation) -> str:
             ", ".join(_points(d) for d in c.differences), _points(c.mean_difference),
             f"{c.p:.3g}", f"{c.p_holm:.3g}", f"{c.mean_spl_difference:+.3f}"]) + " |")
     lines += _training_lines(validation)
+    if not settings.chooses:
+        lines += ["", "## Decision", "",
+                  f"None: a confirmation, which runs {', '.join(settings.only_variants)} "
+                  "only, to compare them, not to choose between them."]
+        return "\n".join(lines) + "\n"
     chosen = chosen_variant(validation)
     lines += ["", "## Decision", "",
               "The rule, written before the runs: the variant of the highest mean validation "
