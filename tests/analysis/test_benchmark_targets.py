@@ -166,3 +166,17 @@ def test_a_guarded_bug2_is_an_arm_and_a_target_of_its_own(committed):
     assert len(targets) == len(before) + 1
     assert targets[3].name.endswith("of Bug2 behind the navigator's safety routine")
     assert targets[3].detail == targets[2].detail == before[2].detail  # the same episodes
+
+
+def test_the_figure_draws_the_navigators_first_seed_beside_bug2_and_ppo(committed):
+    from evofql.report.benchmark_markdown import benchmark_page, figure_subjects
+
+    assert figure_subjects(committed) == committed.plan.subjects  # no arm named: every one
+    arm = navigator_arm(committed, [NAVIGATOR])
+    bug2 = next(s for s in committed.plan.subjects if s.policy == "bug2")
+    assert figure_subjects(committed, [NAVIGATOR]) == (arm.subjects[0], bug2)
+    _, page = benchmark_page(BENCHMARK, navigator=[NAVIGATOR])
+    assert (f"The episodes of the navigator's first seed ({arm.subjects[0].label}) and of "
+            f"{bug2.label} (the first seed of each arm) on 16 layouts") in page
+    _, page = benchmark_page(BENCHMARK)
+    assert "Every subject's episodes on 16 layouts" in page

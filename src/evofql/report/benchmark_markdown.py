@@ -22,7 +22,13 @@ from evofql.analysis.benchmark import (
     Rate,
     read_benchmark,
 )
-from evofql.analysis.benchmark_targets import judge_benchmark_targets, targets_markdown
+from evofql.analysis.benchmark_targets import (
+    bug2_arm,
+    judge_benchmark_targets,
+    navigator_arm,
+    ppo_arms,
+    targets_markdown,
+)
 from evofql.analysis.layout_learning import LayoutLearning, read_layout_learning
 from evofql.analysis.statistics import BOOTSTRAP_RESAMPLES
 from evofql.analysis.training_cost import learning_curves, training_cost_markdown
@@ -205,7 +211,8 @@ def benchmark_markdown(results: BenchmarkResults, provenance: dict, *,
         parts += ["", *training_cost_markdown(curves, plan.suite, CURVES_FIGURE)]
     if figure is not None:
         parts += ["", "## Paths", "",
-                  f"Every subject's episodes on {len(figure_layouts(results))} layouts of "
+                  f"{_figure_text(results, navigator)} on {len(figure_layouts(results))} "
+                  "layouts of "
                   f"the suite (the first {FIGURE_PER_FAMILY} of each family), the robot's "
                   f"position every {PATH_EVERY} control steps (1 s); a marker ends each "
                   "episode: a green dot at the target, a red cross at a collision, a grey "
@@ -223,13 +230,39 @@ def figure_layouts(results: BenchmarkResults) -> list[BenchmarkLayout]:
             [:FIGURE_PER_FAMILY]]
 
 
-def write_benchmark_figure(root: Path, results: BenchmarkResults, path: Path) -> Path | None:
-    """Write the figure of the paths of the benchmark in ``root``; None (nothing written)
-    when its suite has no layout."""
+def figure_subjects(results: BenchmarkResults, navigator: Sequence[str] = ()
+                    ) -> tuple[Subject, ...]:
+    """The subjects the figure draws: every one; with ``navigator`` patterns (the targets'
+    arm, :func:`~evofql.analysis.benchmark_targets.navigator_arm`), its first seed's beside
+    Bug2 (alone and behind the safety routine, where the benchmark has them) and the first
+    seed of each PPO arm, so that the paths stay readable beside a confirmation's many
+    runs."""
+    if not navigator:
+        return results.plan.subjects
+    arm = navigator_arm(results, navigator)
+    others = [a for a in (bug2_arm(results), bug2_arm(results, guarded=True)) if a]
+    others += ppo_arms(results, arm)
+    return (arm.subjects[0], *(a.subjects[0] for a in others))
+
+
+def _figure_text(results: BenchmarkResults, navigator: Sequence[str]) -> str:
+    """Whose episodes the figure draws, in words."""
+    if not navigator:
+        return "Every subject's episodes"
+    shown = figure_subjects(results, navigator)
+    return (f"The episodes of the navigator's first seed ({shown[0].label}) and of "
+            + (", ".join(s.label for s in shown[1:]) or "no baseline or PPO arm")
+            + " (the first seed of each arm)")
+
+
+def write_benchmark_figure(root: Path, results: BenchmarkResults, path: Path,
+                           navigator: Sequence[str] = ()) -> Path | None:
+    """Write the figure of the paths of the benchmark in ``root`` (of
+    :func:`figure_subjects`); None (nothing written) when its suite has no layout."""
     layouts = figure_layouts(results)
     if not layouts:
         return None
-    subjects = results.plan.subjects
+    subjects = figure_subjects(results, navigator)
     panels = [PathsPanel(
         layout.load(results.plan.time_limit_s),
         tuple(tuple(read_paths(cell_dir(root, s, layout))) for s in subjects),
@@ -260,7 +293,7 @@ def write_benchmark_page(root: Path, markdown: Path, learning: Path | None = Non
     markdown = Path(markdown)
     markdown.parent.mkdir(parents=True, exist_ok=True)
     markdown.write_text(document, encoding="utf-8")
-    figure = write_benchmark_figure(root, results, markdown.parent / FIGURE)
+    figure = write_benchmark_figure(root, results, markdown.parent / FIGURE, navigator)
     curves = learning_curves(results)
     written = [markdown] + ([figure] if figure is not None else [])
     if curves:
