@@ -170,8 +170,6 @@ def r1(
     raise ValueError(f"sonar distances must be numbers, got d_min={d_min}, pd_min={pd_min}")
 
 
-
-
 @dataclass(frozen=True)
 class R0Settings:
     """Settings of reward R0."""

@@ -52,7 +52,7 @@ generated layouts:
 
 The first round of the screen (docs/navigator.md) ablated the first four; the second, on
 them, ``sonar-3`` and ``a1-a3``; ``progress-closest`` came after (a pilot on the train
-split), for a later round.
+split): the third round ablates it on the second round's choice.
 """
 
 from __future__ import annotations
