@@ -46,8 +46,10 @@ where the benchmark lacks the subjects or layouts):
    the held-out files), none of them trained on.
 
 Two targets of the same list need learning runs, not a benchmark of frozen tables, and are
-not judged here: the first success in the paper's own setting on 20 test layouts, and the
-training cost to reach 90 % on the validation suite.
+not judged here: the first success in the paper's own setting on 20 test layouts
+(:func:`~evofql.analysis.layout_learning.paper_setting_target`, which the benchmark page
+adds to this list where its experiment of learning in the layouts has a trained
+navigator), and the training cost to reach 90 % on the validation suite.
 """
 
 from __future__ import annotations
@@ -402,6 +404,8 @@ def targets_markdown(navigator: Arm, targets: Sequence[Target]) -> list[str]:
             "reach it; intervals (95 %): the crossed bootstrap over seeds and layouts "
             "(Owen 2007); paired tests: sign flips over the layouts, two-sided, α = "
             f"{SIGNIFICANCE}. The first success in the paper's own setting and the training "
-            "cost are measured by learning runs, not here.", "",
+            "cost are measured by learning runs, not by this benchmark (the former's row is "
+            "read from the experiment of learning in the layouts, where it has a trained "
+            "navigator).", "",
             "| target | verdict | figures |", "|---|---|---|",
             *(f"| {t.name} | **{t.verdict}** | {t.detail} |" for t in targets), ""]

@@ -37,6 +37,14 @@ edited since is refused), and Dask workers need only see DIR. Its columns, ``zig
 (heldout/zigzag.yaml)``, stand beside "not in the paper"; Table V's transfers stay between
 the paper's scenarios, and the claims are tested on those only.
 
+``--navigator RUN`` adds, beside the presets learning from scratch, a trained navigator in
+the paper's own setting (:mod:`~evofql.experiments.trained_navigator`): one run per scenario
+of Tables III and IV and seed, from the final Q-table of the finished training run ``RUN``
+(e.g. a navigator trained across layouts) and with that run's settings, learning on, in
+``runs/navigator/…``; ``RUN`` is copied into ``DIR/navigator/`` when the plan is made. A
+reproduction without one may be given one later (``--from-results results/layout-learning
+--navigator RUN``: the presets' runs are copied, and only the navigator's are made).
+
 ``evofql export DIR results/NAME`` copies the finished runs' compact files into the
 repository (:mod:`evofql.experiments.export`); ``--from-results results/NAME`` copies them
 back into a fresh ``--out`` so that a reproduction resumes from the committed data.
@@ -129,6 +137,12 @@ def register(subparsers) -> None:
                         help="local worker processes (default: one per core)")
     parser.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                         help="run on this Dask scheduler instead of a local pool")
+    parser.add_argument("--navigator", default=None, metavar="RUN",
+                        help="also run a trained navigator in Tables III-IV's scenarios: "
+                             "one run per scenario and seed from the final Q-table of this "
+                             "finished training run, with its settings, learning on "
+                             "(copied into OUT/navigator/; default: the resumed plan's, "
+                             "else none)")
     add_from_results_argument(parser, "reproduction", "results/tables")
     parser.add_argument("--quiet", action="store_true", help="no progress display")
     add_plan_config_arguments(parser, "plan's settings", "PlanSettings", "num_seeds=5")
@@ -167,7 +181,8 @@ def settings_from_args(args) -> PlanSettings:
             "time_limit_s": args.time_limit,
             "presets": tuple(args.presets) if args.presets else None,
             "scenarios": tuple(args.scenarios) if args.scenarios else None,
-            "models": tuple(args.models) if args.models else None}
+            "models": tuple(args.models) if args.models else None,
+            "navigator": args.navigator}
     values = {k: v if v is not None else getattr(base, k) for k, v in pick.items()}
     fidelity = (base.fidelity if args.fidelity is None and "fidelity" in given
                 else fidelity_from_args(args, values["presets"]))

@@ -9,24 +9,25 @@ An exported experiment holds its plan (``plan.json`` of ``evofql reproduce`` or
 ``ablation.json`` of ``evofql ablate``, each with the provenance it was started with),
 ``export.json`` (the provenance of the export and how many of the planned runs it holds),
 ``scenarios/`` (a reproduction's copies of its scenario files, where it has any: the layouts
-its runs were made on), and per finished run (:data:`EXPORTED_FILES`, in the run's own
-directory, the layout of :class:`~evofql.training.run_dir.RunDir`): ``config.json``,
-``attempts.csv``, ``summary.json``, ``evolution.csv`` (where the run bred children),
-``layouts.csv`` (where the run drew its layouts),
-``qtable.json`` (the final Q-table: Table V's runs start from it when the experiment is
-resumed from the export), ``timing.json`` (the run's wall time, measured from the times of
-the files left behind, :mod:`~evofql.experiments.wall_time`), ``actions.csv`` (how often
-the controller and the safety routine took each action in each attempt, counted from the
-trajectories: :mod:`~evofql.training.action_counts`), ``finished.json`` and, where
-the run was evaluated (``evofql evaluate RUN_DIR``), its greedy evaluations
-(:attr:`RunDir.EVALUATION_FOLDERS`: ``evaluation/evaluation.json`` and
-``evaluation/episodes.csv``, both small, and the same in ``evaluation-disc/`` for
-``--success disc``, ``evaluation-online/`` for ``--learning online`` and
-``evaluation-online-disc/`` for both;
-``docs/results.md`` shows them). Not the trajectories, the attempt starts nor the
-checkpoints: those make a run's directory megabytes, these a few kilobytes. Without the
-trajectories, Table IV's distinct solutions (:mod:`~evofql.analysis.frechet`) cannot be
-counted from an export: its tables show the solutions only.
+its runs were made on), ``navigator/`` (a reproduction's copy of its trained navigator's
+``config.json`` and ``qtable.json``, where it has one:
+:mod:`~evofql.experiments.trained_navigator`), and per finished run (:data:`EXPORTED_FILES`,
+in the run's own directory, the layout of :class:`~evofql.training.run_dir.RunDir`):
+``config.json``, ``attempts.csv``, ``summary.json``, ``evolution.csv`` (where the run bred
+children), ``layouts.csv`` (where the run drew its layouts), ``qtable.json`` (the final
+Q-table: Table V's runs start from it when the experiment is resumed from the export),
+``timing.json`` (the run's wall time, measured from the times of the files left behind,
+:mod:`~evofql.experiments.wall_time`), ``actions.csv`` (how often the controller and the
+safety routine took each action in each attempt, counted from the trajectories:
+:mod:`~evofql.training.action_counts`), ``finished.json`` and, where the run was evaluated
+(``evofql evaluate RUN_DIR``), its greedy evaluations (:attr:`RunDir.EVALUATION_FOLDERS`:
+``evaluation/evaluation.json`` and ``evaluation/episodes.csv``, both small, and the same in
+``evaluation-disc/`` for ``--success disc``, ``evaluation-online/`` for ``--learning
+online`` and ``evaluation-online-disc/`` for both; ``docs/results.md`` shows them). Not the
+trajectories, the attempt starts nor the checkpoints: those make a run's directory
+megabytes, these a few kilobytes. Without the trajectories, Table IV's distinct solutions
+(:mod:`~evofql.analysis.frechet`) cannot be counted from an export: its tables show the
+solutions only.
 
 A Table V run's ``config.json`` names the Q-table it started from by an absolute path, and
 a run on a scenario file names the experiment's copy of the file
@@ -41,7 +42,14 @@ that copy, ``scenarios/<stem>.yaml`` (:func:`portable_settings`; a relative path
 was given, as in the plan). Likewise an ``evaluation.json`` names the run it evaluated as
 given to ``evofql evaluate`` and its scenario as the run's config does: the export names the
 run by its directory relative to the experiment's and the scenario relative to the
-experiment (:func:`portable_evaluation`), and so does the directory seeded back.
+experiment (:func:`portable_evaluation`), and so does the directory seeded back. A trained
+navigator's runs name its copied table (``navigator/qtable.json``) as a Table V run names
+its source's, and a navigator given by an absolute path is named in the export's plan by its
+copy, ``navigator``.
+
+An export may go on from an older one: a plan that gained a navigator since
+(:func:`~evofql.experiments.reproduction.covers`) is exported over its export without one,
+and seeded from it.
 """
 
 from __future__ import annotations
@@ -71,12 +79,13 @@ from evofql.experiments.navigator_ablation import (
     load_navigator_plan,
     plan_navigator_ablation,
 )
-from evofql.experiments.reproduction import PLAN_FILE, read_plan
+from evofql.experiments.reproduction import PLAN_FILE, covers, read_plan
 from evofql.experiments.scenario_files import (
     copy_scenario_files,
     is_scenario_file,
     scenario_copy,
 )
+from evofql.experiments.trained_navigator import NAVIGATOR_DIR, copy_navigator
 from evofql.experiments.wall_time import run_timing, write_timing
 from evofql.training.action_counts import copy_action_counts
 from evofql.training.files import write_atomic
@@ -121,21 +130,27 @@ class Experiment:
 def portable_settings(settings: Any) -> Any:
     """A reproduction's settings with each scenario file given by an absolute path (a path of
     the machine that planned it) named instead by the experiment's copy of it, relative to
-    the experiment (``scenarios/<stem>.yaml``, the layout its runs were made on); other
-    settings, and an ablation's (shipped scenarios only), unchanged. An export's plan holds
-    these."""
+    the experiment (``scenarios/<stem>.yaml``, the layout its runs were made on), and so its
+    navigator (``navigator``); other settings, and an ablation's (shipped scenarios only),
+    unchanged. An export's plan holds these."""
     scenarios = tuple(scenario_copy(Path(), s).as_posix()
                       if is_scenario_file(s) and Path(s).is_absolute() else s
                       for s in settings.scenarios)
-    return settings if scenarios == settings.scenarios else dataclasses.replace(
-        settings, scenarios=scenarios)
+    changed = {} if scenarios == settings.scenarios else {"scenarios": scenarios}
+    navigator = getattr(settings, "navigator", None)
+    if navigator is not None and Path(navigator).is_absolute():
+        changed["navigator"] = NAVIGATOR_DIR
+    return dataclasses.replace(settings, **changed) if changed else settings
 
 
 def _write_portable_plan(experiment: Experiment, target: Path) -> None:
     """Copy ``experiment``'s plan into ``target`` with :func:`portable_settings`."""
     document = json.loads(experiment.plan_file.read_text(encoding="utf-8"))
+    portable = portable_settings(experiment.settings)
     if "scenarios" in document:
-        document["scenarios"] = list(portable_settings(experiment.settings).scenarios)
+        document["scenarios"] = list(portable.scenarios)
+    if document.get("navigator") is not None:
+        document["navigator"] = portable.navigator
     write_atomic(target / experiment.plan_file.name, json.dumps(document, indent=2) + "\n")
 
 
@@ -278,14 +293,21 @@ def _count_finished(jobs: Sequence[Job], finished) -> int:
     return sum(1 for job in jobs if finished(job))
 
 
-def _holds_plan_of(directory: Path, experiment: Experiment, *, other: str, advice: str
-                   ) -> bool:
+def _holds_plan_of(directory: Path, experiment: Experiment, *, other: str, advice: str,
+                   kept: bool) -> bool:
     """Whether ``directory`` already holds the plan of ``experiment``; a ValueError saying it
-    holds ``other`` experiment, then ``advice``, when it holds another one's."""
+    holds ``other`` experiment, then ``advice``, when it holds another one's. The plan that
+    stays (``directory``'s where ``kept``, else ``experiment``'s) may have a navigator that
+    the other lacks (:func:`~evofql.experiments.reproduction.covers`)."""
     if not (directory / experiment.plan_file.name).exists():
         return False
     held = open_experiment(directory)
-    if portable_settings(held.settings) != portable_settings(experiment.settings):
+    mine, theirs = portable_settings(held.settings), portable_settings(experiment.settings)
+    if held.kind == experiment.kind == REPRODUCTION:
+        agree = covers(mine, theirs) if kept else covers(theirs, mine)
+    else:
+        agree = mine == theirs
+    if not agree:
         raise ValueError(f"{directory} holds {other} {held.kind} ({held.plan_file}) than "
                          f"{experiment.root}; {advice}")
     return True
@@ -304,10 +326,11 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
     experiment = open_experiment(source)
     target = Path(target)
     _holds_plan_of(target, experiment, other="an export of another",
-                   advice="export to another directory")
+                   advice="export to another directory", kept=False)
     target.mkdir(parents=True, exist_ok=True)
     _write_portable_plan(experiment, target)
     copy_scenario_files(experiment.settings.scenarios, source, target)
+    copy_navigator(source, target)
     copied = 0
     for job in experiment.jobs:
         run = RunDir(job.run_dir)
@@ -339,10 +362,12 @@ def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
     """
     exported = open_experiment(results)
     out_dir = Path(out_dir)
-    if not _holds_plan_of(out_dir, exported, other="another", advice="use another --out"):
+    if not _holds_plan_of(out_dir, exported, other="another", advice="use another --out",
+                          kept=True):
         out_dir.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(exported.plan_file, out_dir / exported.plan_file.name)
     copy_scenario_files(exported.settings.scenarios, results, out_dir)
+    copy_navigator(results, out_dir)
     seeded = open_experiment(out_dir)
     if seeded.kind == NAVIGATOR_ABLATION:
         copy_validation_cells(results, out_dir, keep_done=True)

@@ -22,6 +22,10 @@
   every scenario (files too) and seed with ``flow_method`` :data:`PAPER_FLOW_METHOD` and
   every other setting the preset's, in
   ``runs/paper/<scenario>/r1-<evo|noevo>-classic-flow/seed-NN``; not in Table V.
+- A trained navigator (:attr:`PlanSettings.navigator`,
+  :mod:`~evofql.experiments.trained_navigator`): one run per scenario of Tables III and IV
+  (files too) and seed, from the final Q-table of a run trained elsewhere and with that
+  run's settings, in ``runs/navigator/<scenario>/<reward>-<evo|noevo>/seed-NN``.
 
 A job carries its :class:`~evofql.learners.fql.config.TrainConfig` as a plain dict, so that it
 can be sent to any worker (process pool or Dask) without importing the training code here.
@@ -41,6 +45,7 @@ from evofql.experiments.scenario_files import (
     run_scenario,
     scenario_group,
 )
+from evofql.experiments.trained_navigator import NAVIGATOR_OWNER, navigator_job_config
 from evofql.learners.fql.presets import PAPER_FLOW_METHOD, preset_config
 from evofql.learners.preset_names import REPRODUCED_PRESETS
 from evofql.training.run_dir import RunDir
@@ -148,6 +153,11 @@ class PlanSettings:
     """The models of Tables III and IV that are run (:data:`MODEL_NAMES`; all by default):
     e.g. only ``r1-evo``, the paper's proposed model, to learn in many scenarios at a quarter
     of the cost. Table V's transfers are R1's and need both R1 models."""
+    navigator: str | None = None
+    """A finished training run (its directory, as given) whose final Q-table the navigator's
+    runs start from, learning on with that run's settings, beside the presets from scratch
+    (:mod:`~evofql.experiments.trained_navigator`); None: none. A plan without one may be
+    given one later (:func:`~evofql.experiments.reproduction.save_plan`)."""
 
     def __post_init__(self) -> None:
         if min(self.num_seeds, self.num_attempts, self.num_transfer_attempts) < 1:
@@ -166,6 +176,9 @@ class PlanSettings:
         if unknown or not self.models:
             raise ValueError(f"models must be some of {', '.join(MODEL_NAMES)}, got "
                              f"{', '.join(self.models) or 'none'}")
+        if self.navigator is not None and not {3, 4} & set(self.tables):
+            raise ValueError(f"the navigator ({self.navigator}) runs in Tables III and IV's "
+                             "scenarios: ask for table 3 or 4")
         if 5 in self.tables and not {"r1-evo", "r1-noevo"} <= set(self.models):
             raise ValueError("Table V's transfers need both R1 models (r1-evo, r1-noevo)")
         if self.fidelity and FIDELITY_PRESET not in self.presets:
@@ -185,14 +198,15 @@ class PlanSettings:
 
     def to_dict(self) -> dict[str, Any]:
         """``plan.json``'s settings; ``models`` only where not all, ``first_seed`` only where
-        not 0 (as before they existed)."""
+        not 0, ``navigator`` only where set (as before they existed)."""
         return {"tables": list(self.tables), "presets": list(self.presets),
                 "scenarios": list(self.scenarios), "num_seeds": self.num_seeds,
                 "num_attempts": self.num_attempts,
                 "num_transfer_attempts": self.num_transfer_attempts,
                 "time_limit_s": self.time_limit_s, "fidelity": self.fidelity,
                 **({} if self.models == MODEL_NAMES else {"models": list(self.models)}),
-                **({} if self.first_seed == 0 else {"first_seed": self.first_seed})}
+                **({} if self.first_seed == 0 else {"first_seed": self.first_seed}),
+                **({} if self.navigator is None else {"navigator": self.navigator})}
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PlanSettings:
@@ -238,6 +252,14 @@ def run_key(preset: str, group: str, reward: str, evolution: bool, seed: int,
     return run_place(preset, group, reward, evolution, seed, flow_method).key
 
 
+def navigator_place(config: dict[str, Any]) -> RunPlace:
+    """The :class:`RunPlace` of a run of the trained navigator (its
+    :func:`~evofql.experiments.trained_navigator.navigator_job_config`), its variant named
+    by its run's reward and evolution."""
+    return RunPlace(NAVIGATOR_OWNER, scenario_group(config["scenario"]), variant_name(
+        config["reward"], bool(config["evolution"]["enabled"])), int(config["seed"]))
+
+
 def transfer_group(source: str, target: str) -> str:
     return f"{TRANSFER_PREFIX}{source}-to-{target}"
 
@@ -265,7 +287,7 @@ def job_config(preset: str, scenario: str, reward: str, evolution: bool, seed: i
 
 def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
     """Every job of ``settings``, sources before the Table V jobs that start from them;
-    preset ``paper``'s fidelity runs after its others.
+    preset ``paper``'s fidelity runs after its others; the trained navigator's last.
 
     Table V's source runs (R1 on the earlier scenario) are planned even when only Table V
     is asked for: they are the same runs as Table III's.
@@ -316,6 +338,12 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
                                        seed, settings.num_attempts, settings.time_limit_s,
                                        flow_method=PAPER_FLOW_METHOD),
                             fidelity=True)
+    if settings.navigator is not None:
+        for scenario in settings.scenarios:
+            for seed in seeds:
+                config = navigator_job_config(out_dir, run_scenario(out_dir, scenario), seed,
+                                              settings.num_attempts, settings.time_limit_s)
+                add(navigator_place(config), config)
     return list(jobs.values())
 
 

@@ -3,12 +3,14 @@
 
 Files in the output directory: ``plan.json`` (the :class:`PlanSettings`), ``scenarios/``
 (the copies of its scenario files that the runs are made on, where it has any:
-:mod:`~evofql.experiments.scenario_files`), ``runs/`` (one
-training run per job, see :mod:`~evofql.experiments.jobs`), ``tables/tables.csv`` (every
-cell and statistic, long format), ``tables/tables.md`` (the tables beside the paper's values
-and the claims tested), and ``failures.txt`` (the jobs that failed, with their errors).
-Table IV's distinct solutions are counted only when every finished run has its trajectories
-(runs seeded from exported results, :mod:`~evofql.experiments.export`, have none).
+:mod:`~evofql.experiments.scenario_files`), ``navigator/`` (the copy of its trained
+navigator's run, where it has one: :mod:`~evofql.experiments.trained_navigator`), ``runs/``
+(one training run per job, see :mod:`~evofql.experiments.jobs`), ``tables/tables.csv``
+(every cell and statistic, long format), ``tables/tables.md`` (the tables beside the paper's
+values and the claims tested), and ``failures.txt`` (the jobs that failed, with their
+errors). Table IV's distinct solutions are counted only when every finished run has its
+trajectories (runs seeded from exported results, :mod:`~evofql.experiments.export`, have
+none).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import json
 from dataclasses import replace
 from pathlib import Path
 
+from evofql.experiments import trained_navigator
 from evofql.experiments.executor import JobResult, make_executor, run_jobs
 from evofql.experiments.jobs import Job, PlanSettings, plan_jobs
 from evofql.experiments.scenario_files import new_copies
@@ -30,10 +33,10 @@ PLAN_FILE = "plan.json"
 _PLAN_TYPES = {"tables": list, "presets": list, "scenarios": list, "num_seeds": int,
                "num_attempts": int, "num_transfer_attempts": int,
                "time_limit_s": (int, float, type(None)), "fidelity": bool, "models": list,
-               "first_seed": int}
+               "first_seed": int, "navigator": (str, type(None))}
 """The JSON type of each field of ``plan.json`` (beside them, ``provenance``: the versions
 the reproduction was started with, :mod:`evofql.training.provenance`)."""
-_ADDED_PLAN_KEYS = {"fidelity", "models", "first_seed"}
+_ADDED_PLAN_KEYS = {"fidelity", "models", "first_seed", "navigator"}
 """Fields that a ``plan.json`` of an older evofql lacks: it gets their default."""
 PROVENANCE_KEY = "provenance"
 _PLAN_ITEM_TYPES = {"tables": int, "presets": str, "scenarios": str, "models": str}
@@ -89,16 +92,27 @@ def read_plan(path: Path) -> PlanSettings:
         raise fail(str(error)) from None
 
 
+def covers(settings: PlanSettings, other: PlanSettings) -> bool:
+    """Whether a plan of ``settings`` holds every run of a plan of ``other``: the same
+    settings, but that ``other`` may lack the navigator that ``settings`` has."""
+    return (replace(settings, navigator=None) == replace(other, navigator=None)
+            and other.navigator in (None, settings.navigator))
+
+
 def save_plan(settings: PlanSettings, out_dir: Path) -> PlanSettings:
-    """Write ``plan.json``; refuse a directory planned with other settings (the tables asked
-    for may differ: the plan then covers the union)."""
+    """Write ``plan.json``; refuse a directory planned with other settings. The tables asked
+    for may differ, and the plan then covers the union; a plan without a navigator may get
+    one, and a plan's navigator stays when none is asked for."""
     path = Path(out_dir) / PLAN_FILE
     if path.exists():
         saved = read_plan(path)
-        if replace(saved, tables=settings.tables) != settings:
+        navigator = settings.navigator or saved.navigator
+        if not covers(replace(settings, navigator=navigator),
+                      replace(saved, tables=settings.tables)):
             raise ValueError(f"{out_dir} holds a reproduction with other settings ({path}); "
                              "use the same flags or another --out")
-        settings = replace(settings, tables=tuple(sorted(set(saved.tables) | set(settings.tables))))
+        settings = replace(settings, navigator=navigator,
+                           tables=tuple(sorted(set(saved.tables) | set(settings.tables))))
     write_atomic(path, json.dumps({**settings.to_dict(), PROVENANCE_KEY: _first_provenance(path)},
                                   indent=2) + "\n")  # a kill leaves the old plan or the new one
     return settings
@@ -120,8 +134,8 @@ def run_reproduction(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
     """Run every job of ``settings`` that is not finished; its jobs and their results
     (:func:`evofql.report.reproduction.reproduce` then writes the tables).
 
-    Its scenario files are loaded (or compared with their copies, on resuming) before
-    anything is written, and copied into ``out_dir`` with the plan.
+    Its scenario files and its navigator's run are loaded (or compared with their copies,
+    on resuming) before anything is written, and copied into ``out_dir`` with the plan.
 
     Parameters
     ----------
@@ -135,7 +149,8 @@ def run_reproduction(settings: PlanSettings, out_dir: Path, *, workers: int = 2,
         ``on_change(counts, result)``, see :func:`~evofql.experiments.executor.run_jobs`.
     """
     out_dir = Path(out_dir)
-    copies = new_copies(settings.scenarios, out_dir)
+    copies = {**new_copies(settings.scenarios, out_dir),
+              **trained_navigator.new_copies(settings.navigator, out_dir)}
     save_plan(settings, out_dir)
     for path, data in copies.items():
         write_atomic(path, data)

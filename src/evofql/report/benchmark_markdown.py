@@ -29,7 +29,11 @@ from evofql.analysis.benchmark_targets import (
     ppo_arms,
     targets_markdown,
 )
-from evofql.analysis.layout_learning import LayoutLearning, read_layout_learning
+from evofql.analysis.layout_learning import (
+    LayoutLearning,
+    paper_setting_target,
+    read_layout_learning,
+)
 from evofql.analysis.statistics import BOOTSTRAP_RESAMPLES
 from evofql.analysis.training_cost import learning_curves, training_cost_markdown
 from evofql.environment.rewards import COLLISION_DISTANCE_M
@@ -205,7 +209,10 @@ def benchmark_markdown(results: BenchmarkResults, provenance: dict, *,
                      f"{_rate(cell.collision)} | {_rate(cell.timeout)} | {_spl(cell)} | "
                      f"{_time(cell)} |")
     if navigator:
-        parts += ["", *targets_markdown(*judge_benchmark_targets(results, navigator))]
+        arm, targets = judge_benchmark_targets(results, navigator)
+        if learning is not None and learning.navigator is not None:
+            targets.append(paper_setting_target(learning))
+        parts += ["", *targets_markdown(arm, targets)]
     curves = learning_curves(results)
     if curves:
         parts += ["", *training_cost_markdown(curves, plan.suite, CURVES_FIGURE)]

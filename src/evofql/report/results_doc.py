@@ -205,6 +205,8 @@ def reproduce_flags(settings) -> str:
         flags.append("--models " + " ".join(settings.models))
     if FIDELITY_PRESET in settings.presets:
         flags.append("--fidelity" if settings.fidelity else "--no-fidelity")
+    if settings.navigator is not None:
+        flags.append(f"--navigator {settings.navigator}")
     return " ".join(flags)
 
 
