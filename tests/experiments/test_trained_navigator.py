@@ -227,3 +227,15 @@ def test_the_docs_command_adds_the_navigator_to_the_committed_layout_learning():
     assert args.from_results == Path("results/layout-learning")
     assert f"≥ {FIRST_ATTEMPT_SHARE:.0%}".replace("%", " %") + " of the layouts" in doc
     assert f"(α = {SIGNIFICANCE:g})" in doc
+
+
+def test_the_benchmark_page_adds_the_target_to_the_navigators_targets(grown, tmp_path):
+    _, _, _, results = grown
+    page = tmp_path / "benchmark.md"
+    assert main(["benchmark", "--report", str(REPOSITORY / "results" / "benchmark"),
+                 "--learning", str(results), "--navigator", "fql-evofql-r1-evo-*",
+                 "--markdown", str(page)]) == 0
+    document = page.read_text(encoding="utf-8")
+    target = paper_setting_target(read_layout_learning(results))
+    targets = document[document.index("## The navigator's targets"):]
+    assert f"| {target.name} | **{target.verdict}** | {target.detail} |" in targets
