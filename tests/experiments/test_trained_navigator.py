@@ -27,6 +27,7 @@ from evofql.experiments.jobs import PlanSettings
 from evofql.experiments.reproduction import covers, read_plan
 from evofql.experiments.trained_navigator import NAVIGATOR_OWNER, new_copies
 from evofql.report.layout_learning_markdown import layout_learning_markdown
+from evofql.report.results_doc import results_markdown
 from evofql.training.run_dir import RunDir
 
 REPOSITORY = Path(__file__).resolve().parents[2]
@@ -239,3 +240,10 @@ def test_the_benchmark_page_adds_the_target_to_the_navigators_targets(grown, tmp
     target = paper_setting_target(read_layout_learning(results))
     targets = document[document.index("## The navigator's targets"):]
     assert f"| {target.name} | **{target.verdict}** | {target.detail} |" in targets
+
+
+def test_the_results_page_lists_the_navigators_runs_beside_the_presets(grown):
+    _, _, _, results = grown
+    document = results_markdown(results.parent)
+    assert "--navigator navigator" in document
+    assert "- `navigator`: " in document  # its perception, as its runs recorded it
