@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set up a fresh machine for evofql: the Debian packages that headless rendering needs
-# (when missing), a virtual environment in .venv, and the package with its test extras.
+# (when missing), a virtual environment in .venv, and the package with its test extras, the
+# libraries that compute a run's numbers at the versions of constraints.txt.
 # With --tests, also chromium, which the test of the HTML report renders the page in.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,4 +31,5 @@ if [ ! -x .venv/bin/python ]; then
   "$python" -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
-.venv/bin/python -m pip install --quiet -e ".[test]"
+# constraints.txt: the exact versions of the libraries that compute a run's numbers
+.venv/bin/python -m pip install --quiet -e ".[test]" -c constraints.txt

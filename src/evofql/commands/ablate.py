@@ -26,9 +26,15 @@ import dataclasses
 import os
 from pathlib import Path
 
-from evofql.commands.reproduce import add_from_results_argument, seed_from_args
+from evofql.commands.reproduce import (
+    add_from_results_argument,
+    seed_from_args,
+    warn_other_versions,
+)
 from evofql.commands.settings_flags import add_plan_config_arguments, settings_given
 from evofql.experiments.ablation import ABLATION_SCENARIOS, AblationSettings
+from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
+from evofql.experiments.navigator_ablation import PLAN_FILE as NAVIGATOR_PLAN
 from evofql.experiments.navigator_ablation import NavigatorAblationSettings
 
 STUDIES = ("preset", "navigator")
@@ -112,7 +118,7 @@ def _preset_settings(args) -> AblationSettings:
 def _navigator_settings(args) -> NavigatorAblationSettings:
     """The settings the flags give; with none given, those of the plan in ``--out`` if it
     holds one (resuming an ablation started with other defaults: an earlier round's)."""
-    from evofql.experiments.navigator_ablation import PLAN_FILE, load_navigator_plan
+    from evofql.experiments.navigator_ablation import load_navigator_plan
     if args.scenarios:
         raise ValueError("--scenarios goes with --study preset: the navigator learns across "
                          "the generated layouts")
@@ -128,7 +134,7 @@ def _navigator_settings(args) -> NavigatorAblationSettings:
         values["only_variants"] = tuple(args.variants)
     base, given = settings_given(NavigatorAblationSettings, NavigatorAblationSettings(), args,
                                  "navigator ablation settings")
-    if not values and not given and (args.out / PLAN_FILE).exists():
+    if not values and not given and (args.out / NAVIGATOR_PLAN).exists():
         return load_navigator_plan(args.out)
     return dataclasses.replace(base, **values)
 
@@ -213,6 +219,8 @@ def run(args) -> int:
     console = Console()
     if not args.table_only:
         seed_from_args(args, console)
+        warn_other_versions(args.out / (NAVIGATOR_PLAN if args.study == "navigator"
+                                        else ABLATION_PLAN))
     study = _run_navigator if args.study == "navigator" else _run_preset
     document, failed = study(args, console)
     if not args.table_only:

@@ -157,6 +157,25 @@ def add_from_results_argument(parser, what: str, example: str) -> None:
                              "the others run; export --out there again afterwards")
 
 
+def warn_other_versions(plan: Path) -> None:
+    """Say on stderr when the experiment whose plan file is ``plan`` was started under other
+    versions of Python or of the libraries that compute its numbers
+    (:func:`~evofql.training.provenance.other_versions`): its new runs will not be, bit for
+    bit, those the versions it started with would make."""
+    import json
+
+    from evofql.training.provenance import other_versions
+
+    if not plan.is_file():
+        return
+    differing = other_versions(json.loads(plan.read_text(encoding="utf-8")).get("provenance"))
+    if differing:
+        print(f"note: {plan.parent} was started with {', '.join(differing)}; its new runs "
+              "will not be, bit for bit, those its first versions would make "
+              "(constraints.txt; docs/design.md, \"Reproducing a result bit for bit\")",
+              file=sys.stderr)
+
+
 def seed_from_args(args, console) -> None:
     """With ``--from-results``, copy its finished runs into ``--out`` and say how many."""
     if args.from_results is None:
@@ -215,10 +234,12 @@ def run(args) -> int:
     from evofql.analysis.claims import NO_CLAIMS
     from evofql.analysis.tables import CELL_LEGEND
     from evofql.experiments.batch_progress import job_progress
+    from evofql.experiments.reproduction import PLAN_FILE
     from evofql.report.reproduction import reproduce
     settings = settings_from_args(args)
     console = Console()
     seed_from_args(args, console)
+    warn_other_versions(args.out / PLAN_FILE)
     try:
         with job_progress(console, disable=args.quiet) as on_change:
             outcome = reproduce(settings, args.out, workers=args.workers,

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 LIBRARIES = ("mujoco", "numpy", "numba", "gymnasium")
-"""Libraries whose versions can change a run's numbers."""
+"""Libraries whose versions can change a run's numbers (``constraints.txt`` pins them)."""
 
 
 def package_version() -> str:
@@ -63,3 +63,15 @@ def provenance() -> dict[str, Any]:
             versions[name] = None
     return {"evofql": package_version(), "git_commit": git_commit(),
             "python": platform.python_version(), **versions}
+
+
+def other_versions(recorded: dict[str, Any] | None) -> list[str]:
+    """Python and the libraries of :data:`LIBRARIES` whose versions in ``recorded`` (a
+    provenance; None or a missing key: unknown, not compared) differ from this process's,
+    each as ``mujoco 4.0.1 (here 4.2.0)``."""
+    if not recorded:
+        return []
+    current = provenance()
+    return [f"{name} {recorded[name]} (here {current[name]})"
+            for name in ("python", *LIBRARIES)
+            if recorded.get(name) is not None and recorded[name] != current[name]]
