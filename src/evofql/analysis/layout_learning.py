@@ -44,6 +44,7 @@ from evofql.analysis.statistics import (
     successes_within,
 )
 from evofql.experiments.export import is_exported_finished, open_experiment
+from evofql.experiments.jobs import run_key
 from evofql.experiments.scenario_files import is_scenario_file, scenario_copy, scenario_group
 from evofql.experiments.trained_navigator import NAVIGATOR_OWNER
 from evofql.training.run_dir import RunDir
@@ -120,14 +121,18 @@ def read_layout_learning(root: Path) -> LayoutLearning:
     """
     experiment = open_experiment(Path(root))
     settings = experiment.settings
+    by_key = {job.key: job for job in experiment.jobs}
     if experiment.kind != "reproduction":
         raise ValueError(f"{root}: not a reproduction (evofql reproduce)")
     families = {s: _family(experiment.root, s) for s in settings.scenarios}
     generated = [s for s, family in families.items() if family is not None]
     if not generated:
         raise ValueError(f"{root}: none of its scenarios is a generated layout")
-    jobs = {(job.place.owner, job.place.group, job.seed): job for job in experiment.jobs
-            if job.is_main_model or job.place.owner == NAVIGATOR_OWNER}
+    jobs = {(preset, scenario_group(s), seed): by_key.get(run_key(
+                preset, scenario_group(s), "r1", True, seed))
+            for preset in settings.presets for s in generated for seed in settings.seeds}
+    jobs |= {(NAVIGATOR_OWNER, job.place.group, job.seed): job for job in experiment.jobs
+             if job.place.owner == NAVIGATOR_OWNER}
     order = tuple(dict.fromkeys(families[s] for s in generated))
     rows = (*settings.presets, *(() if settings.navigator is None else (NAVIGATOR_OWNER,)))
     cells = []

@@ -47,7 +47,10 @@ reproduction without one may be given one later (``--from-results results/layout
 
 ``evofql export DIR results/NAME`` copies the finished runs' compact files into the
 repository (:mod:`evofql.experiments.export`); ``--from-results results/NAME`` copies them
-back into a fresh ``--out`` so that a reproduction resumes from the committed data.
+back into a fresh ``--out`` so that a reproduction resumes from the committed data; given
+another plan (other presets, say), it copies the export's runs that this plan has too, the
+same directory and settings: ``--presets paper-classic --from-results results/tables``
+takes the fidelity rows of ``paper`` as the R1 runs of ``paper-classic``, which they are.
 
 Runs are independent jobs, one single-threaded job per core on a local process pool, or on
 a Dask cluster with ``--scheduler tcp://HOST:PORT`` (the same code path; the workers must
@@ -85,6 +88,7 @@ from pathlib import Path
 
 from evofql.commands.settings_flags import add_plan_config_arguments, settings_given
 from evofql.experiments.jobs import (
+    FIDELITY_PRESET,
     MODEL_NAMES,
     QUICK,
     SCENARIOS,
@@ -176,13 +180,15 @@ def warn_other_versions(plan: Path) -> None:
               file=sys.stderr)
 
 
-def seed_from_args(args, console) -> None:
-    """With ``--from-results``, copy its finished runs into ``--out`` and say how many."""
+def seed_from_args(args, console, settings: PlanSettings | None = None) -> None:
+    """With ``--from-results``, copy its finished runs into ``--out`` and say how many (with
+    ``settings``, a reproduction's plan: only those it has, where it is not the export's,
+    :func:`~evofql.experiments.export.seed_from_results`)."""
     if args.from_results is None:
         return
     from evofql.experiments.export import seed_from_results
 
-    seeded = seed_from_results(args.from_results, args.out)
+    seeded = seed_from_results(args.from_results, args.out, settings)
     console.print(f"copied {seeded.copied} finished runs from {args.from_results}; "
                   f"{seeded.finished} of {seeded.planned} planned runs finished in "
                   f"{args.out}", markup=False)
@@ -216,15 +222,15 @@ def plan_settings_given(base: PlanSettings, args) -> tuple[PlanSettings, set[str
 
 def fidelity_from_args(args, presets) -> bool:
     """``--fidelity`` or ``--no-fidelity``; neither: the plan's of the reproduction resumed
-    (``--out``'s, else that of ``--from-results``), or for a new one
-    :func:`~evofql.experiments.jobs.fidelity_by_default`."""
+    (``--out``'s, else that of ``--from-results``; none where ``presets`` lack the fidelity
+    rows' preset), or for a new one :func:`~evofql.experiments.jobs.fidelity_by_default`."""
     from evofql.experiments.reproduction import PLAN_FILE, read_plan
 
     if args.fidelity is not None:
         return args.fidelity
     for root in (args.out, args.from_results):
         if root is not None and (root / PLAN_FILE).is_file():
-            return read_plan(root / PLAN_FILE).fidelity
+            return read_plan(root / PLAN_FILE).fidelity and FIDELITY_PRESET in presets
     return fidelity_by_default(presets)
 
 
@@ -238,8 +244,10 @@ def run(args) -> int:
     from evofql.report.reproduction import reproduce
     settings = settings_from_args(args)
     console = Console()
-    seed_from_args(args, console)
-    warn_other_versions(args.out / PLAN_FILE)
+    seed_from_args(args, console, settings)
+    resumed = args.out / PLAN_FILE  # else the runs taken from --from-results, if any
+    warn_other_versions(resumed if resumed.is_file() or args.from_results is None
+                        else args.from_results / PLAN_FILE)
     try:
         with job_progress(console, disable=args.quiet) as on_change:
             outcome = reproduce(settings, args.out, workers=args.workers,

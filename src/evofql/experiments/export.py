@@ -72,7 +72,7 @@ from evofql.evaluation.paths import PATHS_FILE
 from evofql.experiments.ablation import PLAN_FILE as ABLATION_PLAN
 from evofql.experiments.ablation import load_ablation_plan, plan_ablation
 from evofql.experiments.benchmark_run import CELL_FILE
-from evofql.experiments.jobs import Job, plan_jobs
+from evofql.experiments.jobs import Job, PlanSettings, plan_jobs
 from evofql.experiments.navigator_ablation import PLAN_FILE as NAVIGATOR_PLAN
 from evofql.experiments.navigator_ablation import (
     VALIDATION,
@@ -349,11 +349,18 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
     return counts
 
 
-def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
+def seed_from_results(results: Path, out_dir: Path, settings: PlanSettings | None = None
+                      ) -> ExportCounts:
     """Copy the exported experiment in ``results`` into ``out_dir``: its plan (when
     ``out_dir`` has none), the copies of its scenario files and every finished run that
     ``out_dir`` does not hold finished, so that ``evofql reproduce`` or ``evofql ablate
     --out out_dir`` counts them as done and runs only the rest.
+
+    With ``settings``, a reproduction's plan that is not the export's (other presets or
+    scenarios, say: neither plan covers the other, :func:`~.reproduction.covers`), only the
+    runs that plan has too are copied, each where its directory and its settings are the
+    same, with the copies of the scenario files the plan names; the plan is not copied
+    (``evofql reproduce`` writes its own). A trained navigator's runs are not copied so.
 
     Raises
     ------
@@ -362,6 +369,9 @@ def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
     """
     exported = open_experiment(results)
     out_dir = Path(out_dir)
+    if settings is not None and exported.kind == REPRODUCTION and not (
+            covers(settings, exported.settings) or covers(exported.settings, settings)):
+        return _seed_runs_of_another_plan(exported, out_dir, settings)
     if not _holds_plan_of(out_dir, exported, other="another", advice="use another --out",
                           kept=True):
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -383,3 +393,25 @@ def seed_from_results(results: Path, out_dir: Path) -> ExportCounts:
     return ExportCounts(copied, _count_finished(
         seeded.jobs, lambda job: RunDir(job.run_dir).is_finished(job.config)),
         len(seeded.jobs))
+
+
+def _seed_runs_of_another_plan(exported: Experiment, out_dir: Path, settings: PlanSettings
+                               ) -> ExportCounts:
+    """The runs of ``exported`` that the plan ``settings`` has too, copied into ``out_dir``
+    (:func:`seed_from_results`)."""
+    local = {job.key: job for job in plan_jobs(dataclasses.replace(settings, navigator=None),
+                                               out_dir)}
+    copy_scenario_files(settings.scenarios, exported.root, out_dir)
+    copied = 0
+    for job in exported.jobs:
+        mine = local.get(job.key)
+        if (mine is None or not is_exported_finished(job, exported.root)
+                or RunDir(mine.run_dir).is_finished(mine.config)
+                or portable_config(mine.config, out_dir)
+                != portable_config(job.config, exported.root)):
+            continue
+        copy_run(RunDir(job.run_dir), RunDir(mine.run_dir), mine.config, job.key,
+                 exported.root)
+        copied += 1
+    return ExportCounts(copied, _count_finished(
+        local.values(), lambda job: RunDir(job.run_dir).is_finished(job.config)), len(local))

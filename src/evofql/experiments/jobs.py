@@ -22,6 +22,11 @@
   every scenario (files too) and seed with ``flow_method`` :data:`PAPER_FLOW_METHOD` and
   every other setting the preset's, in
   ``runs/paper/<scenario>/r1-<evo|noevo>-classic-flow/seed-NN``; not in Table V.
+- Preset ``paper-classic`` (:data:`CLASSIC_PRESET`, ``paper`` with the paper's own flow)
+  has those fidelity rows as its R1 runs from scratch: the same settings, so the same runs,
+  in the same directories and recorded as preset ``paper`` (as the shared R0 runs are),
+  whether or not ``paper`` is in the plan; its R0 runs and its Table V runs are its own,
+  in ``runs/paper-classic/…``.
 - A trained navigator (:attr:`PlanSettings.navigator`,
   :mod:`~evofql.experiments.trained_navigator`): one run per scenario of Tables III and IV
   (files too) and seed, from the final Q-table of a run trained elsewhere and with that
@@ -60,6 +65,8 @@ MODEL_NAMES = tuple(f"{reward}-{'evo' if evolution else 'noevo'}" for reward, ev
 """The models by name (``r0-noevo`` … ``r1-evo``), as :attr:`PlanSettings.models` takes them."""
 FIDELITY_PRESET = "paper"
 """The preset whose Tables III and IV get the fidelity rows (:attr:`PlanSettings.fidelity`)."""
+CLASSIC_PRESET = "paper-classic"
+"""The preset whose R1 runs from scratch are :data:`FIDELITY_PRESET`'s fidelity rows."""
 
 
 def variant_name(reward: str, evolution: bool, flow_method: str | None = None) -> str:
@@ -241,9 +248,18 @@ def run_place(preset: str, group: str, reward: str, evolution: bool, seed: int,
     """The :class:`RunPlace` of a table's run, the group a scenario's
     (:func:`~evofql.experiments.scenario_files.scenario_group`) or a transfer's
     (:func:`transfer_group`); R0 runs of the presets of :data:`R0_SHARED_PRESETS` are owned
-    by ``r0`` (they are the same runs)."""
+    by ``r0``, and :data:`CLASSIC_PRESET`'s R1 runs from scratch are the fidelity rows of
+    :data:`FIDELITY_PRESET` (they are the same runs)."""
+    if _is_fidelity_row(preset, reward, group):
+        preset, flow_method = FIDELITY_PRESET, PAPER_FLOW_METHOD
     owner = "r0" if reward == "r0" and preset in R0_SHARED_PRESETS else preset
     return RunPlace(owner, group, variant_name(reward, evolution, flow_method), seed)
+
+
+def _is_fidelity_row(preset: str, reward: str, group: str) -> bool:
+    """Whether a run of ``preset`` is one of :data:`FIDELITY_PRESET`'s fidelity rows: an R1
+    run of :data:`CLASSIC_PRESET` from scratch (not a transfer's)."""
+    return preset == CLASSIC_PRESET and reward == "r1" and not group.startswith(TRANSFER_PREFIX)
 
 
 def run_key(preset: str, group: str, reward: str, evolution: bool, seed: int,
@@ -269,11 +285,14 @@ def job_config(preset: str, scenario: str, reward: str, evolution: bool, seed: i
             init_qtable: str | None = None, flow_method: str | None = None) -> dict[str, Any]:
     """The :class:`~evofql.learners.fql.config.TrainConfig` dict of one run of a table
     (``scenario`` its setting: a shipped name or the path of a scenario file);
-    ``flow_method`` replaces the preset's (a fidelity row)."""
+    ``flow_method`` replaces the preset's (a fidelity row). :data:`CLASSIC_PRESET`'s R1 runs
+    from scratch are fidelity rows of :data:`FIDELITY_PRESET` (:func:`run_place`)."""
     import dataclasses
 
     if reward == "r0" and preset in R0_SHARED_PRESETS:
         preset = R0_PRESET
+    if preset == CLASSIC_PRESET and reward == "r1" and init_qtable is None:
+        preset, flow_method = FIDELITY_PRESET, PAPER_FLOW_METHOD
     config = preset_config(preset, scenario=scenario, reward=reward, seed=seed,
                            num_attempts=num_attempts, time_limit_s=time_limit_s,
                            init_qtable=init_qtable)
@@ -315,7 +334,8 @@ def plan_jobs(settings: PlanSettings, out_dir: Path) -> list[Job]:
                 for seed in seeds:
                     add(run_place(preset, scenario_group(scenario), reward, evolution, seed),
                         job_config(preset, run_scenario(out_dir, scenario), reward, evolution,
-                                   seed, settings.num_attempts, settings.time_limit_s))
+                                   seed, settings.num_attempts, settings.time_limit_s),
+                        fidelity=_is_fidelity_row(preset, reward, scenario_group(scenario)))
         for source, target in transfers:
             for evolution in (False, True):
                 for seed in seeds:
