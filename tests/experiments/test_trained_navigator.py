@@ -129,8 +129,7 @@ def test_another_navigator_or_an_edited_one_is_refused(grown, tmp_path, capsys,
                                                        monkeypatch):
     root, navigator, files, _ = grown
     monkeypatch.chdir(root)
-    other = tmp_path / "other"
-    shutil.copytree(navigator, other)
+    other = _copy(navigator, tmp_path / "other")
     assert main(["reproduce", *TINY, "--scenarios", *files, "--navigator", str(other),
                  "--out", "second"]) == 2
     assert "holds a reproduction with other settings" in capsys.readouterr().err
@@ -142,6 +141,11 @@ def test_another_navigator_or_an_edited_one_is_refused(grown, tmp_path, capsys,
         new_copies(str(other), root / "second")
     with pytest.raises(ValueError, match="holds another reproduction's navigator"):
         export_experiment(root / "second", _with_navigator(tmp_path / "into", other))
+
+
+def _copy(run, directory):
+    shutil.copytree(run, directory)
+    return directory
 
 
 def _with_navigator(directory, run):
@@ -156,11 +160,8 @@ def test_a_run_that_cannot_be_the_navigator_is_refused_in_one_line(grown, tmp_pa
                                                                     monkeypatch):
     root, navigator, files, _ = grown
     monkeypatch.chdir(root)
-    unfinished = tmp_path / "unfinished"
-    shutil.copytree(navigator, unfinished)
+    unfinished, misfit = (_copy(navigator, tmp_path / name) for name in ("unfinished", "misfit"))
     (unfinished / "finished.json").unlink()
-    misfit = tmp_path / "misfit"
-    shutil.copytree(navigator, misfit)
     table = json.loads((misfit / "qtable.json").read_text())
     (misfit / "qtable.json").write_text(json.dumps({**table, "q": table["q"][:8]}))
     for run, message in ((unfinished, "not a finished FQL training run"),
