@@ -60,7 +60,7 @@ SPECIAL_VALUES = {"scenario": "maze", "reward": "r0", "backend": "coppeliasim",
                   "ppo.n_steps": 1024, "ppo.batch_size": 128, "evolution.low": 0.9,
                   "evolution.high": 1.1, "layouts": "maze,rooms", "perception.bearing_sets": 3,
                   "perception.sonar_sets": 3,
-                  "coppeliasim.host": "10.0.0.7", "controller_actions": 3}
+                  "coppeliasim.host": "10.0.0.7", "controller_actions": 3, "num_steps": 5000}
 """A valid value other than the default, where the rule of :func:`other_value` gives none."""
 BASE_FLAGS = {"perception.warm_start": ["--perception.flow-method", "pyramid"],
               "split": ["--layouts", "corridor"],

@@ -315,3 +315,27 @@ def test_train_learner_ppo_runs_from_the_command_line(tmp_path, capsys):
                                                                            "paper")
     assert config.r1 == preset_config("paper").r1 and config.time_limit_s == 1.0
     assert (out / "learning-curve.png").exists() and RunDir(out).is_finished()
+
+
+def test_a_step_budget_ends_the_run_with_the_attempt_that_reaches_it(finished_ppo_run,
+                                                                     tmp_path):
+    """With ``num_steps``, the run stops after the first attempt whose steps bring it to the
+    budget, and is then finished: the same attempts, bit for bit, as the run of the same
+    seed without a step budget up to there; a run killed after that attempt's files finishes
+    on resuming without another attempt."""
+    directory, _ = finished_ppo_run
+    rows = RunDir(directory).read_attempt_rows()
+    budget = int(rows[0]["num_steps"]) + 1  # reached within the second attempt
+    config = dataclasses.replace(tiny_config(), num_steps=budget)
+    summary = PPOTrainingRun(config, tmp_path / "budget").run()
+    assert summary.num_attempts == 2 and RunDir(tmp_path / "budget").is_finished()
+    lines = (directory / "attempts.csv").read_text().splitlines()
+    assert (tmp_path / "budget" / "attempts.csv").read_text().splitlines() == lines[:3]
+    assert RunDir(tmp_path / "budget").read_settings()["num_steps"] == budget
+    assert "num_steps" not in RunDir(directory).read_settings()  # unset: not written
+    RunDir(tmp_path / "budget").clear_finished()  # as if killed after the last checkpoint
+    again = PPOTrainingRun(config, tmp_path / "budget", resume=True)
+    assert again.run() == summary and RunDir(tmp_path / "budget").is_finished()
+    assert (tmp_path / "budget" / "attempts.csv").read_text().splitlines() == lines[:3]
+    with pytest.raises(ValueError, match="num_steps must be >= 1"):
+        dataclasses.replace(tiny_config(), num_steps=0)

@@ -91,7 +91,7 @@ FLAG_ALIASES = {
 EXTERNAL_FLAGS = {"backend": "backend"}
 """Settings whose flag another module adds (:func:`~evofql.sim.factory.add_backend_arguments`'s
 ``--backend``), by dest."""
-PPO_ONLY = ("observation", "image_size", "ppo")
+PPO_ONLY = ("observation", "image_size", "ppo", "num_steps")
 """The settings of :class:`~evofql.learners.ppo.config.PPOConfig` that a FQL run has not."""
 
 

@@ -126,6 +126,20 @@ class AttemptRun(Callback):
         return len(self.rows)
 
     @property
+    def step_budget(self) -> int | None:
+        """Control steps after which the run ends, with the attempt that reaches them (a
+        learner's setting, e.g. :attr:`~evofql.learners.ppo.config.PPOConfig.num_steps`);
+        None: its attempts alone."""
+        return None
+
+    @property
+    def budget_spent(self) -> bool:
+        """Whether the run has done its ``num_attempts`` or reached its :attr:`step_budget`."""
+        steps = self.step_budget
+        return self.num_attempts_done >= self.config.num_attempts or (
+            steps is not None and sum(int(row["num_steps"]) for row in self.rows) >= steps)
+
+    @property
     def env(self) -> NavigationEnv:
         if self._env is None:
             self._env = make_env(self.env_settings(), self._backend)
@@ -134,17 +148,17 @@ class AttemptRun(Callback):
     def run(self, callbacks: Sequence[Callback] = ()) -> RunSummary:
         """Do the remaining attempts; ``callbacks`` (e.g. a progress bar) see every step and
         every attempt's end after the run has written that attempt's files."""
-        remaining = self.config.num_attempts - self.num_attempts_done
+        remaining = 0 if self.budget_spent else self.config.num_attempts - self.num_attempts_done
         try:
             if remaining > 0:
                 rollout(self.env, self.agent, num_attempts=remaining,
                         first_attempt=self.num_attempts_done + 1, seed=self.config.seed,
-                        callbacks=[self._trajectory, self, *callbacks])
+                        callbacks=[self._trajectory, self, _EndOfBudget(self), *callbacks])
         finally:
             if self._env is not None:
                 self._env.close()
         summary = self.summary()
-        if self.num_attempts_done >= self.config.num_attempts:
+        if self.budget_spent:
             self.run_dir.finish(asdict(summary))
         return summary
 
@@ -195,3 +209,14 @@ class AttemptRun(Callback):
             success_rate=len(successes) / len(self.rows) if self.rows else 0.0,
             spl=spl, shortest_path_m=shortest,
         )
+
+
+class _EndOfBudget(Callback):
+    """Stops the rollout after the attempt that spends the run's budget
+    (:attr:`AttemptRun.budget_spent`: its step budget; the attempts' is the rollout's own)."""
+
+    def __init__(self, run: AttemptRun):
+        self.run = run
+
+    def on_attempt_end(self, result: AttemptResult) -> bool | None:
+        return False if self.run.budget_spent else None

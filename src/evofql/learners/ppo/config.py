@@ -115,6 +115,13 @@ class PPOConfig(EnvSettings):
     seed: int = 0
     """Root seed: PPO's (torch, NumPy and the action space's) and the env's resets'."""
     num_attempts: int = 50
+    num_steps: int | None = None
+    """A budget of control steps beside the attempts': the run ends with the attempt in which
+    its steps reach this many (that attempt finished, none cut short), or after
+    ``num_attempts`` attempts, whichever comes first; None: the attempts alone. PPO on the
+    same terms as a FQL run at N× its experience: N times the steps of the FQL run's
+    ``attempts.csv``, ``num_attempts`` a cap above what they take. Written into
+    ``config.json`` only when set."""
     perception: PerceptionSettings = field(default_factory=PerceptionSettings)
     """The flow perception of the ``"features"`` observation."""
     safety_distance_m: float | None = None
@@ -138,16 +145,19 @@ class PPOConfig(EnvSettings):
         if self.observation not in OBSERVATIONS:
             raise ValueError(f"PPO's observation must be one of {', '.join(OBSERVATIONS)}, "
                              f"got {self.observation!r}")
+        if self.num_steps is not None and self.num_steps < 1:
+            raise ValueError(f"num_steps must be >= 1 or none, got {self.num_steps}")
         if self.image_size < 36:
             raise ValueError(f"PPO's image_size must be >= 36 (SB3's NatureCNN), "
                              f"got {self.image_size}")
         self.env_config()  # checks the preset and the budget as a FQL run's
 
     def to_dict(self) -> dict[str, Any]:
-        """The settings as plain data (a run's ``config.json``); the safety routine's only
-        when set, so that a run without it has the config it had before PPO could have it."""
+        """The settings as plain data (a run's ``config.json``); the safety routine's and
+        the step budget only when set, so that a run without them has the config it had
+        before PPO could have them."""
         document = super().to_dict()
-        for name in ("safety_distance_m", "safety_ring_m"):
+        for name in ("safety_distance_m", "safety_ring_m", "num_steps"):
             if document[name] is None:
                 del document[name]
         return document

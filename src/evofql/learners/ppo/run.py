@@ -2,7 +2,9 @@
 :func:`evofql.environment.rollout.rollout`, writing the same run directory as a FQL run.
 
 The attempt budget is a FQL run's: ``num_attempts`` episodes, whatever their length; PPO
-updates every ``n_steps`` steps within them. The files (:class:`~evofql.training.run_dir.RunDir`)
+updates every ``n_steps`` steps within them. ``num_steps`` adds a budget of control steps
+(:attr:`~evofql.learners.ppo.config.PPOConfig.num_steps`): PPO given N times a FQL run's
+experience. The files (:class:`~evofql.training.run_dir.RunDir`)
 are a FQL run's, less what only the FQL method has: ``config.json`` (:class:`PPOConfig`,
 ``"learner": "ppo"``, with torch's and SB3's versions in the provenance), ``attempts.csv``
 (``evolved`` is 0; ``num_safety_steps`` counts the safety routine's steps, 0 without it),
@@ -81,6 +83,10 @@ class PPOTrainingRun(AttemptRun):
             self.rows = self._resumed_rows(checkpoint)
         self._start_attempts(backend)
         self._saved_updates = self.agent.num_updates if checkpoint else -1
+
+    @property
+    def step_budget(self) -> int | None:
+        return self.config.num_steps
 
 
     def on_attempt_end(self, result: AttemptResult) -> None:
