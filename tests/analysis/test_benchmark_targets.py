@@ -2,6 +2,7 @@
 out by hand, and the targets of the committed benchmark recomputed from its cells' files."""
 
 import csv
+import json
 from pathlib import Path
 
 import numpy as np
@@ -126,18 +127,21 @@ def test_ppo_runs_of_two_budgets_are_two_arms(tmp_path):
     from evofql.analysis.benchmark_targets import Arm, ppo_arms
     from evofql.experiments.benchmark_plan import Subject
 
-    def ppo(seed, attempts):
-        run = tmp_path / f"ppo-{attempts}-{seed}"
+    def ppo(seed, attempts, steps=None):
+        run = tmp_path / f"ppo-{attempts}-{steps}-{seed}"
         run.mkdir()
-        (run / "config.json").write_text(f'{{"num_attempts": {attempts}}}')
-        return Subject(label=f"ppo {attempts} {seed}", name=f"ppo-{attempts}-{seed}",
+        (run / "config.json").write_text(json.dumps(
+            {"num_attempts": attempts, **({} if steps is None else {"num_steps": steps})}))
+        return Subject(label=f"ppo {attempts} {seed}", name=run.name,
                        run_dir=str(run), learner="ppo-features-goal", preset="evofql",
                        variant="r1", trained_in="layouts corridor (train)", seed=seed)
 
-    subjects = (ppo(1, 300), ppo(2, 300), ppo(1, 3000))
+    subjects = (ppo(1, 300), ppo(2, 300), ppo(1, 3000), ppo(1, 10**5, 3 * 10**6),
+                ppo(2, 10**5, 3 * 10**5))
     arms = ppo_arms(SimpleNamespace(plan=SimpleNamespace(subjects=subjects)), Arm("none", ()))
     assert [(len(a.subjects), a.label.split(", ")[-1]) for a in arms] == [
-        (2, "300 attempts (2 seeds)"), (1, "3000 attempts (1 seed)")]
+        (2, "300 attempts (2 seeds)"), (1, "3000 attempts (1 seed)"),
+        (1, "3000000 steps (1 seed)"), (1, "300000 steps (1 seed)")]
 
 
 def test_a_guarded_bug2_is_an_arm_and_a_target_of_its_own(committed):

@@ -216,19 +216,23 @@ def navigator_arm(results: BenchmarkResults, patterns: Sequence[str]) -> Arm:
     return Arm(label, subjects)
 
 
-def _budget(subject: Subject) -> int | None:
-    """The attempts the subject's run was given (its ``config.json``), None where the run's
+def _budget(subject: Subject) -> str | None:
+    """The budget the subject's run was given (its ``config.json``): ``300 attempts``, or
+    with a step budget (a PPO run's ``num_steps``) ``3000000 steps``; None where the run's
     directory is not there."""
     path = Path(subject.run_dir or "") / "config.json"
     if subject.run_dir is None or not path.is_file():
         return None
-    return json.loads(path.read_text(encoding="utf-8")).get("num_attempts")
+    config = json.loads(path.read_text(encoding="utf-8"))
+    if config.get("num_steps") is not None:
+        return f"{config['num_steps']} steps"
+    return f"{config.get('num_attempts')} attempts"
 
 
 def ppo_arms(results: BenchmarkResults, exclude: Arm) -> list[Arm]:
     """The PPO subjects not in ``exclude``, one arm per (observation, preset, reward,
-    training layouts, budget of attempts): the runs of one setting at 1× and at 10× the
-    budget are two arms."""
+    training layouts, budget of attempts or steps): the runs of one setting at 1× and at
+    10× the budget are two arms."""
     arms: dict[tuple, list[Subject]] = {}
     for subject in results.plan.subjects:
         if (subject.learner or "").startswith("ppo") and subject not in exclude.subjects:
@@ -236,7 +240,7 @@ def ppo_arms(results: BenchmarkResults, exclude: Arm) -> list[Arm]:
                    _budget(subject))
             arms.setdefault(key, []).append(subject)
     return [Arm(f"{learner} {preset} {variant}, {trained}"
-                + ("" if budget is None else f", {budget} attempts")
+                + ("" if budget is None else f", {budget}")
                 + f" ({_seeds(len(subjects))})", tuple(subjects))
             for (learner, preset, variant, trained, budget), subjects in arms.items()]
 
