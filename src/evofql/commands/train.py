@@ -228,6 +228,8 @@ def run_attempts(training, label: str, args, watchers=()):
     summary, or the exit status when the run stopped: 130 interrupted (Ctrl-C), 2 a write
     failed. Either way the last checkpoint is intact and ``--resume`` continues."""
     from evofql.training.attempt_progress import attempt_progress
+    if training.step_budget is not None:  # the bar counts attempts, up to their cap
+        label += f", until {training.step_budget} steps"
     try:
         with attempt_progress(label, training.config.num_attempts, training.rows,
                               disable=args.quiet) as progress:
