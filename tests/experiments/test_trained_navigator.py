@@ -182,8 +182,7 @@ def _learning(navigator_firsts, paper_firsts, budget=50) -> LayoutLearning:
 
     def cell(owner, firsts):
         counts = tuple(0.0 if f is None else 1.0 for f in firsts)
-        return LayoutLearningCell(owner, ALL_FAMILIES, tuple(r[0] for r in runs), runs,
-                                  AttemptsCell(tuple(firsts), budget),
+        return LayoutLearningCell(owner, ALL_FAMILIES, runs, AttemptsCell(tuple(firsts), budget),
                                   CellStats(counts, len(counts), int(sum(counts))))
     return LayoutLearning(root=None, presets=("paper",), navigator="run",
                           families=(ALL_FAMILIES,), layouts=tuple(r[0] for r in runs),

@@ -65,14 +65,18 @@ class LayoutLearningCell:
 
     preset: str
     family: str
-    layouts: tuple[str, ...]
-    """The layouts (scenario groups) whose runs finished, in the plan's order."""
     runs: tuple[tuple[str, int], ...]
-    """(layout, seed) of each finished run, in the order of :attr:`attempts`."""
+    """(layout, seed) of each finished run, in the plan's order and that of
+    :attr:`attempts`."""
     attempts: AttemptsCell
     """Attempts to the first success, one run per layout."""
     successes: CellStats
     """Successes within the budget, one run per layout."""
+
+    @property
+    def layouts(self) -> tuple[str, ...]:
+        """The layouts (scenario groups) whose runs finished, in the plan's order."""
+        return tuple(dict.fromkeys(layout for layout, _ in self.runs))
 
 
 @dataclass(frozen=True)
@@ -121,9 +125,9 @@ def read_layout_learning(root: Path) -> LayoutLearning:
     """
     experiment = open_experiment(Path(root))
     settings = experiment.settings
-    by_key = {job.key: job for job in experiment.jobs}
     if experiment.kind != "reproduction":
         raise ValueError(f"{root}: not a reproduction (evofql reproduce)")
+    by_key = {job.key: job for job in experiment.jobs}
     families = {s: _family(experiment.root, s) for s in settings.scenarios}
     generated = [s for s, family in families.items() if family is not None]
     if not generated:
@@ -151,7 +155,7 @@ def read_layout_learning(root: Path) -> LayoutLearning:
 
 def _cell(root: Path, jobs: dict, owner: str, family: str, scenarios: Sequence[str],
           seeds: range, budget: int) -> LayoutLearningCell:
-    layouts, runs, firsts, counts = [], [], [], []
+    runs, firsts, counts = [], [], []
     for scenario in scenarios:
         for seed in seeds:
             job = jobs.get((owner, scenario_group(scenario), seed))
@@ -159,12 +163,11 @@ def _cell(root: Path, jobs: dict, owner: str, family: str, scenarios: Sequence[s
                 continue
             runs.append((scenario_group(scenario), seed))
             rows = RunDir(job.run_dir).read_attempts()
-            layouts.append(scenario_group(scenario))
             firsts.append(first_success(rows, budget))
             counts.append(successes_within(rows, budget))
     return LayoutLearningCell(
-        preset=owner, family=family, layouts=tuple(dict.fromkeys(layouts)),
-        runs=tuple(runs), attempts=AttemptsCell(tuple(firsts), budget),
+        preset=owner, family=family, runs=tuple(runs),
+        attempts=AttemptsCell(tuple(firsts), budget),
         successes=CellStats(tuple(float(c) for c in counts), len(counts),
                             sum(c > 0 for c in counts)))
 
