@@ -7,6 +7,7 @@ import subprocess
 from pathlib import Path
 
 from evofql.commands.reproduce import warn_other_versions
+from evofql.sim.gl import renderer_version
 from evofql.training import provenance
 
 REPOSITORY = Path(__file__).resolve().parents[2]
@@ -78,3 +79,16 @@ def test_resuming_under_other_versions_says_so(tmp_path, capsys):
     warn_other_versions(plan)
     warn_other_versions(tmp_path / "none.json")  # a new experiment: nothing to compare
     assert capsys.readouterr().err == ""
+
+
+def test_the_renderer_is_recorded_and_compared():
+    """The OpenGL that draws the frames is a system library no constraint pins: the
+    provenance records it, and a run started under another is named."""
+    here = provenance.provenance()
+    assert here[provenance.RENDERER] == renderer_version()
+    assert "llvmpipe" in here[provenance.RENDERER]  # the headless Mesa of scripts/setup.sh
+    other = {**here, provenance.RENDERER: "4.5 Mesa 20.3.5; llvmpipe (LLVM 11.0.1, 256 bits)"}
+    assert provenance.other_versions(other) == [
+        f"renderer 4.5 Mesa 20.3.5; llvmpipe (LLVM 11.0.1, 256 bits) (here {here['renderer']})"]
+    del other[provenance.RENDERER]  # recorded before the renderer was: not compared
+    assert provenance.other_versions(other) == []

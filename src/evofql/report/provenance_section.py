@@ -19,7 +19,7 @@ from typing import Any
 from evofql.training.run_dir import RunDir
 
 LABELS = {"evofql": "evofql", "git_commit": "commit", "python": "Python", "mujoco": "MuJoCo",
-          "numpy": "NumPy", "numba": "numba", "gymnasium": "Gymnasium"}
+          "numpy": "NumPy", "numba": "numba", "gymnasium": "Gymnasium", "renderer": "OpenGL"}
 """Display names of the provenance keys, in display order; other keys follow by name."""
 MAX_KEYS_SHOWN = 3
 """Run keys named per group of runs that differ from the reproduction."""

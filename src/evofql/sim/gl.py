@@ -12,7 +12,9 @@ the render, docs/speed.md).
 
 from __future__ import annotations
 
+import ctypes
 import ctypes.util
+import functools
 import os
 
 INSTALL_HINT = (
@@ -32,6 +34,43 @@ def choose_gl() -> str:
     if os.environ["MUJOCO_GL"] == "osmesa":
         os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
     return os.environ["MUJOCO_GL"]
+
+
+GL_LIBRARIES = {"egl": ("OpenGL", "GL"), "osmesa": ("OSMesa",), "glfw": ("GL",)}
+"""The libraries that export ``glGetString`` for each ``MUJOCO_GL``, tried in order."""
+_GL_VERSION, _GL_RENDERER = 0x1F02, 0x1F01
+
+
+@functools.cache
+def renderer_version() -> str | None:
+    """The OpenGL that draws the camera frames, as ``GL_VERSION; GL_RENDERER`` (e.g.
+    ``4.5 (Compatibility Profile) Mesa 22.3.6; llvmpipe (LLVM 15.0.6, 256 bits)``), read from
+    a 1 × 1 context of MuJoCo's once per process; None where no context can be made.
+
+    Mesa's llvmpipe rasterises every frame, and the flow, the fuzzy states and so the whole
+    run follow its pixels: two runs are bit-for-bit equal only under the same renderer.
+    """
+    backend = choose_gl()
+    try:
+        import mujoco
+
+        context = mujoco.GLContext(1, 1)
+    except Exception:  # no GL here: nothing to record (the camera will say why)
+        return None
+    try:
+        context.make_current()
+        for name in GL_LIBRARIES.get(backend, ()):
+            found = ctypes.util.find_library(name)
+            if found is None:
+                continue
+            get_string = ctypes.CDLL(found).glGetString
+            get_string.restype = ctypes.c_char_p
+            version, renderer = get_string(_GL_VERSION), get_string(_GL_RENDERER)
+            if version and renderer:
+                return f"{version.decode()}; {renderer.decode()}"
+        return None
+    finally:
+        context.free()
 
 
 class RenderingUnavailable(RuntimeError):

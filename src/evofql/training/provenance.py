@@ -21,6 +21,10 @@ from typing import Any
 
 LIBRARIES = ("mujoco", "numpy", "numba", "gymnasium")
 """Libraries whose versions can change a run's numbers (``constraints.txt`` pins them)."""
+RENDERER = "renderer"
+"""The provenance key of the OpenGL that renders the frames
+(:func:`evofql.sim.gl.renderer_version`): a system library (Mesa's llvmpipe), which no
+Python constraint pins."""
 
 
 def package_version() -> str:
@@ -54,24 +58,27 @@ def checkout_commit(package: Path) -> str | None:
 
 
 def provenance() -> dict[str, Any]:
-    """The package version, git commit and library versions, as a JSON-safe dict."""
-    versions = {}
+    """The package version, git commit, library versions and renderer, as a JSON-safe
+    dict."""
+    from evofql.sim.gl import renderer_version
+
+    versions: dict[str, Any] = {}
     for name in LIBRARIES:
         try:
             versions[name] = importlib.metadata.version(name)
         except importlib.metadata.PackageNotFoundError:
             versions[name] = None
     return {"evofql": package_version(), "git_commit": git_commit(),
-            "python": platform.python_version(), **versions}
+            "python": platform.python_version(), **versions, RENDERER: renderer_version()}
 
 
 def other_versions(recorded: dict[str, Any] | None) -> list[str]:
-    """Python and the libraries of :data:`LIBRARIES` whose versions in ``recorded`` (a
-    provenance; None or a missing key: unknown, not compared) differ from this process's,
-    each as ``mujoco 4.0.1 (here 4.2.0)``."""
+    """Python, the libraries of :data:`LIBRARIES` and the renderer whose versions in
+    ``recorded`` (a provenance; None or a missing key: unknown, not compared) differ from
+    this process's, each as ``mujoco 4.0.1 (here 4.2.0)``."""
     if not recorded:
         return []
     current = provenance()
     return [f"{name} {recorded[name]} (here {current[name]})"
-            for name in ("python", *LIBRARIES)
+            for name in ("python", *LIBRARIES, RENDERER)
             if recorded.get(name) is not None and recorded[name] != current[name]]
