@@ -19,7 +19,7 @@ from evofql.learners import preset_names
 from evofql.learners.fql import config as fql_config
 from evofql.learners.fql.config import TrainConfig
 from evofql.learners.fql.presets import preset_config
-from evofql.learners.ppo.config import PPOConfig, PPOSettings
+from evofql.learners.ppo.config import ENV_FIELDS, PPOConfig, PPOSettings
 from evofql.training.settings_loader import SettingsError
 
 PARSER = build_parser()
@@ -337,3 +337,48 @@ def test_the_presets_are_named_once():
     from evofql.experiments.jobs import PlanSettings
     assert train.PRESETS is fql_config.PRESETS is preset_names.PRESETS
     assert PlanSettings().presets is preset_names.REPRODUCED_PRESETS
+
+
+def test_env_of_gives_ppo_a_runs_environment_under_the_flags(tmp_path):
+    """``--env-of RUN``: PPO on the same terms as a navigator run, its environment,
+    perception, preset, seed and safety routine, not its budget nor FQL's own settings; the
+    flags still win."""
+    navigator = dataclasses.replace(
+        preset_config("evofql", layouts="corridor,maze", split="train", seed=7,
+                      num_attempts=300, safety_ring_m=0.15, camera_fov_deg=80.0),
+        fql=dataclasses.replace(preset_config("evofql").fql, exploration=0.2))
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "config.json").write_text(json.dumps({**navigator.to_dict(),
+                                                 "provenance": {"evofql": "0.1.0"}}))
+    _, _, config = train_configs(parse("--learner", "ppo", "--env-of", str(run),
+                                       "--num-steps", "3000", "--attempts", "900"))
+    shared = [name for name in ENV_FIELDS if name != "num_attempts"]
+    assert {name: getattr(config, name) for name in shared} == {
+        name: getattr(dataclasses.replace(navigator, backend="mujoco"), name) for name in shared}
+    assert (config.safety_distance_m, config.safety_ring_m) == (
+        navigator.safety_distance_m, navigator.safety_ring_m)
+    assert (config.num_steps, config.num_attempts, config.seed) == (3000, 900, 7)
+    _, _, mine = train_configs(parse("--learner", "ppo", "--env-of", str(run / "config.json"),
+                                     "--seed", "8", "--fov", "60"))
+    assert (mine.seed, mine.camera_fov_deg, mine.layouts) == (8, 60.0, "corridor,maze")
+    assert mine.num_attempts == PPOConfig().num_attempts  # the budget is never the run's
+
+
+@pytest.mark.parametrize(("document", "flags", "message"), [
+    (None, ["--learner", "ppo"], "--env-of {run}: no readable config.json of a run"),
+    ("[1]", ["--learner", "ppo"], "--env-of {run}: {run}/config.json is not a run's"),
+    ('{"seeds": 3}', ["--learner", "ppo"],
+     "--env-of {run}/config.json: seeds: unknown setting"),
+    ("{}", [], "--env-of gives a PPO run another run's environment: use it with "
+               "--learner ppo"),
+])
+def test_env_of_fails_in_one_line(document, flags, message, tmp_path):
+    run = tmp_path / "run"
+    run.mkdir()
+    if document is not None:
+        (run / "config.json").write_text(document)
+    with pytest.raises(SettingsError) as caught:
+        train_configs(parse(*flags, "--env-of", str(run)))
+    assert str(caught.value).startswith(message.format(run=run)), caught.value
+    assert "\n" not in str(caught.value)

@@ -60,6 +60,11 @@ def register(subparsers) -> None:
                         help="with --actors above 1: the actors live on this Dask "
                              "scheduler's workers (start them with --nthreads 1), not in "
                              "local processes")
+    parser.add_argument("--env-of", type=Path, default=None, metavar="RUN",
+                        help="with --learner ppo: PPO on the same terms as the run in RUN "
+                             "(its config.json): its environment, perception, preset, seed "
+                             "and safety routine, under --config, --set and the flags; the "
+                             "budget stays this command's (--num-steps, --attempts)")
     add_backend_arguments(parser, connection=False)
     parser.set_defaults(run=run, backend=None)  # None: the --config's, --set's or preset's
 
@@ -151,6 +156,8 @@ def train_configs(args):
     :class:`~evofql.training.settings_loader.SettingsError` naming the key of a bad setting
     (and the file, for one from ``--config``)."""
     overrides, sources = overrides_from_args(args, train_settings(), EXTERNAL_FLAGS)
+    if getattr(args, "env_of", None) is not None:
+        overrides, sources = _under_the_run(args.env_of, overrides, sources)
     try:
         return _configs(overrides)
     except SettingsError as error:
@@ -158,6 +165,34 @@ def train_configs(args):
         if source is not None and source != "flag":
             raise SettingsError(f"{source}: {error}", error.key) from None
         raise
+
+
+def _under_the_run(run: Path, overrides: dict[str, Any], sources: dict[str, str]
+                   ) -> tuple[dict[str, Any], dict[str, str]]:
+    """``overrides`` over the settings a PPO run shares with the run in ``run``
+    (:func:`~evofql.learners.ppo.config.settings_shared_with`), and where each came from."""
+    import json
+
+    from evofql.learners.ppo.config import settings_shared_with
+    from evofql.training.run_dir import PROVENANCE_KEY
+    if overrides.get("learner", LearnerChoice().learner) != "ppo":
+        raise SettingsError("--env-of gives a PPO run another run's environment: use it with "
+                            "--learner ppo (a FQL run takes a run's settings with --config "
+                            "RUN/config.json)")
+    path = run / "config.json" if run.is_dir() else run
+    try:
+        document = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as error:
+        raise SettingsError(f"--env-of {run}: no readable config.json of a run ({error})"
+                            ) from None
+    if not isinstance(document, dict):
+        raise SettingsError(f"--env-of {run}: {path} is not a run's config.json")
+    document.pop(PROVENANCE_KEY, None)
+    try:
+        shared = settings_shared_with(document)
+    except SettingsError as error:
+        raise SettingsError(f"--env-of {path}: {error}", error.key) from None
+    return merged(shared, overrides), {**dict.fromkeys(flat_keys(shared), str(path)), **sources}
 
 
 def _configs(overrides: dict[str, Any]):

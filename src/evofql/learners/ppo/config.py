@@ -189,3 +189,29 @@ class PPOConfig(EnvSettings):
 def is_ppo_settings(settings: dict[str, Any]) -> bool:
     """Whether a run's settings (``config.json`` less its provenance) are a PPO run's."""
     return settings.get("learner") == LEARNER
+
+
+SHARED_WITH_A_RUN = (*(name for name in ENV_FIELDS if name != "num_attempts"),
+                     "safety_distance_m", "safety_ring_m")
+"""The settings a PPO run on the same terms as another run takes from it
+(:func:`settings_shared_with`)."""
+
+
+def settings_shared_with(settings: dict[str, Any]) -> dict[str, Any]:
+    """The settings of a run (its ``config.json`` less its provenance; a FQL run's or a PPO
+    run's) that a PPO run on the same terms takes: its environment (scenario or layouts and
+    split, reward and its settings, camera, drive, d_l, time limit), its perception, preset
+    and seed, and its safety routine where it has one. Not its budget: a PPO run's is
+    counted in control steps (``num_steps``, a multiple of the run's), with its attempts a
+    cap above what they take; nor the learner's own settings.
+
+    Raises
+    ------
+    SettingsError
+        ``settings`` are no run's (the key of the bad value named).
+    """
+    config = (PPOConfig.from_dict(settings) if is_ppo_settings(settings)
+              else TrainConfig.from_dict(settings))
+    document = config.to_dict()
+    return {name: document[name] for name in SHARED_WITH_A_RUN
+            if document.get(name) is not None}
