@@ -124,6 +124,27 @@ def test_another_plan_in_the_same_directory_is_refused(trained, benchmark, tmp_p
     assert _files(out) == before
 
 
+def test_a_rerun_with_other_subjects_adds_them(trained, benchmark, tmp_path, capsys):
+    """A subject added later (PPO trained after the navigator, say) is driven on the same
+    starts, the first subjects' cells are kept: the files are those of a benchmark of all of
+    them at once."""
+    grown = tmp_path / "grown"
+    shutil.copytree(benchmark, grown)
+    first = _files(grown)
+    assert main(["benchmark", "--policy", "braitenberg", *TINY, "--out", str(grown)]) == 0
+    assert f"{len(FAMILIES)} done, {2 * len(FAMILIES)} done before" in capsys.readouterr().out
+    after = _files(grown)
+    assert {k: v for k, v in after.items() if k in first and k.startswith("cells/")} == {
+        k: v for k, v in first.items() if k.startswith("cells/")}
+    at_once = tmp_path / "at-once"
+    assert main(["benchmark", str(trained), "--policy", "forward", "--policy", "braitenberg",
+                 *TINY, "--out", str(at_once)]) == 0
+    assert after == _files(at_once)
+    assert main(["benchmark", str(trained), *TINY, "--out", str(grown)]) == 0  # nothing new
+    assert "0 done, 12 done before" in capsys.readouterr().out
+    assert _files(grown) == after
+
+
 def test_two_subjects_of_one_label_are_refused(trained, tmp_path, capsys):
     assert main(["benchmark", str(trained), str(trained), *TINY,
                  "--out", str(tmp_path / "twice")]) == 2

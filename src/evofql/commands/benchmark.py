@@ -29,8 +29,10 @@ with one label are refused in one line. ``--ablation DIR`` (repeatable) adds eve
 run of the navigator ablation in DIR, labelled by its variant and seed instead (``full, seed
 100``: the variants of a seed share a config's label). ``DIR/benchmark-plan.json`` records
 the plan: the same command resumes a stopped benchmark (the done cells are skipped, and it
-ends with the same files as one never stopped), another plan in the same DIR is refused in
-one line.
+ends with the same files as one never stopped); the same command with other subjects adds
+them (its plan then holds the first subjects and the new ones, their cells on the same
+starts, and the figures are written anew); another plan in the same DIR is refused in one
+line.
 ``--workers N`` drives N cells at a time in a pool of processes (default: one per core; 1:
 in this process), ``--scheduler tcp://HOST:PORT`` on a Dask cluster, as ``evofql reproduce``
 runs its jobs (the workers must see DIR and the runs at the same paths); the files are the
@@ -208,8 +210,7 @@ def _benchmark(args) -> int:
     from evofql.experiments.benchmark_run import FAILED, plan_cells, run_cells
     from evofql.report.benchmark_files import write_benchmark_files
 
-    plan = _plan(args)
-    save_plan(plan, args.out)
+    plan = save_plan(_plan(args), args.out)
     cells = plan_cells(plan, args.out)
     console = Console()
     try:

@@ -21,8 +21,9 @@ stopped benchmark resume.
   benchmark's seed and the layout's name alone, so that every subject meets the same starts
   (a paired comparison).
 - ``DIR/benchmark-plan.json`` (:data:`PLAN_FILE`) records the plan with the provenance of the
-  code that started it. A rerun with the same arguments reads it and goes on; one whose plan
-  differs is refused in one line naming the first setting that differs. Scenario files are
+  code that started it. A rerun with the same arguments reads it and goes on; one with other
+  subjects and the same settings adds them (:func:`save_plan`); one whose settings differ is
+  refused in one line naming the first setting that differs. Scenario files are
   copied into ``DIR/scenarios/`` when the plan is made
   (:mod:`~evofql.experiments.scenario_files`), and the cells read the copies.
 """
@@ -342,29 +343,38 @@ def read_provenance(root: Path) -> dict[str, Any]:
     return files.read_json(Path(root) / PLAN_FILE, "benchmark plan").get(PROVENANCE_KEY, {})
 
 
-def save_plan(plan: BenchmarkPlan, root: Path) -> None:
+def save_plan(plan: BenchmarkPlan, root: Path) -> BenchmarkPlan:
     """Write ``plan`` into ``root`` with this process's provenance and copy its scenario
-    files; a plan already there must be ``plan`` (then it and its provenance are kept).
+    files, and return the plan of ``root`` now. A plan already there may gain subjects: with
+    every other setting the same, its subjects are kept, in their order, and ``plan``'s new
+    ones follow (their cells meet the same starts, so a subject added later, PPO trained
+    after the navigator say, is compared paired as one benchmarked at first); the plan's
+    provenance stays the first's.
 
     Raises
     ------
     ValueError
         ``root`` holds another benchmark's plan: one line naming the first setting that
-        differs; or a scenario file is no scenario, or differs from its copy.
+        differs; a new subject with the label of another; or a scenario file is no scenario,
+        or differs from its copy.
     """
     root = Path(root)
     path = root / PLAN_FILE
     copies = new_copies(plan.scenarios, root)
-    if path.exists():
-        saved = read_plan(root)
-        if saved != plan:
+    saved = read_plan(root) if path.exists() else None
+    if saved is not None:
+        if dataclasses.replace(saved, subjects=plan.subjects) != plan:
             mine, theirs = plan.to_dict(), saved.to_dict()
-            key = next(k for k in mine if mine[k] != theirs[k])
+            key = next(k for k in mine if k != "subjects" and mine[k] != theirs[k])
             raise ValueError(f"{root} holds another benchmark ({key} differs from its "
                              f"{PLAN_FILE}): rerun it with its own arguments, or use another "
                              "--out")
+        added = tuple(s for s in plan.subjects if s not in saved.subjects)
+        plan = dataclasses.replace(saved, subjects=(*saved.subjects, *added))
     for copy, data in copies.items():
         files.write_atomic(copy, data)
-    if not path.exists():
-        files.write_atomic(path, json.dumps({**plan.to_dict(), PROVENANCE_KEY: provenance()},
+    if saved is None or plan != saved:
+        first = provenance() if saved is None else read_provenance(root)
+        files.write_atomic(path, json.dumps({**plan.to_dict(), PROVENANCE_KEY: first},
                                             indent=1) + "\n")
+    return plan
