@@ -352,13 +352,13 @@ def test_env_of_gives_ppo_a_runs_environment_under_the_flags(tmp_path):
     (run / "config.json").write_text(json.dumps({**navigator.to_dict(),
                                                  "provenance": {"evofql": "0.1.0"}}))
     _, _, config = train_configs(parse("--learner", "ppo", "--env-of", str(run),
-                                       "--num-steps", "3000", "--attempts", "900"))
+                                       "--num-steps", "3000000", "--attempts", "900"))
     shared = [name for name in ENV_FIELDS if name != "num_attempts"]
     assert {name: getattr(config, name) for name in shared} == {
         name: getattr(dataclasses.replace(navigator, backend="mujoco"), name) for name in shared}
     assert (config.safety_distance_m, config.safety_ring_m) == (
         navigator.safety_distance_m, navigator.safety_ring_m)
-    assert (config.num_steps, config.num_attempts, config.seed) == (3000, 900, 7)
+    assert (config.num_steps, config.num_attempts, config.seed) == (3_000_000, 900, 7)
     _, _, mine = train_configs(parse("--learner", "ppo", "--env-of", str(run / "config.json"),
                                      "--seed", "8", "--fov", "60"))
     assert (mine.seed, mine.camera_fov_deg, mine.layouts) == (8, 60.0, "corridor,maze")

@@ -35,6 +35,10 @@ from evofql.training.settings_loader import settings_from_dict
 LEARNER = "ppo"
 """The ``"learner"`` of a PPO run's ``config.json``."""
 OBSERVATIONS = ("features", "features-goal", "image")
+PPO_SETTING_RANGES: dict[str, tuple[float, float]] = {**SETTING_RANGES,
+                                                    "num_steps": (1, 10**12)}
+"""A FQL run's bounds (:data:`~evofql.learners.fql.config.SETTING_RANGES`), and the step
+budget's: 10× a navigator's experience is some millions of control steps."""
 ENV_FIELDS = (*(f.name for f in dataclasses.fields(EnvSettings)), "preset", "seed",
               "num_attempts", "perception")
 """The fields shared with :class:`~evofql.learners.fql.config.TrainConfig` (their meaning is
@@ -183,7 +187,7 @@ class PPOConfig(EnvSettings):
         """The inverse of :meth:`to_dict` (e.g. a run's ``config.json``), read through the
         checked loader as :meth:`TrainConfig.from_dict`:
         :class:`~evofql.training.settings_loader.SettingsError` naming the key of a bad value."""
-        return settings_from_dict(cls, data, "", ranges=SETTING_RANGES)
+        return settings_from_dict(cls, data, "", ranges=PPO_SETTING_RANGES)
 
 
 def is_ppo_settings(settings: dict[str, Any]) -> bool:
