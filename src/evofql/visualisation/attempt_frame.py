@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Polygon
 
-from evofql.perception.fuzzy import memberships, rule_labels
+from evofql.perception.fuzzy import memberships
 from evofql.perception.pipeline import PerceptionOutput, PerceptionSettings
 from evofql.perception.regions import strip_bounds
 from evofql.visualisation.scenario_map import draw_scenario
@@ -49,6 +49,10 @@ class FrameState:
     """Camera frame, uint8 (H, W, 3), that the action was chosen from."""
     seen: PerceptionOutput
     """The perception of ``image``."""
+    strengths: np.ndarray
+    """The controller's rule strengths φ in ``image`` (they sum to 1): Table I's, split by
+    the sonar patterns, bearing sets and seek / follow mode where the perception has them
+    (:attr:`~evofql.environment.perceiving.AgentPerception.strengths`)."""
     sonar: np.ndarray
     """The 16 sonar readings (m; :data:`evofql.world.robot.NO_DETECTION` if none)."""
     pose: Pose
@@ -79,7 +83,12 @@ class FrameView:
     def __init__(self, scenario: Scenario, perception: PerceptionSettings,
                  collision_distance_m: float):
         self.perception = perception
-        self.labels = rule_labels(perception.num_regions)
+        self.labels = perception.rule_labels
+        parts = ["flow", *(["sonars"] if perception.sonar_sets else []),
+                 *(["bearing"] if perception.bearing_sets else []),
+                 *(["mode"] if perception.stall_window_s else [])]
+        self._label_key = [f"  ({'/'.join(parts)})"] if len(parts) > 1 else []
+        """What the parts of a rule's label are, where it has more than Table I's."""
         width, height = FRAME_SIZE_PX
         self.fig = plt.figure(figsize=(width / 100, height / 100), dpi=100)
         grid = self.fig.add_gridspec(2, 3, width_ratios=(1.15, 0.85, 1.2),
@@ -197,7 +206,7 @@ class FrameView:
                            + np.array([pose.x, pose.y]))
         self._path.set_data(state.path_xy[:, 0], state.path_xy[:, 1])
 
-        top = int(np.argmax(seen.strengths))
+        top = int(np.argmax(state.strengths))
         if state.action is None:
             chosen = "-- (attempt over)"
         else:
@@ -207,7 +216,8 @@ class FrameView:
             f"t = {state.sim_time_s:.1f} s",
             "",
             "dominant rule",
-            f"  {top + 1} {self.labels[top]}  φ = {seen.strengths[top]:.2f}",
+            f"  {top + 1} {self.labels[top]}  φ = {state.strengths[top]:.2f}",
+            *self._label_key,
             "action",
             f"  {chosen}",
             "",

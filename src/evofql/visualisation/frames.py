@@ -51,15 +51,16 @@ class AttemptFrames(Callback):
         """Keep the observation just reached until the action taken in it is known."""
         self.path.append((info["x"], info["y"]))
         self._held = (index, observation["image"].copy(), observation["sonar"].copy(),
-                      dict(info), self.agent.seen)
+                      dict(info), self.agent.seen, self.agent.perception.strengths.copy())
 
     def _emit(self, action: int | None, safety: bool, caption: str) -> None:
-        index, image, sonar, info, seen = self._held
+        index, image, sonar, info, seen, strengths = self._held
         self.sink(FrameState(
             attempt=self.attempt, step=index, sim_time_s=info["sim_time"], image=image,
-            seen=seen, sonar=sonar, pose=Pose(info["x"], info["y"], info["yaw"]),
-            path_xy=np.array(self.path), target_distance_m=info["target_distance"],
-            action=action, safety=safety, caption=caption,
+            seen=seen, strengths=strengths, sonar=sonar,
+            pose=Pose(info["x"], info["y"], info["yaw"]), path_xy=np.array(self.path),
+            target_distance_m=info["target_distance"], action=action, safety=safety,
+            caption=caption,
         ))
         self.num_frames += 1
 
