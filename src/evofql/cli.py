@@ -8,8 +8,9 @@ import sys
 
 from evofql import __version__
 
-COMMAND_MODULES = ("view", "view_flow", "train", "evaluate", "replay", "bench", "reproduce",
-                   "ablate", "report", "export", "results", "benchmark", "generate")
+COMMAND_MODULES = ("view", "view_flow", "view_table", "train", "evaluate", "replay", "bench",
+                   "reproduce", "ablate", "report", "export", "results", "benchmark",
+                   "generate")
 """Modules of :mod:`evofql.commands`; each has ``register(subparsers)`` that adds its
 subcommand with ``set_defaults(run=callable)``; the callable takes the parsed arguments and
 returns the exit status."""
