@@ -22,7 +22,8 @@ from evofql.analysis.benchmark_targets import (
 )
 from evofql.cli import main
 
-BENCHMARK = Path(__file__).resolve().parents[2] / "results" / "benchmark"
+ROOT = Path(__file__).resolve().parents[2]
+BENCHMARK = ROOT / "results" / "benchmark"
 NAVIGATOR = "fql-evofql-r1-evo-*"
 
 
@@ -117,6 +118,13 @@ def test_the_page_gets_the_targets_with_navigator(tmp_path, capsys):
     document = page.read_text(encoding="utf-8")
     assert "## The navigator's targets" in document
     assert document.index("## The navigator's targets") < document.index("## Paths")
+    # Its first seed's controller, drawn from the table it drove with.
+    first = navigator_arm(read_benchmark(BENCHMARK), [NAVIGATOR]).subjects[0]
+    table = json.loads((ROOT / first.run_dir / "qtable.json").read_text())
+    preferred = sum(max(row) > min(row) for row in table["q"])
+    assert (f"{preferred} of its {len(table['rules'])} rules hold a preference"
+            in document and f"`evofql view-table {first.run_dir} --out FILE`" in document)
+    assert (tmp_path / "figures" / "benchmark-navigator-table.png").stat().st_size > 0
     assert main(["benchmark", "--policy", "bug2", "--navigator", NAVIGATOR]) != 0
     assert "--navigator and --check go with --report DIR" in capsys.readouterr().err
 

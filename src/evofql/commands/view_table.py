@@ -17,7 +17,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from evofql.training.files import QTABLE_FORMAT, number_table, read_json
+    from evofql.training.files import read_qtable
     from evofql.training.run_dir import RunDir
     from evofql.visualisation.qtable_map import plot_qtable
 
@@ -25,20 +25,8 @@ def run(args) -> int:
     if not path.is_file():
         raise ValueError(f"{args.table}: no Q-table there (a run's directory holds "
                          f"{RunDir.QTABLE} once it has finished)")
-    document = read_json(path, "Q-table")
-    if document.get("format") != QTABLE_FORMAT:
-        raise ValueError(f"{path}: not an evofql Q-table")
-    try:
-        q = number_table(document.get("q"))
-    except ValueError as error:
-        raise ValueError(f"{path}: the Q-table's 'q' {error}") from None
-    rules, actions = document.get("rules"), document.get("actions")
-    if not (isinstance(rules, list) and isinstance(actions, list)
-            and q.shape == (len(rules), len(actions))):
-        raise ValueError(f"{path}: its 'rules' and 'actions' do not name the rows and "
-                         f"columns of its {q.shape[0]} × {q.shape[1]} 'q'")
+    rules, actions, q = read_qtable(path)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    title = str(args.table)
-    plot_qtable([str(r) for r in rules], [str(a) for a in actions], q, args.out, title)
+    plot_qtable(rules, actions, q, args.out, str(args.table))
     print(f"wrote {args.out}")
     return 0

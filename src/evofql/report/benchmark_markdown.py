@@ -47,8 +47,11 @@ from evofql.experiments.benchmark_plan import (
 )
 from evofql.experiments.benchmark_run import cell_dir, read_paths
 from evofql.report.layout_learning_markdown import layout_learning_markdown
+from evofql.training.files import read_qtable
+from evofql.training.run_dir import RunDir
 from evofql.visualisation.benchmark_paths import PathsPanel, plot_benchmark_paths
 from evofql.visualisation.learning_curves import plot_learning_curves
+from evofql.visualisation.qtable_map import greedy_actions, plot_qtable
 from evofql.world.layouts import FAMILIES
 
 COMMAND = ("evofql benchmark --report results/benchmark --learning results/layout-learning "
@@ -58,6 +61,8 @@ FIGURE = "figures/benchmark-paths.png"
 """The figure of the paths, relative to the page."""
 CURVES_FIGURE = "figures/benchmark-learning-curves.png"
 """The figure of the learning curves (a benchmark with ``--at-attempts``), beside the page."""
+TABLE_FIGURE = "figures/benchmark-navigator-table.png"
+"""The figure of the navigator's first seed's table (a benchmark with ``--navigator``)."""
 FIGURE_PER_FAMILY = 4
 """Layouts of each family in the figure: the first four of the suite's, 16 in all."""
 
@@ -212,7 +217,7 @@ def benchmark_markdown(results: BenchmarkResults, provenance: dict, *,
         arm, targets = judge_benchmark_targets(results, navigator)
         if learning is not None and learning.navigator is not None:
             targets.append(paper_setting_target(learning))
-        parts += ["", *targets_markdown(arm, targets)]
+        parts += ["", *targets_markdown(arm, targets), "", *_table_markdown(arm.subjects[0])]
     curves = learning_curves(results)
     if curves:
         parts += ["", *training_cost_markdown(curves, plan.suite, CURVES_FIGURE)]
@@ -250,6 +255,31 @@ def figure_subjects(results: BenchmarkResults, navigator: Sequence[str] = ()
     others = [a for a in (bug2_arm(results), bug2_arm(results, guarded=True)) if a]
     others += ppo_arms(results, arm)
     return (arm.subjects[0], *(a.subjects[0] for a in others))
+
+
+def navigator_table(subject: Subject) -> Path | None:
+    """The file of the final table that the navigator's ``subject`` drove with (its run's
+    ``qtable.json``, the run's directory as the benchmark was given it), None where it is not
+    here (a benchmark of runs that are not kept)."""
+    path = Path(subject.run_dir or "") / RunDir.QTABLE
+    return path if subject.run_dir is not None and path.is_file() else None
+
+
+def _table_markdown(subject: Subject) -> list[str]:
+    """The section of the navigator's controller: its first seed's table, drawn."""
+    parts = ["## The navigator's controller", ""]
+    path = navigator_table(subject)
+    if path is None:
+        return [*parts, f"The table of {subject.label} is not here to draw "
+                f"(`{subject.run_dir}/{RunDir.QTABLE}`)."]
+    rules, _, q = read_qtable(path)
+    preferred = int((greedy_actions(q) >= 0).sum())
+    return [*parts, f"The final table of {subject.label} (`{subject.run_dir}`), as the benchmark "
+            "drove it, frozen: each rule's greedy action, a panel per bearing set and "
+            "seek / follow mode, the flow's rules down and the front sonars' patterns across; "
+            f"{preferred} of its {len(rules)} rules hold a preference (the others are grey). "
+            f"Drawn by `evofql view-table {subject.run_dir} --out FILE`.", "",
+            f"![The navigator's greedy action in each of its rules]({TABLE_FIGURE})"]
 
 
 def _figure_text(results: BenchmarkResults, navigator: Sequence[str]) -> str:
@@ -303,6 +333,12 @@ def write_benchmark_page(root: Path, markdown: Path, learning: Path | None = Non
     figure = write_benchmark_figure(root, results, markdown.parent / FIGURE, navigator)
     curves = learning_curves(results)
     written = [markdown] + ([figure] if figure is not None else [])
+    table = navigator_table(navigator_arm(results, navigator).subjects[0]) if navigator else None
+    if table is not None:
+        rules, actions, q = read_qtable(table)
+        (markdown.parent / TABLE_FIGURE).parent.mkdir(parents=True, exist_ok=True)
+        written.append(plot_qtable(rules, actions, q, markdown.parent / TABLE_FIGURE,
+                                   str(table.parent)))
     if curves:
         written.append(plot_learning_curves(curves, results.plan.suite,
                                             markdown.parent / CURVES_FIGURE))

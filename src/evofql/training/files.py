@@ -258,21 +258,39 @@ def save_qtable(path: Path, q: np.ndarray, rules: Sequence[str] | None = None) -
     write_atomic(path, json.dumps(document, indent=1) + "\n")
 
 
-def load_qtable(path: Path, *, num_rules: int, num_actions: int) -> np.ndarray:
-    """Read a Q-table file, checking that it fits ``num_rules`` × ``num_actions``."""
+def _qtable_file(path: Path) -> tuple[dict[str, Any], np.ndarray]:
+    """A Q-table file's document and its values; :class:`CheckpointError` for what is not
+    one."""
     document = read_json(Path(path), "Q-table")
     if document.get("format") != QTABLE_FORMAT:
         raise CheckpointError(f"{path}: not an evofql Q-table (format is "
                               f"{_clip(repr(document.get('format')))}, expected "
                               f"{QTABLE_FORMAT!r})")
     try:
-        q = number_table(document.get("q"))
+        return document, number_table(document.get("q"))
     except ValueError as error:
         raise CheckpointError(f"{path}: the Q-table's 'q' {error}") from None
+
+
+def load_qtable(path: Path, *, num_rules: int, num_actions: int) -> np.ndarray:
+    """Read a Q-table file, checking that it fits ``num_rules`` × ``num_actions``."""
+    _, q = _qtable_file(path)
     if q.shape != (num_rules, num_actions):
         raise CheckpointError(f"{path}: Q-table of shape {q.shape}, but this run needs "
                               f"({num_rules}, {num_actions}) (rules × actions)")
     return q
+
+
+def read_qtable(path: Path) -> tuple[list[str], list[str], np.ndarray]:
+    """A Q-table file's rule names, action names and values (rules × actions), whatever
+    run it fits; :class:`CheckpointError` (one line naming the file) for what is not one."""
+    document, q = _qtable_file(path)
+    rules, actions = document.get("rules"), document.get("actions")
+    if not (isinstance(rules, list) and isinstance(actions, list)
+            and q.shape == (len(rules), len(actions))):
+        raise CheckpointError(f"{path}: its 'rules' and 'actions' do not name the rows and "
+                              f"columns of its {q.shape[0]} × {q.shape[1]} 'q'")
+    return [str(rule) for rule in rules], [str(action) for action in actions], q
 
 
 MAX_VALUE = 1e300
