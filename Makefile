@@ -12,6 +12,9 @@ demo: setup
 	.venv/bin/evofql view curve --out $(DEMO_OUT)
 	.venv/bin/evofql train --scenario curve --reward r1 --evo --preset tuned --seed 0 \
 		--attempts 20 --out $(DEMO_OUT)/train $(if $(wildcard $(DEMO_OUT)/train/checkpoint.json),--resume)
+	.venv/bin/evofql benchmark $(DEMO_OUT)/train --policy bug2 --suite test --per-family 1 \
+		--episodes 2 --out $(DEMO_OUT)/benchmark
+	.venv/bin/evofql benchmark --report $(DEMO_OUT)/benchmark --markdown $(DEMO_OUT)/benchmark.md
 
 test:
 	bash scripts/setup.sh --tests

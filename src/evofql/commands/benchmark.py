@@ -240,11 +240,24 @@ def _benchmark(args) -> int:
     return 0
 
 
+def _page_command(args) -> str:
+    """The command that writes the page asked for, as given (``--check`` left out)."""
+    import shlex
+
+    words = ["evofql", "benchmark", "--report", str(args.report)]
+    if args.learning is not None:
+        words += ["--learning", str(args.learning)]
+    for pattern in args.navigator:
+        words += ["--navigator", pattern]
+    return shlex.join([*words, "--markdown", str(args.markdown)])
+
+
 def _report(args) -> int:
     from evofql.report.benchmark_markdown import benchmark_page, write_benchmark_page
 
+    page = {"command": _page_command(args), "source": str(args.report)}
     if args.check:
-        _, document = benchmark_page(args.report, args.learning, args.navigator)
+        _, document = benchmark_page(args.report, args.learning, args.navigator, **page)
         current = args.markdown.read_text(encoding="utf-8") if args.markdown.exists() else None
         if current != document:
             print(f"{args.markdown} differs from what {args.report} generates: rerun evofql "
@@ -254,7 +267,7 @@ def _report(args) -> int:
         print(f"{args.markdown} is what {args.report} generates")
         return 0
     written = write_benchmark_page(args.report, args.markdown, args.learning,
-                                   args.navigator)
+                                   args.navigator, **page)
     print(f"wrote {', '.join(map(str, written))}")
     return 0
 
