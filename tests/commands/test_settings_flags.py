@@ -7,6 +7,7 @@ import json
 import re
 import types
 import typing
+from pathlib import Path
 
 import pytest
 
@@ -382,3 +383,26 @@ def test_env_of_fails_in_one_line(document, flags, message, tmp_path):
         train_configs(parse(*flags, "--env-of", str(run)))
     assert str(caught.value).startswith(message.format(run=run)), caught.value
     assert "\n" not in str(caught.value)
+
+
+def test_steps_times_budgets_a_multiple_of_the_run_s_steps(tmp_path):
+    """``--env-of RUN --steps-times K``: PPO at K times a finished run's control steps."""
+    run = Path(__file__).resolve().parents[2] / "results" / "navigator-round-2" / "runs" / \
+        "layouts" / "full" / "seed-11"
+    steps = sum(int(line.split(",")[2])
+                for line in (run / "attempts.csv").read_text().splitlines()[1:])
+    for times in (1, 10, 2.5):
+        _, _, config = train_configs(parse("--learner", "ppo", "--env-of", str(run),
+                                           "--steps-times", str(times)))
+        assert config.num_steps == round(times * steps)
+    with pytest.raises(SettingsError, match="give it or --num-steps, not both"):
+        train_configs(parse("--learner", "ppo", "--env-of", str(run), "--steps-times", "1",
+                            "--num-steps", "5"))
+    with pytest.raises(SettingsError, match="give --env-of"):
+        train_configs(parse("--learner", "ppo", "--steps-times", "1"))
+    unfinished = tmp_path / "unfinished"
+    unfinished.mkdir()
+    (unfinished / "config.json").write_text((run / "config.json").read_text())
+    with pytest.raises(SettingsError, match="is not a finished run"):
+        train_configs(parse("--learner", "ppo", "--env-of", str(unfinished),
+                            "--steps-times", "1"))

@@ -65,6 +65,10 @@ def register(subparsers) -> None:
                              "(its config.json): its environment, perception, preset, seed "
                              "and safety routine, under --config, --set and the flags; the "
                              "budget stays this command's (--num-steps, --attempts)")
+    parser.add_argument("--steps-times", type=float, default=None, metavar="K",
+                        help="with --env-of: a budget of K times the control steps of the "
+                             "finished run in RUN (its attempts.csv), as --num-steps; e.g. 1 "
+                             "and 10 for PPO at equal and at 10x a navigator's experience")
     add_backend_arguments(parser, connection=False)
     parser.set_defaults(run=run, backend=None)  # None: the --config's, --set's or preset's
 
@@ -158,6 +162,13 @@ def train_configs(args):
     overrides, sources = overrides_from_args(args, train_settings(), EXTERNAL_FLAGS)
     if getattr(args, "env_of", None) is not None:
         overrides, sources = _under_the_run(args.env_of, overrides, sources)
+        if args.steps_times is not None:
+            if "num_steps" in overrides:
+                raise SettingsError("--steps-times sets the step budget from --env-of's run: "
+                                    "give it or --num-steps, not both", "num_steps")
+            overrides["num_steps"] = _run_steps(args.env_of, args.steps_times)
+    elif getattr(args, "steps_times", None) is not None:
+        raise SettingsError("--steps-times counts the steps of --env-of's run: give --env-of")
     try:
         return _configs(overrides)
     except SettingsError as error:
@@ -193,6 +204,20 @@ def _under_the_run(run: Path, overrides: dict[str, Any], sources: dict[str, str]
     except SettingsError as error:
         raise SettingsError(f"--env-of {path}: {error}", error.key) from None
     return merged(shared, overrides), {**dict.fromkeys(flat_keys(shared), str(path)), **sources}
+
+
+def _run_steps(run: Path, times: float) -> int:
+    """``times`` the control steps of the finished run in ``run`` (the sum of its
+    ``attempts.csv``'s ``num_steps``), rounded; a one-line error for an unfinished run."""
+    from evofql.training.run_dir import RunDir
+
+    directory = RunDir(run if run.is_dir() else run.parent)
+    if not times > 0:
+        raise SettingsError(f"--steps-times must be > 0, got {times:g}")
+    if not directory.is_finished():
+        raise SettingsError(f"--steps-times: {directory.path} is not a finished run (its steps "
+                            "are not final)")
+    return max(1, round(times * sum(int(row["num_steps"]) for row in directory.read_attempts())))
 
 
 def _configs(overrides: dict[str, Any]):
