@@ -52,7 +52,7 @@ from evofql.training.files import read_qtable
 from evofql.training.run_dir import RunDir
 from evofql.visualisation.benchmark_paths import PathsPanel, plot_benchmark_paths
 from evofql.visualisation.learning_curves import plot_learning_curves
-from evofql.visualisation.qtable_map import greedy_actions, plot_qtable
+from evofql.visualisation.qtable_map import greedy_actions, plot_qtable, rule_grid
 from evofql.world.layouts import FAMILIES
 
 COMMITTED = "results/benchmark"
@@ -280,8 +280,10 @@ def navigator_table(subject: Subject) -> Path | None:
     """The file of the final table that the navigator's ``subject`` drove with (its run's
     ``qtable.json``, the run's directory as the benchmark was given it), None where it is not
     here (a benchmark of runs that are not kept)."""
-    path = Path(subject.run_dir or "") / RunDir.QTABLE
-    return path if subject.run_dir is not None and path.is_file() else None
+    if subject.run_dir is None:
+        return None
+    path = Path(subject.run_dir) / RunDir.QTABLE
+    return path if path.is_file() else None
 
 
 def _table_markdown(subject: Subject) -> list[str]:
@@ -292,10 +294,16 @@ def _table_markdown(subject: Subject) -> list[str]:
         return [*parts, f"The table of {subject.label} is not here to draw "
                 f"(`{subject.run_dir}/{RunDir.QTABLE}`)."]
     rules, _, q = read_qtable(path)
+    grid = rule_grid(rules)
+    panels = [what for what, values in (("bearing set", grid.bearing), ("seek / follow mode",
+                                                                       grid.mode))
+              if values != ("",)]
+    layout = (f"a panel per {' and '.join(panels)}, " if panels else "") + (
+        "the flow's rules down" + ("" if grid.sonar == ("",) else
+                                   " and the front sonars' patterns across"))
     preferred = int((greedy_actions(q) >= 0).sum())
     return [*parts, f"The final table of {subject.label} (`{subject.run_dir}`), as the benchmark "
-            "drove it, frozen: each rule's greedy action, a panel per bearing set and "
-            "seek / follow mode, the flow's rules down and the front sonars' patterns across; "
+            f"drove it, frozen: each rule's greedy action, {layout}; "
             f"{preferred} of its {len(rules)} rules hold a preference (the others are grey). "
             f"Drawn by `evofql view-table {subject.run_dir} --out FILE`.", "",
             f"![The navigator's greedy action in each of its rules]({TABLE_FIGURE})"]
