@@ -4,6 +4,8 @@ JSON is what ``docs/speed.md`` is generated from."""
 import json
 import time
 
+import pytest
+
 from evofql.bench.training import RunClock
 from evofql.cli import main
 from evofql.environment.rollout import AttemptResult
@@ -37,9 +39,14 @@ def test_bench_training_and_actors_write_the_speed_page_figures(tmp_path, capsys
     assert timing["num_attempts"] == 2 and timing["run_ms"] > 0 and timing["peer_ms"] > 0
     assert abs(timing["run_ms"] - timing["steps_ms"] - timing["ends_ms"]
                - timing["starts_ms"]) < 1e-9
-    assert main(["bench", "actors", "--attempts", "2", "--time-limit", "1", "--json",
-                 str(tmp_path / "actors.json")]) == 0
-    actors = json.loads((tmp_path / "actors.json").read_text())
-    assert actors["actors"] == 2 and actors["attempts_ratio"] > 0
+    assert main(["bench", "actors", "--attempts", "2", "--time-limit", "1",
+                 "--actor-updates", "lockstep", "--json",
+                 str(tmp_path / "actors-lockstep.json")]) == 0
+    actors = json.loads((tmp_path / "actors-lockstep.json").read_text())
+    assert actors["actors"] == 2 and actors["actor_updates"] == "lockstep"
+    assert actors["attempts_ratio"] > 0 and actors["steps_per_s_copies"] > 0
+    assert actors["steps_of_copies"] == pytest.approx(
+        actors["steps_per_s_actors"] / actors["steps_per_s_copies"])
     page = speed_markdown(tmp_path)
-    assert "| **The run** |" in page and "| 2 actors |" in page
+    assert "| **The run** |" in page and "| `--actors 2 --actor-updates lockstep` |" in page
+    assert "| 2 one-robot runs at once |" in page

@@ -40,7 +40,7 @@ def test_the_page_shows_what_the_files_hold_and_names_the_commands(tmp_path):
 
 def test_a_missing_file_says_how_to_make_it(tmp_path):
     page = speed_markdown(tmp_path)
-    assert page.count("Not measured yet") == 6
+    assert page.count("Not measured yet") == 7  # six benchmarks, the actors twice
 
 
 def test_the_command_writes_the_page(tmp_path, capsys):

@@ -327,7 +327,15 @@ def run(args) -> int:
         if config.backend != "mujoco":
             raise SettingsError(f"--actors above 1 needs the embedded simulator (each actor "
                                 f"builds its own), not backend {config.backend!r}")
-        run_class = functools.partial(ActorsTrainingRun, scheduler=args.scheduler)
+        if config.actor_updates == "lockstep":
+            from evofql.learners.fql.lockstep import LockstepTrainingRun
+            if args.scheduler is not None:
+                raise SettingsError("--actor-updates lockstep runs its actors on this "
+                                    "machine (a message each step); --scheduler places "
+                                    "the rounds' actors only")
+            run_class = LockstepTrainingRun
+        else:
+            run_class = functools.partial(ActorsTrainingRun, scheduler=args.scheduler)
     return _train(args, config, run_class,
                   kind="evo" if config.evolution.enabled else "non-evo",
                   learned=lambda _, summary: f"{summary.num_children_bred} children bred",

@@ -68,6 +68,10 @@ def attempt_start(run_dir: RunDir, config: TrainConfig, attempt: int) -> Attempt
     Retraining runs attempts 1 … ``attempt`` − 1 of ``config`` in a temporary directory and
     takes the agent's state after them (:meth:`TrainingRun.agent_state`).
     """
+    if config.actors > 1 and config.actor_updates == "lockstep":
+        raise ValueError(f"{run_dir.path}: the attempts of actors in lockstep cannot be rerun "
+                         "alone (their table changed with the other robots' steps as they "
+                         "drove)")
     record = run_dir.read_start(attempt)
     if record is not None:
         return AttemptStart(np.array(record["q"], dtype=float), record["rng"], True)

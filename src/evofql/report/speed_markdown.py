@@ -19,14 +19,17 @@ SOAK_FILE = "soak.json"
 TRAINING_FILE = "training.json"
 PERCEPTION_FILE = "perception.json"
 STEP_FILE = "step.json"
-ACTORS_FILE = "actors.json"
+ACTORS_FILES = ("actors.json", "actors-lockstep.json")
+"""``bench actors``'s files: the rounds (``--actor-updates sum``), and the lockstep."""
 PAGE_COMMAND = "evofql bench page results/speed --markdown docs/speed.md"
 FLOW_COMMAND = f"evofql bench flow --json results/speed/{FLOW_FILE}"
 SOAK_COMMAND = f"evofql bench soak --attempts 5000 --time-limit 2 --json results/speed/{SOAK_FILE}"
 PERCEPTION_COMMAND = f"evofql bench perception --json results/speed/{PERCEPTION_FILE}"
 STEP_COMMAND = f"evofql bench step --json results/speed/{STEP_FILE}"
 TRAINING_COMMAND = f"evofql bench training --json results/speed/{TRAINING_FILE}"
-ACTORS_COMMAND = f"evofql bench actors --json results/speed/{ACTORS_FILE}"
+ACTORS_COMMANDS = (f"evofql bench actors --json results/speed/{ACTORS_FILES[0]}",
+                   "evofql bench actors --actor-updates lockstep --json "
+                   f"results/speed/{ACTORS_FILES[1]}")
 CLASSIC_METHOD = "ours: horn_schunck defaults"
 """The row of ``bench flow`` that is the paper's classic HS (α = 1, 100 iterations, 256²)."""
 DEFAULT_METHOD = "ours: pipeline default"
@@ -40,7 +43,9 @@ def _read(folder: Path, name: str) -> dict[str, Any] | None:
 ACTORS_COMPARISONS = (
     ("actors", "Learning per attempt with two actors", "`--actors 2`"),
     ("actors-replay", "Learning per attempt with two actors replaying each other's steps",
-     "`--actors 2 --actor-updates replay`"))
+     "`--actors 2 --actor-updates replay`"),
+    ("actors-lockstep", "Learning per attempt with two actors in lockstep",
+     "`--actors 2 --actor-updates lockstep`"))
 """The learning comparisons of two actors with one robot: the folder beside
 ``results/speed`` that holds the runs, the section's title, and the actors' flags."""
 ACTORS_RULE_SEEDS = 10
@@ -64,7 +69,9 @@ def speed_markdown(folder: Path, actors_runs: Path | None = None) -> str:
     lines += _step_section(_read(folder, STEP_FILE))
     lines += _training_section(_read(folder, TRAINING_FILE))
     lines += _soak_section(_read(folder, SOAK_FILE))
-    lines += _actors_section(_read(folder, ACTORS_FILE))
+    lines += ["## Many actors, one learner", ""]
+    for name, command in zip(ACTORS_FILES, ACTORS_COMMANDS, strict=True):
+        lines += _actors_section(_read(folder, name), command)
     for index, (name, title, flags) in enumerate(ACTORS_COMPARISONS):
         runs = actors_runs if actors_runs is not None and index == 0 else folder.parent / name
         lines += _actors_learning_section(compare_actors(runs), name, title, flags)
@@ -155,21 +162,38 @@ def _training_section(timing: dict[str, Any] | None) -> list[str]:
     return lines
 
 
-def _actors_section(actors: dict[str, Any] | None) -> list[str]:
-    lines = ["## Many actors, one learner", "", "```", ACTORS_COMMAND, "```", ""]
+def _actors_section(actors: dict[str, Any] | None, command: str) -> list[str]:
+    lines = ["```", command, "```", ""]
     if actors is None:
-        return lines + _missing(ACTORS_COMMAND)
+        return lines + _missing(command)
     n = actors["actors"]
+    updates = actors.get("actor_updates", "sum")
+    flags = f"--actors {n}" + ("" if updates == "sum" else f" --actor-updates {updates}")
+    copies = "steps_per_s_copies" in actors
     lines += [
         f"The same run (preset `{actors['preset']}`, {actors['scenario']}, "
         f"{actors['attempts']} attempts of at most {actors['time_limit_s']:g} s) with one robot "
-        f"and with `--actors {n}`, each twice in the order 1, {n}, {n}, 1; wall time including "
-        "the actors' start.", "",
+        f"and with `{flags}`"
+        + (f", and {n} copies of the one-robot run at once in {n} processes (what the machine "
+           f"gives {n} robots with nothing shared), each twice in the order 1, {n} actors, "
+           "copies, copies, actors, 1"
+           if copies else f", each twice in the order 1, {n}, {n}, 1")
+        + "; wall time including the processes' start.", "",
         "| | Attempts / s | Steps / s |", "|---|---:|---:|",
-        f"| One robot | {actors['attempts_per_s_one']:.2f} | {actors['steps_per_s_one']:.0f} |",
-        f"| {n} actors | {actors['attempts_per_s_actors']:.2f} | "
+        f"| One robot | {actors['attempts_per_s_one']:.2f} | {actors['steps_per_s_one']:.0f} |"]
+    if copies:
+        lines.append(f"| {n} one-robot runs at once | {actors['attempts_per_s_copies']:.2f} | "
+                     f"{actors['steps_per_s_copies']:.0f} |")
+    lines += [
+        f"| `{flags}` | {actors['attempts_per_s_actors']:.2f} | "
         f"{actors['steps_per_s_actors']:.0f} |",
-        f"| Ratio | **{actors['attempts_ratio']:.2f}×** | {actors['steps_ratio']:.2f}× |", ""]
+        f"| Ratio to one robot | **{actors['attempts_ratio']:.2f}×** | "
+        f"{actors['steps_ratio']:.2f}× |", ""]
+    if copies:
+        lines += [
+            f"{n} independent runs at once make {actors['copies_steps_ratio']:.2f}× one robot's "
+            f"steps per second on this machine; the actors, sharing one table, "
+            f"{actors['steps_of_copies']:.0%} of that.", ""]
     return lines
 
 

@@ -25,7 +25,7 @@ from evofql.training.run_dir import RunDir
 from evofql.training.settings_loader import MAX_MAGNITUDE, settings_from_dict
 from evofql.world.robot import NUM_ACTIONS, DriveSettings
 
-ACTOR_UPDATES = ("sum", "replay")
+ACTOR_UPDATES = ("sum", "replay", "lockstep")
 """The values of :attr:`TrainConfig.actor_updates`."""
 SETTING_RANGES: dict[str, tuple[float, float]] = {
     "seed": (0, 2**63 - 1),
@@ -84,14 +84,16 @@ class TrainConfig(EnvSettings):
     perception: PerceptionSettings = field(default_factory=PerceptionSettings)
     actors: int = 1
     """Robots driving attempts in parallel, each in a process of its own, for one shared
-    Q-table (:mod:`evofql.learners.fql.actors`: rounds of ``actors`` attempts from the same
-    table, their updates summed or replayed, :attr:`actor_updates`); 1: one robot, the
-    paper's loop. Written into ``config.json`` only when not 1."""
-    actor_updates: Literal["sum", "replay"] = "sum"
-    """How a round's actors update the shared table (:mod:`evofql.learners.fql.actors`):
-    ``"sum"``, each actor's change of the table added to it; ``"replay"``, each actor's steps
-    learned from again, actor after actor, on the shared table. Written into
-    ``config.json`` only when not ``"sum"``."""
+    Q-table (in rounds of ``actors`` attempts from the same table, or in lockstep:
+    :attr:`actor_updates`); 1: one robot, the paper's loop. Written into ``config.json``
+    only when not 1."""
+    actor_updates: Literal["sum", "replay", "lockstep"] = "sum"
+    """How the actors update the shared table: in rounds (:mod:`evofql.learners.fql.actors`),
+    ``"sum"``, each actor's change of the table added to it, or ``"replay"``, each actor's
+    steps learned from again, actor after actor, on the shared table; or ``"lockstep"``
+    (:mod:`evofql.learners.fql.lockstep`), every robot's steps chosen from and learned into
+    the shared table as they come, in turns. Written into ``config.json`` only when not
+    ``"sum"``."""
 
     def __post_init__(self) -> None:
         super().__post_init__()

@@ -68,6 +68,8 @@ class TrainingRun(AttemptRun):
         checkpoint = self._open(resume)
         self._resumed_rng = None if checkpoint is None else checkpoint["rng"]
         """The random streams' states of the checkpoint resumed from (None: a fresh run)."""
+        self._resumed_state = {} if checkpoint is None else checkpoint.get("state", {})
+        """What a subclass added to the checkpoint resumed from (:meth:`_save_state`)."""
         seeds = np.random.SeedSequence(config.seed).spawn(2)
         self._controller_rng = np.random.default_rng(seeds[0])
         self._evolution_rng = np.random.default_rng(seeds[1])
@@ -150,8 +152,10 @@ class TrainingRun(AttemptRun):
         self.run_dir.append_rows(RunDir.EVOLUTION, evolution_rows([event] if event else []))
         self._save_state()
 
-    def _save_state(self, rng: dict[str, Any] | None = None) -> None:
-        """The Q-table, then the checkpoint (``rng``: more random streams' states for it)."""
+    def _save_state(self, rng: dict[str, Any] | None = None,
+                    state: dict[str, Any] | None = None) -> None:
+        """The Q-table, then the checkpoint (``rng``: more random streams' states for it;
+        ``state``: more of the run's state, read back as ``_resumed_state``)."""
         run_dir = self.run_dir
         run_dir.save_qtable(self.agent.controller.q, self.config.perception.rule_labels)
         evolution = self.evolution.state_dict(events=False)
@@ -162,6 +166,7 @@ class TrainingRun(AttemptRun):
             "rng": {"controller": self._controller_rng.bit_generator.state,
                     "evolution": self._evolution_rng.bit_generator.state, **(rng or {})},
             **self.appended_state(),
+            **({"state": state} if state else {}),
         })
 
 
