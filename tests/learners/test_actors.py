@@ -13,7 +13,7 @@ from evofql.learners.fql.actors import ActorsTrainingRun, actor_stream_states
 from evofql.learners.fql.presets import preset_config
 from evofql.learners.fql.run import TrainingRun
 from evofql.training.run_dir import RunDir
-from run_files import run_files
+from run_files import Killed, kill_before_row, run_files
 
 
 def tiny_config(actors=1, num_attempts=5):
@@ -25,10 +25,6 @@ def tiny_config(actors=1, num_attempts=5):
 
 def without_checkpoint(found: dict[str, bytes]) -> dict[str, bytes]:
     return {k: v for k, v in found.items() if k != "checkpoint.json"}
-
-
-class Killed(BaseException):
-    """Stands for a kill."""
 
 
 @pytest.fixture(scope="module")
@@ -69,17 +65,10 @@ def test_a_run_stopped_in_a_round_resumes_to_the_files_of_one_never_stopped(two_
                                                                             tmp_path,
                                                                             monkeypatch):
     out = tmp_path / "stopped"
-    append_rows = RunDir.append_rows
-
-    def killed_in_round_two(self, name, rows):
-        if name == RunDir.ATTEMPTS and rows and rows[0]["attempt"] == 4:
-            raise Killed  # attempt 3's row written, 4's not, the round's checkpoint not
-        append_rows(self, name, rows)
-
-    monkeypatch.setattr(RunDir, "append_rows", killed_in_round_two)
+    lift = kill_before_row(monkeypatch, 4)  # in round two: the round's checkpoint not written
     with pytest.raises(Killed):
         ActorsTrainingRun(tiny_config(actors=2), out).run()
-    monkeypatch.setattr(RunDir, "append_rows", append_rows)
+    lift()
     assert len(RunDir(out).read_attempts()) == 3
     assert RunDir(out).load_checkpoint()["attempts_done"] == 2
     ActorsTrainingRun(tiny_config(actors=2), out, resume=True).run()

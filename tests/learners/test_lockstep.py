@@ -17,7 +17,7 @@ from evofql.learners.fql.lockstep import LockstepTrainingRun
 from evofql.learners.fql.presets import preset_config
 from evofql.learners.fql.run import TrainingRun
 from evofql.training.run_dir import RunDir
-from run_files import run_files
+from run_files import Killed, kill_before_row, run_files
 
 
 def tiny_config(actors=1, num_attempts=5):
@@ -29,10 +29,6 @@ def tiny_config(actors=1, num_attempts=5):
 
 def without(found: dict[str, bytes], *names: str) -> dict[str, bytes]:
     return {k: v for k, v in found.items() if k not in names}
-
-
-class Killed(BaseException):
-    """Stands for a kill."""
 
 
 @pytest.fixture(scope="module")
@@ -143,17 +139,10 @@ def test_a_run_stopped_in_a_block_resumes_to_the_files_of_one_never_stopped(
     whole = tmp_path / "whole"
     LockstepTrainingRun(tiny_config(actors=2), whole).run()
     out = tmp_path / "stopped"
-    append_rows = RunDir.append_rows
-
-    def killed_in_block_two(self, name, rows):
-        if name == RunDir.ATTEMPTS and rows and rows[0]["attempt"] == 4:
-            raise Killed  # attempt 3's row written, 4's not, the block's checkpoint not
-        append_rows(self, name, rows)
-
-    monkeypatch.setattr(RunDir, "append_rows", killed_in_block_two)
+    lift = kill_before_row(monkeypatch, 4)  # in block two: the block's checkpoint not written
     with pytest.raises(Killed):
         LockstepTrainingRun(tiny_config(actors=2), out).run()
-    monkeypatch.setattr(RunDir, "append_rows", append_rows)
+    lift()
     assert len(RunDir(out).read_attempts()) == 3
     assert RunDir(out).load_checkpoint()["attempts_done"] == 2
     LockstepTrainingRun(tiny_config(actors=2), out, resume=True).run()
