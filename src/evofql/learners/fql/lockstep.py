@@ -150,8 +150,8 @@ def _actor(connection: Connection, config: dict[str, Any]) -> None:
         robot = _Robot(settings, make_env(EnvSettings.of(settings)), ask)
         while (attempt := connection.recv()) is not None:
             connection.send(robot.drive(attempt))
-    except (EOFError, BrokenPipeError):
-        pass  # the learner stopped
+    except (EOFError, BrokenPipeError, KeyboardInterrupt):
+        pass  # the learner stopped, or Ctrl-C stops all (the learner's checkpoint stands)
     except Exception:  # the learner raises it, with the actor's traceback
         connection.send((_FAILED, None, traceback.format_exc()))
     finally:
