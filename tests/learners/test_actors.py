@@ -18,7 +18,7 @@ from run_files import Killed, kill_before_row, run_files
 
 def tiny_config(actors=1, num_attempts=5):
     config = preset_config("tuned", scenario="curve", seed=7, num_attempts=num_attempts,
-                           time_limit_s=1.0, actors=actors)
+                           time_limit_s=1.0, actors=actors, actor_updates="sum")
     return dataclasses.replace(config, evolution=dataclasses.replace(config.evolution,
                                                                     patience=1))
 
@@ -78,7 +78,7 @@ def test_a_run_stopped_in_a_round_resumes_to_the_files_of_one_never_stopped(two_
 def test_the_command_trains_with_two_actors_and_refuses_the_live_view(tmp_path, capsys):
     out = tmp_path / "run"
     flags = ["train", "--scenario", "curve", "--seed", "7", "--attempts", "2", "--time-limit",
-             "1", "--quiet", "--actors", "2", "--out", str(out)]
+             "1", "--quiet", "--actors", "2", "--actor-updates", "sum", "--out", str(out)]
     assert main(flags) == 0
     assert len(RunDir(out).read_attempts()) == 2 and RunDir(out).is_finished()
     assert main([*flags[:-1], str(tmp_path / "live"), "--live", str(tmp_path / "live.png")]) == 2

@@ -164,3 +164,19 @@ def test_the_command_trains_in_lockstep_and_refuses_a_scheduler(tmp_path, capsys
     assert main([*flags[:-1], str(tmp_path / "dask"), "--scheduler",
                  "tcp://127.0.0.1:8786"]) == 2
     assert "--actor-updates lockstep runs its actors on this machine" in capsys.readouterr().err
+
+
+def test_lockstep_is_the_default_and_a_config_of_the_days_of_sum_reads_as_sum():
+    from pathlib import Path
+
+    from evofql.learners.fql.config import TrainConfig, read_train_config
+
+    two = preset_config("tuned", scenario="curve", actors=2)
+    assert two.actor_updates == "lockstep" and two.to_dict()["actor_updates"] == "lockstep"
+    assert TrainConfig.from_dict(two.to_dict()) == two
+    rounds = dataclasses.replace(two, actor_updates="sum")
+    assert "actor_updates" not in rounds.to_dict()  # as such configs were written
+    assert TrainConfig.from_dict(rounds.to_dict()) == rounds
+    committed = Path(__file__).parents[2] / "results" / "actors" / "two" / "seed-100"
+    assert read_train_config(RunDir(committed)).actor_updates == "sum"
+    assert "actors" not in preset_config("tuned", scenario="curve").to_dict()

@@ -116,7 +116,9 @@ def test_actors_seeds_cells_and_budget():
 
     actors = _single(_config(run).get("actors") for run in cells["two"].values())
     assert {_config(run).get("actors", 1) or 1 for run in cells["one"].values()} == {1}
-    assert f"`two` (`--actors {actors}`)" in doc
+    assert f"`two` (`--actors {actors}`," in doc
+    updates = _single(_config(run).get("actor_updates", "sum") for run in cells["two"].values())
+    assert f"update rule was then `{updates}`" in doc
     for run in runs:
         assert {"attempts.csv", "evolution.csv", "summary.json", "config.json"} <= {
             path.name for path in run.iterdir()}

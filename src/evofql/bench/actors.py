@@ -40,7 +40,7 @@ TARGET_RATIO = 1.8
 
 
 def measure(*, preset: str, scenario: str, attempts: int, time_limit_s: float, seed: int,
-            actors: int, actor_updates: str = "sum") -> dict[str, Any]:
+            actors: int, actor_updates: str = "lockstep") -> dict[str, Any]:
     """Attempts and steps per second with one robot, with ``actors`` actors and with
     ``actors`` copies of the one-robot run at once (module docstring), and their ratios."""
     totals = {kind: [0.0, 0, 0] for kind in ("one", "actors", "copies")}
@@ -104,8 +104,8 @@ def run(args) -> int:
           "backwards)")
     print(f"one robot: {figures['attempts_per_s_one']:.2f} attempts/s, "
           f"{figures['steps_per_s_one']:.0f} steps/s")
-    print(f"{n} actors ({args.actor_updates}): {figures['attempts_per_s_actors']:.2f} attempts/s, "
-          f"{figures['steps_per_s_actors']:.0f} steps/s")
+    print(f"{n} actors ({args.actor_updates}): {figures['attempts_per_s_actors']:.2f} "
+          f"attempts/s, {figures['steps_per_s_actors']:.0f} steps/s")
     print(f"{n} one-robot runs at once: {figures['attempts_per_s_copies']:.2f} attempts/s, "
           f"{figures['steps_per_s_copies']:.0f} steps/s ({figures['copies_steps_ratio']:.2f}x "
           f"one robot's; the actors {figures['steps_of_copies']:.0%} of theirs)")
@@ -126,9 +126,9 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "actors", help="attempts per second with N actors against one robot")
     parser.add_argument("--actors", type=int, default=2, help="actors (default: 2)")
-    parser.add_argument("--actor-updates", choices=ACTOR_UPDATES, default="sum",
+    parser.add_argument("--actor-updates", choices=ACTOR_UPDATES, default="lockstep",
                         help="how the actors share the table (train --actor-updates; "
-                             "default: sum)")
+                             "default: lockstep)")
     parser.add_argument("--preset", default="tuned", help="preset (default: tuned)")
     parser.add_argument("--scenario", default="curve", help="scenario name or file")
     parser.add_argument("--attempts", type=int, default=40, help="attempts (default: 40)")

@@ -232,7 +232,11 @@ def _configs(overrides: dict[str, Any]):
     if preset not in PRESETS:
         raise SettingsError(f"preset: expected one of {', '.join(PRESETS)}, got {preset!r}",
                             "preset")
-    config = TrainConfig.from_dict(merged(preset_config(preset).to_dict(), overrides))
+    base = preset_config(preset)
+    # actor_updates said outright, so that --actors alone means today's default, not the
+    # "sum" that a config with actors and without actor_updates means (TrainConfig.from_dict)
+    config = TrainConfig.from_dict(merged({**base.to_dict(), "actor_updates": base.actor_updates},
+                                          overrides))
     if learner == "fql":
         if ppo_own:
             keys = list(flat_keys(ppo_own))

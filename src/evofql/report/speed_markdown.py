@@ -27,9 +27,9 @@ SOAK_COMMAND = f"evofql bench soak --attempts 5000 --time-limit 2 --json results
 PERCEPTION_COMMAND = f"evofql bench perception --json results/speed/{PERCEPTION_FILE}"
 STEP_COMMAND = f"evofql bench step --json results/speed/{STEP_FILE}"
 TRAINING_COMMAND = f"evofql bench training --json results/speed/{TRAINING_FILE}"
-ACTORS_COMMANDS = (f"evofql bench actors --json results/speed/{ACTORS_FILES[0]}",
-                   "evofql bench actors --actor-updates lockstep --json "
-                   f"results/speed/{ACTORS_FILES[1]}")
+ACTORS_COMMANDS = ("evofql bench actors --actor-updates sum --json "
+                   f"results/speed/{ACTORS_FILES[0]}",
+                   f"evofql bench actors --json results/speed/{ACTORS_FILES[1]}")
 CLASSIC_METHOD = "ours: horn_schunck defaults"
 """The row of ``bench flow`` that is the paper's classic HS (α = 1, 100 iterations, 256²)."""
 DEFAULT_METHOD = "ours: pipeline default"
@@ -41,7 +41,7 @@ def _read(folder: Path, name: str) -> dict[str, Any] | None:
 
 
 ACTORS_COMPARISONS = (
-    ("actors", "Learning per attempt with two actors", "`--actors 2`"),
+    ("actors", "Learning per attempt with two actors", "`--actors 2 --actor-updates sum`"),
     ("actors-replay", "Learning per attempt with two actors replaying each other's steps",
      "`--actors 2 --actor-updates replay`"),
     ("actors-lockstep", "Learning per attempt with two actors in lockstep",
@@ -168,7 +168,7 @@ def _actors_section(actors: dict[str, Any] | None, command: str) -> list[str]:
         return lines + _missing(command)
     n = actors["actors"]
     updates = actors.get("actor_updates", "sum")
-    flags = f"--actors {n}" + ("" if updates == "sum" else f" --actor-updates {updates}")
+    flags = f"--actors {n} --actor-updates {updates}"
     copies = "steps_per_s_copies" in actors
     lines += [
         f"The same run (preset `{actors['preset']}`, {actors['scenario']}, "

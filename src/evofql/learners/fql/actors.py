@@ -257,6 +257,9 @@ class ActorsTrainingRun(TrainingRun):
     def run(self, callbacks: Sequence[Callback] = ()):
         """Do the remaining attempts in rounds; ``callbacks`` see each attempt's end (not its
         steps, which are in the actors' processes) after its files are written."""
+        if self.config.actor_updates not in ("sum", "replay"):
+            raise ValueError(f"rounds of actors update the table by sum or replay, not "
+                             f"{self.config.actor_updates!r} (lockstep: LockstepTrainingRun)")
         if self.num_attempts_done < self.config.num_attempts:
             actors = (local_actors(self.config) if self.scheduler is None
                       else dask_actors(self.config, self.scheduler))

@@ -87,13 +87,16 @@ class TrainConfig(EnvSettings):
     Q-table (in rounds of ``actors`` attempts from the same table, or in lockstep:
     :attr:`actor_updates`); 1: one robot, the paper's loop. Written into ``config.json``
     only when not 1."""
-    actor_updates: Literal["sum", "replay", "lockstep"] = "sum"
-    """How the actors update the shared table: in rounds (:mod:`evofql.learners.fql.actors`),
-    ``"sum"``, each actor's change of the table added to it, or ``"replay"``, each actor's
-    steps learned from again, actor after actor, on the shared table; or ``"lockstep"``
+    actor_updates: Literal["sum", "replay", "lockstep"] = "lockstep"
+    """How the actors update the shared table: ``"lockstep"``
     (:mod:`evofql.learners.fql.lockstep`), every robot's steps chosen from and learned into
-    the shared table as they come, in turns. Written into ``config.json`` only when not
-    ``"sum"``."""
+    the shared table as they come, in turns; or in rounds (:mod:`evofql.learners.fql.actors`),
+    ``"sum"``, each actor's change of the table added to it, or ``"replay"``, each actor's
+    steps learned from again, actor after actor, on the shared table. The default since
+    ``results/actors-lockstep`` found lockstep not worse per attempt than one robot (both
+    rounds were worse). Written into ``config.json`` with ``actors``, but for ``"sum"``: a
+    config with ``actors`` and without it was written when ``"sum"`` was the default, and
+    reads so."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -122,15 +125,17 @@ class TrainConfig(EnvSettings):
 
     def to_dict(self) -> dict[str, Any]:
         """The settings as plain data (a run's ``config.json``); ``actors`` and
-        ``controller_actions`` only when not 1 and 4, and ``safety_ring_m`` only when set,
-        so that the config of a run without them is what it was before they existed."""
+        ``controller_actions`` only when not 1 and 4, ``actor_updates`` only when not the
+        default (with ``actors``: when not ``"sum"``, the default of the days before
+        ``"lockstep"``), and ``safety_ring_m`` only when set, so that the config of a run
+        without them is what it was before they existed."""
         document = super().to_dict()
         if self.controller_actions == NUM_ACTIONS:
             del document["controller_actions"]
         if self.actors == 1:
             del document["actors"]
-        if self.actor_updates == "sum":
-            del document["actor_updates"]
+        if self.actor_updates == ("lockstep" if self.actors == 1 else "sum"):
+            del document["actor_updates"]  # the default; with actors, "sum" (its old form)
         if self.safety_ring_m is None:
             del document["safety_ring_m"]
         return document
@@ -142,6 +147,8 @@ class TrainConfig(EnvSettings):
     def from_dict(cls, data: Any) -> TrainConfig:
         """The config that :meth:`to_dict` wrote; ``ValueError`` naming the key of any value
         of the wrong type, not finite, out of range, or unknown."""
+        if isinstance(data, dict) and "actors" in data and "actor_updates" not in data:
+            data = {**data, "actor_updates": "sum"}  # written when "sum" was the default
         return settings_from_dict(cls, data, "", _SECTIONS, SETTING_RANGES)
 
 

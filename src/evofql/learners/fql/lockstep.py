@@ -22,7 +22,9 @@ whatever the processes' speeds (and with one actor it is the one-robot run, bit 
 robot therefore drives with the updates of every other robot's steps so far, not with a copy
 of the table from the start of its attempt (the rounds of ``"sum"`` and ``"replay"``,
 :mod:`evofql.learners.fql.actors`); and no robot waits for another's attempt to end, only
-for its step.
+for its step (and for all to end theirs at a block's end, below). The default of
+``--actor-updates``: by its comparison's rule it learns not worse per attempt than one robot
+(``results/actors-lockstep``), where both rounds learned worse.
 
 Attempts are numbered as they are handed out: actor i takes attempt k + i first, then the
 next number free when one of its attempts ends (its start, jitter and layout those of that
