@@ -180,3 +180,19 @@ def test_lockstep_is_the_default_and_a_config_of_the_days_of_sum_reads_as_sum():
     committed = Path(__file__).parents[2] / "results" / "actors" / "two" / "seed-100"
     assert read_train_config(RunDir(committed)).actor_updates == "sum"
     assert "actors" not in preset_config("tuned", scenario="curve").to_dict()
+
+
+def test_a_damaged_lockstep_checkpoint_is_named(two_actors, tmp_path):
+    import json
+    import shutil
+
+    from evofql.training.files import CheckpointError
+
+    out = tmp_path / "damaged"
+    shutil.copytree(two_actors, out)
+    path = out / "checkpoint.json"
+    checkpoint = json.loads(path.read_text())
+    checkpoint["state"] = {"from_child": "yes"}
+    path.write_text(json.dumps(checkpoint))
+    with pytest.raises(CheckpointError, match=r"state\.from_child"):
+        LockstepTrainingRun(tiny_config(actors=2), out, resume=True)

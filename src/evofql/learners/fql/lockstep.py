@@ -66,6 +66,7 @@ from evofql.learners.fql.config import TrainConfig
 from evofql.learners.fql.run import evolution_rows
 from evofql.sim.backend import Backend
 from evofql.training.attempt_run import TrajectoryRecorder, layout_row
+from evofql.training.files import CheckpointError
 from evofql.training.run_dir import RunDir
 
 ATTEMPTS_PER_ACTOR = 10
@@ -289,7 +290,11 @@ class LockstepTrainingRun(ActorsTrainingRun):
                  backend: Backend | None = None):
         super().__init__(config, out_dir, resume=resume)
         self._backend = backend
-        self.from_child = bool(self._resumed_state.get("from_child", False))
+        saved = self._resumed_state
+        if not (isinstance(saved, dict) and isinstance(saved.get("from_child", False), bool)):
+            raise CheckpointError(f"{self.run_dir.file(RunDir.CHECKPOINT)}: damaged checkpoint "
+                                  "(state.from_child: expected true or false)")
+        self.from_child = saved.get("from_child", False)
         """Whether the shared table is a child bred with no step learned on it since (an
         attempt handed out then has ``evolved`` 1)."""
         self._robot: _Robot | None = None
