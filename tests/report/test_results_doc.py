@@ -193,6 +193,39 @@ def test_an_exported_reproduction_with_fidelity_rows_shows_them_apart(tmp_path):
             "flow: HR 1.00, log-rank p 1, Holm p 1</li>") in page
 
 
+def test_a_paper_classic_reproduction_stands_beside_the_paper_one_of_its_design(tmp_path):
+    """Its cells fill the classic column of the paper's numbers (R0 too), its claims are set
+    beside ``paper``'s; a ``paper-classic`` reproduction of another design is beside nothing."""
+    design = dict(scenarios=("s-curve",), tables=(3, 4), num_seeds=2, num_attempts=4)
+    plans = {"tables": PlanSettings(presets=("paper",), **design),
+             "paper-classic": PlanSettings(presets=("paper-classic",), **design),
+             "other-classic": PlanSettings(presets=("paper-classic",), first_seed=10,
+                                           **design)}
+    for name, plan in plans.items():
+        save_plan(plan, tmp_path / name)
+        for job in plan_jobs(plan, tmp_path / name):
+            _fabricate(job, _outcomes(job, job.num_attempts))
+        export_experiment(tmp_path / name, tmp_path / "results" / name)
+    document = results_markdown(tmp_path / "results")
+    sections = dict(part.split("\n", 1) for part in document.split("## Reproduction ")[1:])
+    numbers = sections["`tables`"].split("### The paper's numbers: reproduced or not")[1]
+    assert "the same cell of `results/paper-classic`, preset `paper-classic`" in numbers
+    # The paper's R0 non evo on s-curve: 14 attempts, beyond a budget of 4 (the fabricated
+    # R0 runs never succeed); its R1 evo: 12, where the fabricated R1 runs succeed at once.
+    assert ("| 3 | R0 non evo, Scenario 2 (s-curve) | 14 | > 4 [> 4, > 4] 0/2 | "
+            "> 4 [> 4, > 4] 0/2 (agrees) | yes |") in numbers
+    assert ("| 3 | R1 evo, Scenario 2 (s-curve) | 12 | 1 [1, 2] 2/2 | 1 [1, 2] 2/2 (differs) | "
+            "**no** | not the flow alone:") in numbers
+    beside = "#### The claims on each perception"
+    assert beside in sections["`paper-classic`"] and beside not in sections["`other-classic`"]
+    table = sections["`paper-classic`"].split(beside)[1]
+    assert "| claim | `paper` (`results/tables`) | `paper-classic` (`results/paper-classic`) |" \
+        in table
+    assert re.search(r"\| R1 needs fewer attempts than R0 \(Table III\) \| \*\*[a-z ]+\*\* "
+                     r"\(Scenario 2 \(s-curve\): [a-z ]+\) \| \*\*[a-z ]+\*\*", table)
+    assert beside not in sections["`tables`"]
+
+
 def _evaluate(results, key, rates, *, episodes=20, folder="evaluation"):
     """Fabricated evaluations of the exported runs ``key`` % seed, one success rate each."""
     from evofql.evaluation.episodes import write_summary

@@ -104,6 +104,36 @@ def claims_markdown(claims: Sequence[Claim], *, heading: str = "###") -> str:
     return "\n".join(parts)
 
 
+def claims_beside_markdown(*reproductions: tuple[str, Sequence[Claim]],
+                           presets: Sequence[str], heading: str = "###") -> list[str]:
+    """The verdicts of each claim for ``presets[k]`` in the reproduction ``reproductions[k]``
+    (its name in ``results/`` and its claims), side by side, overall and scenario by
+    scenario; empty where a reproduction has none of the claims."""
+    columns = [{claim.claim: claim for claim in claims if claim.preset == preset}
+               for (_, claims), preset in zip(reproductions, presets, strict=True)]
+    if not all(columns):
+        return []
+
+    def verdicts(claim: Claim | None) -> str:
+        if claim is None:
+            return "not tested"
+        by_scenario = "; ".join(f"{column}: {verdict}" for column, verdict in
+                                claim.by_scenario())
+        return f"**{claim.verdict}** ({by_scenario})"
+
+    header = " | ".join(f"`{preset}` (`results/{name}`)"
+                        for (name, _), preset in zip(reproductions, presets, strict=True))
+    lines = [f"{heading} The claims on each perception", "",
+             "Each claim's verdict for each preset in reproductions of the same design "
+             "(scenarios, seeds, budgets), by the rule above: overall, and in brackets "
+             "scenario by scenario.", "",
+             f"| claim | {header} |", "|---" * (len(presets) + 1) + "|"]
+    for text in columns[0]:
+        cells = " | ".join(verdicts(column.get(text)) for column in columns)
+        lines.append(f"| {text} | {cells} |")
+    return [*lines, ""]
+
+
 def tables_markdown(tables: Sequence[Table], claims: Sequence[Claim]) -> str:
     """The whole document: the legend, every table, then the claims tested and the fidelity
     rows against the preset's (:mod:`~evofql.analysis.fidelity`)."""
@@ -147,26 +177,35 @@ REASONS = {
     "not the flow alone": "not the flow alone: with the paper's classic HS it does not agree "
                           "either; the simulator (MuJoCo here, CoppeliaSim in the paper), the "
                           "robot's model or settings the paper does not give may",
-    "no classic row": "untested: no runs of this cell with the paper's classic HS here (the "
-                      "fidelity rows are R1's of Tables III–IV); the flow, the simulator or "
-                      "settings the paper does not give may",
+    "no classic row": "untested: no finished run of this cell with the paper's classic HS "
+                      "(the fidelity rows are R1's of Tables III–IV; a `paper-classic` "
+                      "reproduction runs every cell); the flow, the simulator or settings the "
+                      "paper does not give may",
 }
 """What a row of :func:`paper_numbers_markdown` says of a reason of
 :mod:`evofql.analysis.paper_agreement`."""
 
 
-def paper_numbers_markdown(tables: Sequence[Table], *, heading: str = "###") -> list[str]:
+def paper_numbers_markdown(tables: Sequence[Table], *, heading: str = "###",
+                           classic_tables: Sequence[Table] = (),
+                           classic_name: str | None = None) -> list[str]:
     """Every value the paper gives for Tables III and V beside ours (preset ``paper``) and
-    the paper's own perception's, reproduced or not, and why it may differ; empty where the
+    the paper's own perception's (``classic_tables``, of the reproduction ``classic_name``,
+    else the fidelity rows), reproduced or not, and why it may differ; empty where the
     tables hold none of those cells."""
-    cells = paper_agreements(tables)
+    cells = paper_agreements(tables, classic_tables)
     if not cells:
         return []
     reproduced = sum(cell.reproduced for cell in cells)
+    classic_source = ("the fidelity row with the paper's own classic HS for R1 in Table III"
+                      if classic_name is None else
+                      f"the same cell of `results/{classic_name}`, preset `paper-classic`: the "
+                      "paper's own classic HS (its finished runs; for R1 of Table III the "
+                      "fidelity rows, the same runs)")
     lines = [f"{heading} The paper's numbers: reproduced or not", "",
              "Each value the paper's text gives for Tables III and V, against our cell of "
-             "preset `paper` and, for R1 in Table III, the fidelity row with the paper's own "
-             "classic HS (`evofql.analysis.paper_agreement`). Reproduced: the paper's number "
+             f"preset `paper` and {classic_source} (`evofql.analysis.paper_agreement`). "
+             "Reproduced: the paper's number "
              "of attempts lies within our 95 % interval of the Kaplan–Meier median (open "
              f"above where '> B'); the paper's '{NO_SUCCESS}' (no run succeeded) is "
              "reproduced when none of ours succeeded. The paper gives one number a cell and "

@@ -25,6 +25,7 @@ evaluated by scenario (:func:`_evaluation_section`); without evaluations nothing
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 
 from evofql.analysis import navigator_targets as targets
@@ -33,8 +34,10 @@ from evofql.analysis.cells import ModelRow
 from evofql.analysis.claims import check_claims
 from evofql.analysis.learners_table import first_success_cells
 from evofql.analysis.navigator_ablation import ablation_validation
+from evofql.analysis.paper_agreement import CLASSIC_PRESET
+from evofql.analysis.paper_agreement import PRESET as PAPER_PRESET
 from evofql.analysis.policy_comparison import collect, comparison_section
-from evofql.analysis.tables import CELL_LEGEND, build_tables
+from evofql.analysis.tables import CELL_LEGEND, Table, build_tables
 from evofql.evaluation.episodes import ONLINE_TEXT, read_summary, settings_text
 from evofql.experiments.evaluations import SUCCESS_CRITERION, pool_evaluations
 from evofql.experiments.export import (
@@ -59,6 +62,7 @@ from evofql.experiments.scenario_files import is_scenario_file, scenario_group
 from evofql.experiments.wall_time import METHOD, job_groups, read_timing, wall_time_markdown
 from evofql.report.learners_markdown import learners_markdown
 from evofql.report.markdown_tables import (
+    claims_beside_markdown,
     claims_markdown,
     fidelity_markdown,
     paper_numbers_markdown,
@@ -233,12 +237,41 @@ def _notes(experiment: Experiment) -> list[str]:
     return [f"##{line}" if line.startswith("#") else line for line in lines] + [""]
 
 
-def _reproduction_section(experiment: Experiment) -> list[str]:
+def _tables(experiment: Experiment) -> list[Table]:
+    """A reproduction's Tables III–V over its exported finished runs."""
+    return build_tables(experiment.settings, list(experiment.jobs), distinct=False,
+                        finished=lambda job: is_exported_finished(job, experiment.root))
+
+
+DESIGN_FIELDS = ("tables", "scenarios", "num_seeds", "first_seed", "num_attempts",
+                 "num_transfer_attempts", "time_limit_s", "models")
+"""The plan settings two reproductions share when one's cells stand beside the other's."""
+
+
+def _peer(experiment: Experiment, reproductions: Sequence[Experiment], own: str,
+          other: str) -> Experiment | None:
+    """The first reproduction of preset ``other`` of the same design as ``experiment``
+    (:data:`DESIGN_FIELDS`), where ``experiment`` reproduces preset ``own``; else None."""
+    if own not in experiment.settings.presets:
+        return None
+    for peer in reproductions:
+        if (other in peer.settings.presets and peer is not experiment
+                and all(getattr(peer.settings, field) == getattr(experiment.settings, field)
+                        for field in DESIGN_FIELDS)):
+            return peer
+    return None
+
+
+def _reproduction_section(experiment: Experiment, built: dict[Path, list[Table]],
+                          reproductions: Sequence[Experiment]) -> list[str]:
+    """A reproduction's section from ``built``, the tables of every reproduction: a
+    ``paper`` reproduction's paper's numbers take their classic column from its
+    ``paper-classic`` peer (:func:`_peer`), and a ``paper-classic`` one sets its claims
+    beside its ``paper`` peer's."""
     name, settings = experiment.root.name, experiment.settings
+    tables = built[experiment.root]
     finished = _finished(experiment)
     flags = reproduce_flags(settings)
-    tables = build_tables(settings, list(experiment.jobs), distinct=False,
-                          finished=lambda job: is_exported_finished(job, experiment.root))
     done, planned = len(finished), len(experiment.jobs)
     parts = [f"## Reproduction `{name}`", "", *_notes(experiment),
              f"Runs finished: **{done} of {planned}**"
@@ -258,10 +291,17 @@ def _reproduction_section(experiment: Experiment) -> list[str]:
                   f"attempt (Kaplan–Meier, censored at the budget), per preset and scenario]"
                   f"({first_success_figure(name)})", ""]
     parts += [table_markdown(table).replace("### ", "#### ", 1) for table in tables]
-    parts += ["### The paper's claims", "", claims_markdown(check_claims(tables),
-                                                            heading="####")]
+    claims = check_claims(tables)
+    parts += ["### The paper's claims", "", claims_markdown(claims, heading="####")]
+    paper = _peer(experiment, reproductions, CLASSIC_PRESET, PAPER_PRESET)
+    if paper is not None:
+        parts += claims_beside_markdown(
+            (paper.root.name, check_claims(built[paper.root])), (name, claims),
+            presets=(PAPER_PRESET, CLASSIC_PRESET), heading="####")
     parts += fidelity_markdown(tables)
-    parts += paper_numbers_markdown(tables)
+    classic = _peer(experiment, reproductions, PAPER_PRESET, CLASSIC_PRESET)
+    parts += (paper_numbers_markdown(tables) if classic is None else paper_numbers_markdown(
+        tables, classic_name=classic.root.name, classic_tables=built[classic.root]))
     parts += _targets_section(experiment)
     parts += _evaluation_section(experiment, finished)
     return parts
@@ -466,16 +506,17 @@ def results_markdown(results: Path) -> str:
         parts += ["No experiment has been committed to `results/` yet. Run one "
                   "(`evofql reproduce --out DIR`, `evofql ablate --out DIR`), export it "
                   "(`evofql export DIR results/NAME`) and rerun the command above.", ""]
-    reproductions = []
-    for path in found:
-        experiment = open_experiment(path)
+    experiments = [open_experiment(path) for path in found]
+    reproduced = [e for e in experiments if e.kind not in (ABLATION, NAVIGATOR_ABLATION)]
+    built = {experiment.root: _tables(experiment) for experiment in reproduced}
+    for experiment in experiments:
         if experiment.kind == ABLATION:
             parts += _ablation_section(experiment)
         elif experiment.kind == NAVIGATOR_ABLATION:
             parts += _navigator_ablation_section(experiment)
         else:
-            reproductions.append(path)
-            parts += _reproduction_section(experiment)
+            parts += _reproduction_section(experiment, built, reproduced)
+    reproductions = [experiment.root for experiment in reproduced]
     others = _other_dirs(Path(results))
     parts += comparison_section(collect(reproductions, others))
     for path in others:
