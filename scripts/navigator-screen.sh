@@ -12,6 +12,8 @@ export MUJOCO_GL=${MUJOCO_GL:-egl}
 evofql=.venv/bin/evofql
 control="bearing-3 stall-mode safety-ring relative-score"
 
+kept_starts=()  # the attempts whose start records the exports keep (export --starts)
+
 ablate() {  # ablate NAME FLAGS...: run (or resume) the stage NAME, then export it
   local name=$1 out=$runs/$1
   shift
@@ -22,7 +24,7 @@ ablate() {  # ablate NAME FLAGS...: run (or resume) the stage NAME, then export 
   echo "== $name $(date)"
   $evofql ablate --study navigator --out "$out" "${seed[@]}" "$@" --quiet \
     || echo "$name stopped before its end (exit $?): what finished is exported"
-  $evofql export "$out" "results/$name"
+  $evofql export "$out" "results/$name" ${kept_starts[@]+--starts "${kept_starts[@]}"}
 }
 
 chosen() {  # the chosen variant's ingredients in the stage $1, or nothing before its decision
@@ -63,6 +65,9 @@ if [ -z "$rest" ]; then  # the control itself was chosen: against the first roun
 else
   base=($control) ingredients=($rest)
 fi
+# The training cost is judged at these attempts' tables (docs/navigator.md): the export keeps
+# them, so that it can be measured from results/ on another machine.
+kept_starts=(1 51 101 151 201 251)
 ablate navigator-confirmation --first-seed 100 --seeds 10 --base-ingredients "${base[@]}" \
   --ingredients "${ingredients[@]}" --variants base full
 echo "== done $(date)"

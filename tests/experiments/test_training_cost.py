@@ -3,6 +3,7 @@ point drives the table the run began attempt N with, and the cost to a success r
 counted from the attempts before it."""
 
 import csv
+import shutil
 
 import numpy as np
 import pytest
@@ -58,6 +59,31 @@ def test_each_point_drives_the_table_its_attempt_began_with(trained, curve_bench
     assert not np.any(run.read_start(1)["q"])  # a run from scratch starts from zeros
     assert subjects[0].trained_s == 0.0 and subjects[2].trained_s == pytest.approx(
         measure_run(run)["wall_time_s"])
+
+
+def test_an_export_keeps_the_tables_and_the_times_of_the_points_asked_for(
+        trained, curve_benchmark, tmp_path):
+    """``evofql export --starts``: the export keeps those attempts' start records and the
+    time at each attempt's end, so a learning curve judged from it is the run's own."""
+    runs = tmp_path / "runs" / "attempts-3" / "fql" / "curve" / "seed-02"
+    shutil.copytree(trained, runs)  # copy2: the files' times stay the run's
+    assert main(["export", str(tmp_path / "runs"), str(tmp_path / "results"),
+                 "--starts", "1", "3"]) == 0
+    exported = tmp_path / "results" / runs.relative_to(tmp_path / "runs")
+    assert sorted(p.name for p in (exported / "starts").iterdir()) == [
+        "attempt-0001.json", "attempt-0003.json"]
+    assert not (exported / "trajectories").exists()
+    out = tmp_path / "benchmark"
+    assert main(["benchmark", str(exported), "--at-attempts", "1", "3", "4", *TINY,
+                 "--out", str(out)]) == 0
+    ours = read_benchmark(out).plan.subjects
+    theirs = read_benchmark(curve_benchmark).plan.subjects
+    assert [(s.trained_steps, s.trained_s) for s in ours] == [
+        (s.trained_steps, s.trained_s) for s in theirs]
+    assert ours[1].trained_s == pytest.approx(
+        measure_run(RunDir(trained), before_attempt=3)["wall_time_s"])
+    assert main(["benchmark", str(exported), "--at-attempts", "2", *TINY,
+                 "--out", str(tmp_path / "refused")]) != 0  # attempt 2 was not kept
 
 
 def test_the_page_shows_the_curves_and_the_cost(curve_benchmark, tmp_path):

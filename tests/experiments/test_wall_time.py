@@ -51,7 +51,9 @@ def test_each_attempt_counts_from_the_previous_ones_end_and_a_break_is_left_out(
     assert measure_run(run) == {"wall_time_s": pytest.approx(25.6), "num_attempts": 3,
                                 "num_breaks": 1, "num_steps": 60,
                                 "method": "file modification times "
-                                          "(evofql.experiments.wall_time)"}
+                                          "(evofql.experiments.wall_time)",
+                                "attempt_end_s": pytest.approx([10.5, 20.6, 25.6]),
+                                "attempt_breaks": [0, 0, 1]}
     assert measure_run(run, max_break_s=400.0)["wall_time_s"] == pytest.approx(325.6)
 
 

@@ -3,7 +3,8 @@
 Copies the plan, a reproduction's copies of its scenario files (``scenarios/``) and, per
 finished run, ``config.json``, ``attempts.csv``, ``summary.json``, ``evolution.csv``,
 ``qtable.json`` and ``finished.json`` (no trajectories, attempt starts or checkpoints: a
-few kilobytes a run), and a navigator ablation's validation cells, from the ``--out``
+few kilobytes a run; with ``--starts N ...`` those attempts' start records too), and a
+navigator ablation's validation cells, from the ``--out``
 directory of ``evofql reproduce`` or ``evofql ablate`` into ``results/NAME``
 (:mod:`evofql.experiments.export`); rerun it as
 runs finish, the runs already exported are kept. ``evofql results`` then generates
@@ -27,6 +28,10 @@ def register(subparsers) -> None:
                         help="the --out of 'evofql reproduce' or 'ablate', or a directory of "
                              "runs attempts-<B>/<learner>/<scenario>/seed-<NN>")
     parser.add_argument("target", type=Path, help="the exported copy, e.g. results/tables")
+    parser.add_argument("--starts", type=int, nargs="+", default=[], metavar="N",
+                        help="keep each run's start records of these attempts (its tables "
+                             "as they began: 'evofql benchmark RUN --at-attempts N ...' "
+                             "judges them from the export)")
     parser.set_defaults(run=run)
 
 
@@ -35,11 +40,11 @@ def run(args) -> int:
     from evofql.experiments.learner_runs import export_learner_runs
 
     if not any((args.dir / name).exists() for name in PLAN_FILES.values()):
-        copied = export_learner_runs(args.dir, args.target)
+        copied = export_learner_runs(args.dir, args.target, starts=args.starts)
         print(f"exported {copied} finished learner runs to {args.target}, "
               f"{_size(args.target) / 1024:.0f} KB")
         return 0
-    counts = export_experiment(args.dir, args.target)
+    counts = export_experiment(args.dir, args.target, starts=args.starts)
     print(f"exported {counts.copied} finished runs to {args.target}: it holds "
           f"{counts.finished} of {counts.planned} planned runs, "
           f"{_size(args.target) / 1024:.0f} KB")

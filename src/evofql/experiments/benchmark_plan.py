@@ -106,7 +106,7 @@ class Subject:
     """With :attr:`attempt`: the control steps of the attempts before it."""
     trained_s: float | None = None
     """With :attr:`attempt`: the wall time of the attempts before it on the machine that
-    ran them (:func:`~evofql.experiments.wall_time.measure_run`, breaks left out); None
+    ran them (:func:`~evofql.experiments.wall_time.timing_before`, breaks left out); None
     where the files cannot time it."""
 
     def to_dict(self) -> dict[str, Any]:
@@ -155,7 +155,7 @@ def run_subject(run_dir: Path, attempt: int | None = None) -> Subject:
         a benchmark drives a run's final table), or ``attempt`` given for a PPO run or one
         without that attempt's start record.
     """
-    from evofql.experiments.wall_time import measure_run
+    from evofql.experiments.wall_time import timing_before
 
     run = RunDir(run_dir)
     config = run_env_config(run)
@@ -183,7 +183,7 @@ def run_subject(run_dir: Path, attempt: int | None = None) -> Subject:
     if attempt is not None:
         label += f", before attempt {attempt}"
         before = [row for row in run.read_attempts() if int(row["attempt"]) < attempt]
-        timing = measure_run(run, before_attempt=attempt) if before else None
+        timing = timing_before(run, attempt) if before else None
         cost = {"attempt": attempt,
                 "trained_steps": sum(int(row["num_steps"]) for row in before),
                 "trained_s": 0.0 if not before else None if timing is None

@@ -25,7 +25,10 @@ safety routine took each action in each attempt, counted from the trajectories:
 ``evaluation-disc/`` for ``--success disc``, ``evaluation-online/`` for ``--learning
 online`` and ``evaluation-online-disc/`` for both; ``docs/results.md`` shows them). Not the
 trajectories, the attempt starts nor the checkpoints: those make a run's directory
-megabytes, these a few kilobytes. Without the trajectories, Table IV's distinct solutions
+megabytes, these a few kilobytes; but the start records of the attempts an export is asked
+for (``evofql export --starts N ...``: the tables of the points of a learning curve,
+``evofql benchmark RUN --at-attempts N ...``, which the ``timing.json``'s time at each
+attempt's end costs out). Without the trajectories, Table IV's distinct solutions
 (:mod:`~evofql.analysis.frechet`) cannot be counted from an export: its tables show the
 solutions only.
 
@@ -238,11 +241,12 @@ def _copy_evaluations(source: RunDir, target: RunDir, key: str, root: Path) -> N
 
 
 def copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
-             root: Path) -> None:
+             root: Path, *, starts: Sequence[int] | None = ()) -> None:
     """Copy a finished run's compact files, ``config`` as its settings, its wall time
     (measured from the source's files, or the source's own ``timing.json`` where it is an
     export), its evaluation (named by ``key``; ``root`` the source's experiment directory),
-    the marker last."""
+    the start records of the attempts ``starts`` that it has (None: all it has), the marker
+    last."""
     target.clear_finished()
     target.path.mkdir(parents=True, exist_ok=True)
     document = json.loads(source.file(RunDir.CONFIG).read_text())
@@ -252,6 +256,13 @@ def copy_run(source: RunDir, target: RunDir, config: dict[str, Any], key: str,
             shutil.copyfile(source.file(name), target.file(name))
         else:
             target.file(name).unlink(missing_ok=True)
+    kept = (sorted(source.file(RunDir.STARTS).glob("attempt-*.json")) if starts is None
+            else [source.start_file(attempt) for attempt in starts])
+    for record in kept:
+        if record.is_file():
+            into = target.file(RunDir.STARTS) / record.name
+            into.parent.mkdir(exist_ok=True)
+            shutil.copyfile(record, into)
     write_timing(target, run_timing(source))
     copy_action_counts(source, target)
     _copy_evaluations(source, target, key, root)
@@ -313,10 +324,13 @@ def _holds_plan_of(directory: Path, experiment: Experiment, *, other: str, advic
     return True
 
 
-def export_experiment(source: Path, target: Path) -> ExportCounts:
+def export_experiment(source: Path, target: Path, *, starts: Sequence[int] = ()
+                      ) -> ExportCounts:
     """Copy the plan, the copies of its scenario files and every finished run of the
     experiment in ``source`` into ``target`` (created if need be; runs already there and not
-    finished in ``source`` are kept).
+    finished in ``source`` are kept), with each run's start records of the attempts
+    ``starts`` (the tables a learning curve is judged at: ``evofql benchmark RUN
+    --at-attempts``).
 
     Raises
     ------
@@ -336,7 +350,7 @@ def export_experiment(source: Path, target: Path) -> ExportCounts:
         run = RunDir(job.run_dir)
         if run.is_finished(job.config):
             copy_run(run, RunDir(target / job.key), portable_config(job.config, source),
-                      job.key, source)
+                     job.key, source, starts=starts)
             copied += 1
     if experiment.kind == NAVIGATOR_ABLATION:
         copy_validation_cells(source, target, keep_done=False)
@@ -388,7 +402,7 @@ def seed_from_results(results: Path, out_dir: Path, settings: PlanSettings | Non
         if is_exported_finished(job, results) and not RunDir(local.run_dir).is_finished(
                 local.config):
             copy_run(RunDir(job.run_dir), RunDir(local.run_dir), local.config, job.key,
-                      results)
+                     results, starts=None)
             copied += 1
     return ExportCounts(copied, _count_finished(
         seeded.jobs, lambda job: RunDir(job.run_dir).is_finished(job.config)),

@@ -92,12 +92,13 @@ def runs_with_reproductions(root: Path, reproductions: Sequence[Path]
     return runs, lenders, scenarios
 
 
-def export_learner_runs(source: Path, target: Path) -> int:
+def export_learner_runs(source: Path, target: Path, *, starts: Sequence[int] = ()) -> int:
     """Copy the compact files of every finished run under ``source`` laid out as
     :func:`learner_runs` reads them (``attempts-<B>/<learner>/
     <scenario>/seed-<NN>``, no plan: e.g. PPO and FQL runs of ``evofql train``) into the same
-    place under ``target``; the number copied. A PPO run's model (``ppo-model.zip``) is left
-    behind with the trajectories.
+    place under ``target``, with the start records of the attempts ``starts`` (a FQL run's,
+    :func:`~evofql.experiments.export.copy_run`); the number copied. A PPO run's model
+    (``ppo-model.zip``) is left behind with the trajectories.
 
     Raises
     ------
@@ -112,5 +113,5 @@ def export_learner_runs(source: Path, target: Path) -> int:
     for run in runs:
         key = run.path.relative_to(source).as_posix()
         config = portable_config(RunDir(run.path).read_settings(), source)
-        copy_run(RunDir(run.path), RunDir(target / key), config, key, source)
+        copy_run(RunDir(run.path), RunDir(target / key), config, key, source, starts=starts)
     return len(runs)

@@ -49,9 +49,10 @@ def measure_run(run: RunDir, *, max_break_s: float = MAX_BREAK_S,
                 before_attempt: int | None = None) -> dict[str, Any] | None:
     """The wall time of the run in ``run`` from its files' modification times: a document
     with ``wall_time_s`` (the attempts' sum, breaks left out), ``num_attempts``,
-    ``num_breaks``, ``num_steps`` (the attempts' control steps) and ``method``; None when
-    the run lacks a trajectory or start record to time (e.g. an export, a PPO run). With
-    ``before_attempt``, of the attempts before it only."""
+    ``num_breaks``, ``num_steps`` (the attempts' control steps), ``method``, and per attempt
+    ``attempt_end_s`` (the wall time at its end) and ``attempt_breaks`` (the breaks until
+    then); None when the run lacks a trajectory or start record to time (e.g. an export, a
+    PPO run). With ``before_attempt``, of the attempts before it only."""
     attempts = [row for row in run.read_attempts()
                 if before_attempt is None or int(row["attempt"]) < before_attempt]
     numbers = [int(row["attempt"]) for row in attempts]
@@ -59,6 +60,7 @@ def measure_run(run: RunDir, *, max_break_s: float = MAX_BREAK_S,
     if not attempts or not all(a.exists() and b.exists() for a, b in records):
         return None
     seconds, breaks = 0.0, 0
+    ends, breaks_by = [], []
     previous = run.file(RunDir.CONFIG).stat().st_mtime_ns
     for start, trajectory in records:
         began, ended = start.stat().st_mtime_ns, trajectory.stat().st_mtime_ns
@@ -71,9 +73,29 @@ def measure_run(run: RunDir, *, max_break_s: float = MAX_BREAK_S,
             seconds += max(before_s, 0.0)
         seconds += during_s
         previous = ended
+        ends.append(round(seconds, 3))
+        breaks_by.append(breaks)
     return {"wall_time_s": round(seconds, 3), "num_attempts": len(attempts),
             "num_breaks": breaks,
-            "num_steps": sum(int(row["num_steps"]) for row in attempts), "method": METHOD}
+            "num_steps": sum(int(row["num_steps"]) for row in attempts), "method": METHOD,
+            "attempt_end_s": ends, "attempt_breaks": breaks_by}
+
+
+def timing_before(run: RunDir, attempt: int) -> dict[str, Any] | None:
+    """:func:`measure_run` of the attempts before ``attempt``, from the run's files where
+    they are there, else from its :data:`TIMING_FILE`'s times of each attempt's end (an
+    export's, :func:`~evofql.experiments.export.copy_run`); None where neither times them."""
+    measured = measure_run(run, before_attempt=attempt)
+    if measured is not None:
+        return measured
+    document = read_timing(run)
+    rows = [row for row in run.read_attempts() if int(row["attempt"]) < attempt]
+    ends = [] if document is None else document.get("attempt_end_s") or []
+    if not rows or len(ends) < len(rows):
+        return None
+    return {"wall_time_s": ends[len(rows) - 1], "num_attempts": len(rows),
+            "num_breaks": document["attempt_breaks"][len(rows) - 1],
+            "num_steps": sum(int(row["num_steps"]) for row in rows), "method": METHOD}
 
 
 def write_timing(run: RunDir, document: dict[str, Any] | None) -> None:
