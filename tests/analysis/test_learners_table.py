@@ -113,7 +113,7 @@ def test_export_copies_the_compact_files_and_names_the_evaluated_run_relatively(
     assert main(["export", str(source), str(target)]) == 0
     copied = target / "attempts-50" / "ppo-features" / "maze" / "seed-03"
     assert sorted(p.name for p in copied.iterdir()) == [
-        "attempts.csv", "config.json", "evaluation", "finished.json"]
+        "attempts.csv", "config.json", "evaluation", "finished.json", "ppo-model.zip"]
     assert not (target / "attempts-50" / "ppo-features" / "maze" / "seed-04").exists()
     evaluation = json.loads((copied / "evaluation" / "evaluation.json").read_text())
     assert evaluation["run_dir"] == "attempts-50/ppo-features/maze/seed-03"

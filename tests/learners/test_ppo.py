@@ -4,6 +4,7 @@
 import dataclasses
 import io
 import json
+import shutil
 import zipfile
 
 import numpy as np
@@ -102,6 +103,25 @@ def test_evaluate_drives_a_ppo_run_s_model_greedily(finished_ppo_run, tmp_path):
     assert evaluation["policy"] == "ppo-features-greedy"
     assert evaluation["num_episodes"] == 2
     assert len((tmp_path / "episodes.csv").read_text().splitlines()) == 1 + 2
+
+
+def test_an_exported_ppo_run_keeps_its_model_and_drives_as_the_run(finished_ppo_run,
+                                                                   tmp_path):
+    """``evofql export`` keeps ``ppo-model.zip`` (not the checkpoint): the export is driven
+    as the run is, e.g. by a benchmark made on another machine."""
+    directory, _ = finished_ppo_run
+    runs = tmp_path / "runs" / "attempts-3" / "ppo-features" / "curve" / "seed-00"
+    shutil.copytree(directory, runs)
+    assert main(["export", str(tmp_path / "runs"), str(tmp_path / "results")]) == 0
+    exported = tmp_path / "results" / runs.relative_to(tmp_path / "runs")
+    assert (exported / RunDir.PPO_MODEL).read_bytes() == (
+        directory / RunDir.PPO_MODEL).read_bytes()
+    assert not (exported / "ppo-checkpoint.zip").exists()
+    for run, out in ((directory, "own"), (exported, "exported")):
+        assert main(["evaluate", str(run), "--episodes", "2", "--out",
+                     str(tmp_path / out)]) == 0
+    assert ((tmp_path / "own" / "episodes.csv").read_text()
+            == (tmp_path / "exported" / "episodes.csv").read_text())
 
 
 def test_a_ppo_run_is_reproducible_bit_for_bit(finished_ppo_run, tmp_path):

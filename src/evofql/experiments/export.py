@@ -15,7 +15,9 @@ its runs were made on), ``navigator/`` (a reproduction's copy of its trained nav
 in the run's own directory, the layout of :class:`~evofql.training.run_dir.RunDir`):
 ``config.json``, ``attempts.csv``, ``summary.json``, ``evolution.csv`` (where the run bred
 children), ``layouts.csv`` (where the run drew its layouts), ``qtable.json`` (the final
-Q-table: Table V's runs start from it when the experiment is resumed from the export),
+Q-table: Table V's runs start from it when the experiment is resumed from the export;
+a PPO run's final model, ``ppo-model.zip``, tens of kilobytes, in its place, so that a
+benchmark can drive it from the export),
 ``timing.json`` (the run's wall time, measured from the times of the files left behind,
 :mod:`~evofql.experiments.wall_time`), ``actions.csv`` (how often the controller and the
 safety routine took each action in each attempt, counted from the trajectories:
@@ -96,7 +98,7 @@ from evofql.training.provenance import provenance
 from evofql.training.run_dir import RunDir
 
 EXPORTED_FILES = (RunDir.ATTEMPTS, RunDir.SUMMARY, RunDir.EVOLUTION, RunDir.LAYOUTS,
-                  RunDir.QTABLE)
+                  RunDir.QTABLE, RunDir.PPO_MODEL)
 """The files of a finished run an export copies as they are, beside its ``config.json``
 (rewritten, see the module) and, last, ``finished.json``."""
 EXPORT_FILE = "export.json"

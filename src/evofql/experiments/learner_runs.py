@@ -97,8 +97,9 @@ def export_learner_runs(source: Path, target: Path, *, starts: Sequence[int] = (
     :func:`learner_runs` reads them (``attempts-<B>/<learner>/
     <scenario>/seed-<NN>``, no plan: e.g. PPO and FQL runs of ``evofql train``) into the same
     place under ``target``, with the start records of the attempts ``starts`` (a FQL run's,
-    :func:`~evofql.experiments.export.copy_run`); the number copied. A PPO run's model
-    (``ppo-model.zip``) is left behind with the trajectories.
+    :func:`~evofql.experiments.export.copy_run`); the number copied. A PPO run's final
+    model (``ppo-model.zip``) is copied too, its checkpoint left behind with the
+    trajectories.
 
     Raises
     ------
