@@ -371,3 +371,26 @@ def test_speed_names_every_committed_file():
     doc = _readme("speed")
     named = re.findall(r"([\w-]+)`", re.search(r"\(`evofql bench ([^)]*)\)", doc).group(1))
     assert sorted(named) == sorted(path.stem for path in (RESULTS / "speed").glob("*.json"))
+
+
+def test_paper_classic_its_flow_its_mujoco_and_the_paused_runs():
+    from evofql.perception.pipeline import CLASSIC_ALPHA, CLASSIC_NUM_ITER
+
+    text = _readme("paper-classic")
+    plan = _json(RESULTS / "paper-classic" / "plan.json")
+    assert "on the full 256² frame, α" in text and f"{plan['num_seeds']} seeds," in text
+    assert f"α = {CLASSIC_ALPHA:g}, {CLASSIC_NUM_ITER} Jacobi iterations" in text
+    mujoco = _json(RESULTS / "tables" / "plan.json")["provenance"]["mujoco"]
+    own = RESULTS / "paper-classic" / "runs" / "paper-classic"  # not the fidelity rows
+    made = [run for run in _runs("paper-classic") if run.is_relative_to(own)]
+    assert made and {_config(run)["provenance"]["mujoco"] for run in made} == {mujoco}
+    assert f"({mujoco}, installed beside the pinned one)" in text
+    step_ms = {run.relative_to(own).as_posix(): 1000 * _json(run / "timing.json")["wall_time_s"]
+               / _json(run / "timing.json")["num_steps"] for run in made}
+    paused = {"curve/r0-evo/seed-00", "curve/r0-noevo/seed-00", "s-curve/r0-noevo/seed-00"}
+    others = sorted(ms for key, ms in step_ms.items() if key not in paused)
+    median = others[len(others) // 2]
+    assert all(step_ms[key] > 10 * median for key in paused)
+    assert ("the seed-0 runs of `curve` R0 (evo and non evo) and of `s-curve` R0 non evo"
+            in text and "more than ten times the median time a control step of the others"
+            in text)
