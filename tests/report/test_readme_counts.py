@@ -30,6 +30,7 @@ def test_the_status_counts_are_the_committed_runs():
     assert f"complete ({_finished('ablation')} runs, `results/ablation`)" in status
     assert f"complete: {_finished('tables')} runs in `results/tables`" in status
     assert f"The {_finished('learners/attempts-500')} 500-attempt runs" in status
+    assert f"is complete: {_finished('paper-classic')} runs in `results/paper-classic`" in status
 
 
 def test_the_presets_section_counts_the_screen_s_runs():

@@ -210,6 +210,7 @@ def test_a_paper_classic_reproduction_stands_beside_the_paper_one_of_its_design(
     sections = dict(part.split("\n", 1) for part in document.split("## Reproduction ")[1:])
     numbers = sections["`tables`"].split("### The paper's numbers: reproduced or not")[1]
     assert "the same cell of `results/paper-classic`, preset `paper-classic`" in numbers
+    assert ("**2 of 3** reproduced; with the paper's classic HS, **2 of 3**." in numbers)
     # The paper's R0 non evo on s-curve: 14 attempts, beyond a budget of 4 (the fabricated
     # R0 runs never succeed); its R1 evo: 12, where the fabricated R1 runs succeed at once.
     assert ("| 3 | R0 non evo, Scenario 2 (s-curve) | 14 | > 4 [> 4, > 4] 0/2 | "

@@ -186,6 +186,15 @@ REASONS = {
 :mod:`evofql.analysis.paper_agreement`."""
 
 
+def _classic_count(cells) -> str:
+    """``; with the paper's classic HS, k of n`` over the cells that have a classic one."""
+    classic = [cell for cell in cells if cell.classic is not None]
+    if not classic:
+        return ""
+    agree = sum(bool(cell.classic_reproduced) for cell in classic)
+    return f"; with the paper's classic HS, **{agree} of {len(classic)}**"
+
+
 def paper_numbers_markdown(tables: Sequence[Table], *, heading: str = "###",
                            classic_tables: Sequence[Table] = (),
                            classic_name: str | None = None) -> list[str]:
@@ -210,7 +219,7 @@ def paper_numbers_markdown(tables: Sequence[Table], *, heading: str = "###",
              f"above where '> B'); the paper's '{NO_SUCCESS}' (no run succeeded) is "
              "reproduced when none of ours succeeded. The paper gives one number a cell and "
              "does not say over how many runs.", "",
-             f"**{reproduced} of {len(cells)}** reproduced.", "",
+             f"**{reproduced} of {len(cells)}** reproduced{_classic_count(cells)}.", "",
              "| Table | Cell | Paper | Ours | Classic HS | Reproduced | Why it may differ |",
              "|---|---|---|---|---|---|---|"]
     for cell in cells:
